@@ -1,0 +1,53 @@
+//! The plant as an ODE: joint torques held over a step (zero-order hold) and a base
+//! excitation `f_d(t)`.
+
+use super::System;
+use crate::model::{BaseManipulator, State};
+use nalgebra::SVector;
+
+/// The plant of eq. (4) driven by held joint torques `tau` and an excitation `f_d(t)`.
+///
+/// The derivative of `(q, x_b, q̇, ẋ_b)` is written as `(q̇, ẋ_b, q̈, ẍ_b)` in a [`State`].
+#[derive(Debug, Clone, Copy)]
+pub struct DrivenPlant<'a, M, F, const N: usize, const P: usize> {
+    /// The plant.
+    pub plant: &'a M,
+    /// Joint torques, held constant by the integrator.
+    pub tau: SVector<f64, N>,
+    /// The base excitation force `f_d(t)` of eq. (1).
+    pub excitation: F,
+}
+
+/// No excitation: `f_d = 0`.
+pub fn no_excitation<const P: usize>(_t: f64) -> SVector<f64, P> {
+    SVector::zeros()
+}
+
+impl<'a, M, const N: usize, const P: usize> DrivenPlant<'a, M, fn(f64) -> SVector<f64, P>, N, P> {
+    /// The plant with torques `tau` and no base excitation.
+    pub fn unexcited(plant: &'a M, tau: SVector<f64, N>) -> Self {
+        Self {
+            plant,
+            tau,
+            excitation: no_excitation::<P>,
+        }
+    }
+}
+
+impl<M, F, const N: usize, const P: usize> System<State<N, P>> for DrivenPlant<'_, M, F, N, P>
+where
+    M: BaseManipulator<N, P>,
+    F: Fn(f64) -> SVector<f64, P>,
+{
+    fn derivative(&self, t: f64, x: &State<N, P>, dx: &mut State<N, P>) {
+        let acc = self
+            .plant
+            .forward_dynamics(x, &self.tau, &(self.excitation)(t));
+        *dx = State {
+            q: x.qd,
+            xb: x.xbd,
+            qd: acc.qdd,
+            xbd: acc.xbdd,
+        };
+    }
+}

@@ -1,0 +1,125 @@
+//! The classical Runge–Kutta method of order four.
+
+use super::{Flow, Observer, OdeState, Outcome, System};
+use crate::error::SimulationError;
+
+/// Classical RK4 with a fixed step. Holds no buffers: the stages live on the stack, so a
+/// step allocates nothing for stack-sized states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4 {
+    /// Step size (s).
+    pub h: f64,
+}
+
+impl Rk4 {
+    /// An integrator with step `h`.
+    pub fn new(h: f64) -> Self {
+        Self { h }
+    }
+
+    /// Advance `x` from `t` by one step of size `h` (pass a shorter `h` for a last partial step).
+    pub fn step<S: OdeState, F: System<S> + ?Sized>(&self, f: &F, t: f64, x: &mut S, h: f64) {
+        let x0 = *x;
+        let mut k1 = x0;
+        f.derivative(t, &x0, &mut k1);
+        let mut y = x0;
+        y.axpy(0.5 * h, &k1);
+        let mut k2 = x0;
+        f.derivative(t + 0.5 * h, &y, &mut k2);
+        y = x0;
+        y.axpy(0.5 * h, &k2);
+        let mut k3 = x0;
+        f.derivative(t + 0.5 * h, &y, &mut k3);
+        y = x0;
+        y.axpy(h, &k3);
+        let mut k4 = x0;
+        f.derivative(t + h, &y, &mut k4);
+        x.axpy(h / 6.0, &k1);
+        x.axpy(h / 3.0, &k2);
+        x.axpy(h / 3.0, &k3);
+        x.axpy(h / 6.0, &k4);
+    }
+}
+
+/// Integrate `f` from `(t0, x0)` to `t_end` with fixed step `h` (the last step is shortened
+/// to land on `t_end`), calling `observer` at the start and after every step.
+///
+/// Errors: [`SimulationError::BadStep`] for a non-positive or non-finite step or interval,
+/// and [`SimulationError::Diverged`] with the time and state as soon as the state stops
+/// being finite.
+///
+/// ```
+/// use basedamp::integrate::{integrate, Flow};
+/// use nalgebra::Vector2;
+/// // A harmonic oscillator, one period.
+/// let f = |_t: f64, x: &Vector2<f64>, dx: &mut Vector2<f64>| *dx = Vector2::new(x[1], -x[0]);
+/// let tau = 2.0 * std::f64::consts::PI;
+/// let end = integrate(&f, 0.0, Vector2::new(1.0, 0.0), tau, 1e-2, |_t, _x: &_| Flow::Continue).unwrap();
+/// assert!((end.x[0] - 1.0).abs() < 1e-8);
+/// ```
+pub fn integrate<S, F, O>(
+    f: &F,
+    t0: f64,
+    x0: S,
+    t_end: f64,
+    h: f64,
+    mut observer: O,
+) -> Result<Outcome<S>, SimulationError>
+where
+    S: OdeState,
+    F: System<S> + ?Sized,
+    O: Observer<S>,
+{
+    let span = t_end - t0;
+    if !(h > 0.0 && h.is_finite() && span.is_finite() && span >= 0.0) {
+        return Err(SimulationError::BadStep { step: h, span });
+    }
+    let rk = Rk4::new(h);
+    let mut x = x0;
+    if !x.is_finite() {
+        return Err(SimulationError::Diverged {
+            time: t0,
+            last_finite_state: Vec::new(),
+            state: x.to_vec(),
+        });
+    }
+    let mut outcome = Outcome {
+        t: t0,
+        x,
+        steps: 0,
+        stopped_early: false,
+    };
+    if observer.observe(t0, &x) == Flow::Stop {
+        outcome.stopped_early = true;
+        return Ok(outcome);
+    }
+    // Count steps by index so that rounding never adds a sliver step.
+    let n_full = (span / h).floor() as usize;
+    let rest = span - n_full as f64 * h;
+    let n = if rest > 1e-9 * h { n_full + 1 } else { n_full };
+    for i in 0..n {
+        let t = t0 + i as f64 * h;
+        let hi = if i == n_full { rest } else { h };
+        let prev = x;
+        rk.step(f, t, &mut x, hi);
+        let t_next = if i + 1 == n { t_end } else { t + hi };
+        if !x.is_finite() {
+            return Err(SimulationError::Diverged {
+                time: t_next,
+                last_finite_state: prev.to_vec(),
+                state: x.to_vec(),
+            });
+        }
+        outcome = Outcome {
+            t: t_next,
+            x,
+            steps: i + 1,
+            stopped_early: false,
+        };
+        if observer.observe(t_next, &x) == Flow::Stop {
+            outcome.stopped_early = i + 1 < n;
+            return Ok(outcome);
+        }
+    }
+    Ok(outcome)
+}

@@ -1,0 +1,7 @@
+#![doc = include_str!("../README.md")]
+
+pub mod error;
+pub mod integrate;
+pub mod model;
+
+pub use error::{ModelError, SimulationError};

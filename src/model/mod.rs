@@ -1,0 +1,183 @@
+//! The plant: an arm of `N` joints on a base of `P` spring–damper DOF (eqs. 1–4, Appendix A).
+//!
+//! Generalized coordinates are ordered as in the paper, `X = [q; x_b]`: the `N` joint angles
+//! first, then the `P` base coordinates. The equations of motion are eq. (4),
+//!
+//! ```text
+//! [ M_r     M_rb ] [ q̈  ]   [ C_r + C_b/r               ]   [ τ   ]
+//! [ M_rbᵀ   M_bb ] [ ẍ_b] + [ C_b ẋ_b + C_br + K_b x_b  ] = [ f_d ]
+//! ```
+//!
+//! with `M_bb = M_b + M_b/r`. The [`BaseManipulator`] trait is the interface the rest of the
+//! crate (inverse dynamics, singular perturbation, controllers) uses: it knows nothing about
+//! planar kinematics, so a spatial chain can provide the same terms.
+//! [`PlanarArmOnBase`] is the planar implementation and [`SeedPaper`] builds the paper's plant.
+
+mod mass;
+mod paper;
+mod planar;
+mod validate;
+
+pub use mass::{MassBlocks, MassFactor};
+pub use paper::SeedPaper;
+pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
+
+use nalgebra::{SMatrix, SVector};
+
+/// The state `(q, x_b, q̇, ẋ_b)` of the arm on its base.
+///
+/// The same struct holds a time derivative `(q̇, ẋ_b, q̈, ẍ_b)` during integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State<const N: usize, const P: usize> {
+    /// Joint angles `q` (rad).
+    pub q: SVector<f64, N>,
+    /// Base coordinates `x_b` (m or rad).
+    pub xb: SVector<f64, P>,
+    /// Joint rates `q̇` (rad/s).
+    pub qd: SVector<f64, N>,
+    /// Base rates `ẋ_b`.
+    pub xbd: SVector<f64, P>,
+}
+
+impl<const N: usize, const P: usize> State<N, P> {
+    /// A state at rest at joint angles `q` and base coordinates `xb`.
+    pub fn at_rest(q: SVector<f64, N>, xb: SVector<f64, P>) -> Self {
+        Self {
+            q,
+            xb,
+            qd: SVector::zeros(),
+            xbd: SVector::zeros(),
+        }
+    }
+
+    /// The all-zero state.
+    pub fn zeros() -> Self {
+        Self::at_rest(SVector::zeros(), SVector::zeros())
+    }
+}
+
+impl<const N: usize, const P: usize> Default for State<N, P> {
+    fn default() -> Self {
+        Self::zeros()
+    }
+}
+
+/// The terms on the arm rows of eq. (4): `C_r + C_b/r` split as eqs. (2)–(4) split them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmBias<const N: usize> {
+    /// `V(q, q̇)`: Coriolis and centripetal torques with the base at rest.
+    pub coriolis: SVector<f64, N>,
+    /// `C_b/r`: the velocity-product torques that involve the base rates `ẋ_b`.
+    pub coupling: SVector<f64, N>,
+    /// `G(q)`: gravity torques.
+    pub gravity: SVector<f64, N>,
+    /// `F_v q̇ + F_d(q̇)`: viscous and smooth dynamic (Coulomb-like) friction.
+    pub friction: SVector<f64, N>,
+}
+
+impl<const N: usize> ArmBias<N> {
+    /// `C_r + C_b/r`, the whole arm-row bias.
+    pub fn total(&self) -> SVector<f64, N> {
+        self.coriolis + self.coupling + self.gravity + self.friction
+    }
+}
+
+/// The terms on the base rows of eq. (4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseBias<const P: usize> {
+    /// Velocity-product forces of the arm on the base (part of `C_br`).
+    pub coupling: SVector<f64, P>,
+    /// `C_b ẋ_b`.
+    pub damping: SVector<f64, P>,
+    /// The spring force `K_b (x_b − x_rest)`, with `x_rest` the spring's rest position in
+    /// the chosen [`BaseOrigin`] convention (zero for [`BaseOrigin::UnstretchedSpring`]).
+    pub stiffness: SVector<f64, P>,
+    /// Gravity on the base coordinates: the arm's weight and the base's own (part of `C_br`).
+    pub gravity: SVector<f64, P>,
+}
+
+impl<const P: usize> BaseBias<P> {
+    /// The whole base-row bias `C_b ẋ_b + C_br + K_b (x_b − x_rest)`.
+    pub fn total(&self) -> SVector<f64, P> {
+        self.coupling + self.damping + self.stiffness + self.gravity
+    }
+}
+
+/// The bias (everything but `M Ẍ`) on both row blocks of eq. (4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bias<const N: usize, const P: usize> {
+    /// Arm rows.
+    pub arm: ArmBias<N>,
+    /// Base rows.
+    pub base: BaseBias<P>,
+}
+
+/// Generalized accelerations `(q̈, ẍ_b)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Accelerations<const N: usize, const P: usize> {
+    /// Joint accelerations.
+    pub qdd: SVector<f64, N>,
+    /// Base accelerations.
+    pub xbdd: SVector<f64, P>,
+}
+
+/// The dynamics terms of an arm of `N` joints on a base of `P` spring–damper DOF (eq. 4).
+///
+/// Implementors provide the mass blocks, the split bias and the base spring data; the
+/// provided methods build forward dynamics and energy on them. All evaluations return
+/// stack values and allocate nothing.
+pub trait BaseManipulator<const N: usize, const P: usize> {
+    /// The blocks `M_r`, `M_rb`, `M_bb = M_b + M_b/r` of the mass matrix at `(q, x_b)`.
+    fn mass_blocks(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> MassBlocks<N, P>;
+
+    /// The bias terms of eq. (4) at a state.
+    fn bias(&self, state: &State<N, P>) -> Bias<N, P>;
+
+    /// The base stiffness `K_b` (symmetric positive definite).
+    fn base_stiffness(&self) -> &SMatrix<f64, P, P>;
+
+    /// The base damping `C_b` (symmetric positive semidefinite).
+    fn base_damping(&self) -> &SMatrix<f64, P, P>;
+
+    /// Gravitational plus elastic potential energy at `(q, x_b)`.
+    fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64;
+
+    /// Kinetic energy `½ Ẋᵀ M Ẋ`.
+    fn kinetic_energy(&self, state: &State<N, P>) -> f64 {
+        let m = self.mass_blocks(&state.q, &state.xb);
+        0.5 * (state.qd.dot(&(m.m_r * state.qd))
+            + 2.0 * state.qd.dot(&(m.m_rb * state.xbd))
+            + state.xbd.dot(&(m.m_bb * state.xbd)))
+    }
+
+    /// Total mechanical energy: kinetic + gravitational + spring.
+    fn total_energy(&self, state: &State<N, P>) -> f64 {
+        self.kinetic_energy(state) + self.potential_energy(&state.q, &state.xb)
+    }
+
+    /// Forward dynamics: `(q̈, ẍ_b)` under joint torques `tau` and base excitation `f_d`.
+    ///
+    /// Solved by block elimination on the mass matrix (see [`MassFactor`]). For a finite
+    /// state the mass matrix is positive definite and the result is finite; for a non-finite
+    /// state the result is NaN (never a panic), which integrators report as divergence.
+    fn forward_dynamics(
+        &self,
+        state: &State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+    ) -> Accelerations<N, P> {
+        let bias = self.bias(state);
+        let rhs_arm = tau - bias.arm.total();
+        let rhs_base = f_d - bias.base.total();
+        match self.mass_blocks(&state.q, &state.xb).factor() {
+            Some(f) => {
+                let (qdd, xbdd) = f.solve(&rhs_arm, &rhs_base);
+                Accelerations { qdd, xbdd }
+            }
+            None => Accelerations {
+                qdd: SVector::repeat(f64::NAN),
+                xbdd: SVector::repeat(f64::NAN),
+            },
+        }
+    }
+}

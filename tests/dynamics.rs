@@ -1,0 +1,170 @@
+//! Independent checks of the dynamics terms at random states, for several (N, P) with base
+//! DOF of both kinds: M symmetric positive definite; kinetic energy against finite
+//! differences of the link motion; velocity terms against the Euler–Lagrange equations with
+//! finite-difference derivatives of M; gravity and spring against the gradient of the
+//! potential; Ṁ − 2C skew-symmetric; forward dynamics against M Ẍ + bias = input.
+
+mod common;
+
+use basedamp::model::{BaseManipulator, PlanarArmOnBase, State};
+use common::*;
+use nalgebra::{DMatrix, DVector, SVector, Vector2};
+use proptest::prelude::*;
+
+const FD: f64 = 1e-6;
+
+fn at<const N: usize, const P: usize>(x: &[f64], v: &[f64], t: f64) -> State<N, P> {
+    let y: Vec<f64> = x.iter().zip(v).map(|(a, b)| a + t * b).collect();
+    unflat(&y, v)
+}
+
+/// Kinetic energy from the finite-difference velocities of each link's centre of mass and
+/// angle (angles read from the joint positions with atan2), with the base's own inertia.
+fn kinetic_from_motion<const N: usize, const P: usize>(
+    m: &PlanarArmOnBase<N, P>,
+    s: &State<N, P>,
+) -> f64 {
+    let (x, v) = flat(s);
+    let sample = |t: f64| {
+        let st: State<N, P> = at(&x, &v, t);
+        let coms = m.com_positions(&st.q, &st.xb);
+        let (joints, tip) = m.joint_positions(&st.q, &st.xb);
+        let angles: [f64; N] = std::array::from_fn(|i| {
+            let next = if i + 1 < N { joints[i + 1] } else { tip };
+            let d = next - joints[i];
+            d.y.atan2(d.x)
+        });
+        (coms, angles)
+    };
+    let (c_plus, a_plus) = sample(FD);
+    let (c_minus, a_minus) = sample(-FD);
+    let mut t = 0.5 * s.xbd.dot(&(m.base().inertia * s.xbd));
+    for (i, link) in m.links().iter().enumerate() {
+        let vc: Vector2<f64> = (c_plus[i] - c_minus[i]) / (2.0 * FD);
+        let mut dphi = a_plus[i] - a_minus[i];
+        dphi -= (dphi / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+        let w = dphi / (2.0 * FD);
+        t += 0.5 * link.mass * vc.norm_squared() + 0.5 * link.inertia * w * w;
+    }
+    t
+}
+
+fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCaseError> {
+    let m = mixed_model::<N, P>();
+    let s: State<N, P> = state_from(raw);
+    let d = N + P;
+    let full = full_mass(&m, &s);
+
+    // M symmetric positive definite.
+    prop_assert!((&full - full.transpose()).amax() < 1e-12 * full.amax());
+    let eig = full.clone().symmetric_eigenvalues();
+    prop_assert!(eig.min() > 0.0, "eigenvalues {eig}");
+
+    // Kinetic energy against the motion of the links.
+    let t_model = m.kinetic_energy(&s);
+    let t_fd = kinetic_from_motion(&m, &s);
+    prop_assert!(
+        (t_model - t_fd).abs() < 1e-6 * (1.0 + t_fd),
+        "{t_model} vs {t_fd}"
+    );
+
+    // Euler–Lagrange velocity terms: c_k = Σ_j Ṁ_kj Ẋ_j − ½ Ẋᵀ ∂M/∂X_k Ẋ.
+    let (x, v) = flat(&s);
+    let vv = DVector::from_column_slice(&v);
+    let mdot = (full_mass(&m, &at::<N, P>(&x, &v, FD)) - full_mass(&m, &at::<N, P>(&x, &v, -FD)))
+        / (2.0 * FD);
+    let mut c_fd = &mdot * &vv;
+    let mut grad_v = DVector::zeros(d);
+    for k in 0..d {
+        let mut dir = vec![0.0; d];
+        dir[k] = 1.0;
+        let plus: State<N, P> = unflat(
+            &x.iter()
+                .zip(&dir)
+                .map(|(a, b)| a + FD * b)
+                .collect::<Vec<_>>(),
+            &v,
+        );
+        let minus: State<N, P> = unflat(
+            &x.iter()
+                .zip(&dir)
+                .map(|(a, b)| a - FD * b)
+                .collect::<Vec<_>>(),
+            &v,
+        );
+        let dm = (full_mass(&m, &plus) - full_mass(&m, &minus)) / (2.0 * FD);
+        c_fd[k] -= 0.5 * vv.dot(&(&dm * &vv));
+        grad_v[k] = (m.potential_energy(&plus.q, &plus.xb)
+            - m.potential_energy(&minus.q, &minus.xb))
+            / (2.0 * FD);
+    }
+    let c_model = DVector::from_vec(velocity_terms(&m, &s));
+    let scale = 1.0 + c_fd.amax();
+    prop_assert!(
+        (&c_model - &c_fd).amax() < 1e-5 * scale,
+        "c {c_model} vs {c_fd}"
+    );
+
+    // Gravity plus spring against ∂V/∂X.
+    let b = m.bias(&s);
+    let g_model: DVector<f64> = DVector::from_iterator(
+        d,
+        b.arm
+            .gravity
+            .iter()
+            .copied()
+            .chain((b.base.gravity + b.base.stiffness).iter().copied()),
+    );
+    prop_assert!((&g_model - &grad_v).amax() < 1e-5 * (1.0 + grad_v.amax()));
+
+    // Ṁ − 2C skew-symmetric, C from polarizing the quadratic velocity terms:
+    // C(Ẋ) e_j = (c(e_j + Ẋ) − c(e_j − Ẋ)) / 4.
+    let mut c_mat = DMatrix::zeros(d, d);
+    for j in 0..d {
+        let mut plus = v.clone();
+        let mut minus: Vec<f64> = v.iter().map(|a| -a).collect();
+        plus[j] += 1.0;
+        minus[j] += 1.0;
+        let cp = velocity_terms(&m, &unflat::<N, P>(&x, &plus));
+        let cm = velocity_terms(&m, &unflat::<N, P>(&x, &minus));
+        for k in 0..d {
+            c_mat[(k, j)] = 0.25 * (cp[k] - cm[k]);
+        }
+    }
+    prop_assert!((&c_mat * &vv - &c_model).amax() < 1e-9 * scale);
+    let skew = &mdot - 2.0 * &c_mat;
+    prop_assert!((&skew + skew.transpose()).amax() < 1e-5 * (1.0 + mdot.amax()));
+
+    // Forward dynamics: M Ẍ + bias = input.
+    let tau = SVector::<f64, N>::from_fn(|i, _| raw[i] * 3.0 - 1.0);
+    let fd = SVector::<f64, P>::from_fn(|i, _| raw[N + i] * 2.0);
+    let acc = m.forward_dynamics(&s, &tau, &fd);
+    let (lhs_arm, lhs_base) = m.mass_blocks(&s.q, &s.xb).mul(&acc.qdd, &acc.xbdd);
+    let res_arm = lhs_arm + b.arm.total() - tau;
+    let res_base = lhs_base + b.base.total() - fd;
+    let tol = 1e-10 * (1.0 + tau.amax() + fd.amax() + b.arm.total().amax() + b.base.total().amax());
+    prop_assert!(res_arm.amax() < tol && res_base.amax() < tol);
+
+    // Tip velocity against the finite-difference tip motion.
+    let tip = m.tip(&s);
+    let vt = (m.tip(&at::<N, P>(&x, &v, FD)).position - m.tip(&at::<N, P>(&x, &v, -FD)).position)
+        / (2.0 * FD);
+    prop_assert!((tip.velocity - vt).amax() < 1e-6 * (1.0 + vt.amax()));
+    Ok(())
+}
+
+fn states(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-2.0..2.0f64, n)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn terms_1_1(raw in states(4)) { check_all::<1, 1>(&raw)?; }
+    #[test]
+    fn terms_2_1(raw in states(6)) { check_all::<2, 1>(&raw)?; }
+    #[test]
+    fn terms_3_2(raw in states(10)) { check_all::<3, 2>(&raw)?; }
+    #[test]
+    fn terms_6_3(raw in states(18)) { check_all::<6, 3>(&raw)?; }
+}
