@@ -1,7 +1,10 @@
 #![doc = include_str!("../README.md")]
 
+pub mod control;
 pub mod error;
 pub mod integrate;
+pub mod inverse;
 pub mod model;
+pub mod perturbation;
 
 pub use error::{ModelError, SimulationError};

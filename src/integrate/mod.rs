@@ -4,7 +4,7 @@
 mod plant;
 mod rk4;
 
-pub use plant::DrivenPlant;
+pub use plant::{ClosedLoop, DrivenPlant};
 pub use rk4::{Rk4, integrate};
 
 use crate::model::State;

@@ -51,3 +51,31 @@ where
         };
     }
 }
+
+/// The plant under a continuous state-feedback torque law `τ = law(t, x)` (evaluated at
+/// every right-hand-side call, so the controller acts in continuous time).
+#[derive(Debug, Clone, Copy)]
+pub struct ClosedLoop<'a, M, L> {
+    /// The plant.
+    pub plant: &'a M,
+    /// The torque law; return NaN torques when the controller cannot act (the integrator
+    /// then stops with a divergence error naming the time and state).
+    pub law: L,
+}
+
+impl<M, L, const N: usize, const P: usize> System<State<N, P>> for ClosedLoop<'_, M, L>
+where
+    M: BaseManipulator<N, P>,
+    L: Fn(f64, &State<N, P>) -> SVector<f64, N>,
+{
+    fn derivative(&self, t: f64, x: &State<N, P>, dx: &mut State<N, P>) {
+        let tau = (self.law)(t, x);
+        let acc = self.plant.forward_dynamics(x, &tau, &SVector::zeros());
+        *dx = State {
+            q: x.qd,
+            xb: x.xbd,
+            qd: acc.qdd,
+            xbd: acc.xbdd,
+        };
+    }
+}

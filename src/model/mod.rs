@@ -181,3 +181,23 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
         }
     }
 }
+
+impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseManipulator<N, P>
+    for &T
+{
+    fn mass_blocks(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> MassBlocks<N, P> {
+        (**self).mass_blocks(q, xb)
+    }
+    fn bias(&self, state: &State<N, P>) -> Bias<N, P> {
+        (**self).bias(state)
+    }
+    fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
+        (**self).base_stiffness()
+    }
+    fn base_damping(&self) -> &SMatrix<f64, P, P> {
+        (**self).base_damping()
+    }
+    fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
+        (**self).potential_energy(q, xb)
+    }
+}

@@ -194,26 +194,56 @@ fn perp(v: Vec2) -> Vec2 {
     Vec2::new(-v.y, v.x)
 }
 
-fn rotate(v: Vec2, phi: f64) -> Vec2 {
-    let (s, c) = phi.sin_cos();
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
 /// A moving frame: origin position, velocity and velocity-product acceleration (the
-/// acceleration with all generalized accelerations zero), angle and angular velocity.
+/// acceleration with all generalized accelerations zero), angle (with its cosine and sine,
+/// so that a rotation costs one `sin_cos` however many points are placed) and angular
+/// velocity.
 #[derive(Debug, Clone, Copy)]
 struct Frame {
     o: Vec2,
     v: Vec2,
     a: Vec2,
     phi: f64,
+    cos: f64,
+    sin: f64,
     omega: f64,
 }
 
 impl Frame {
+    const WORLD: Frame = Frame {
+        o: Vec2::new(0.0, 0.0),
+        v: Vec2::new(0.0, 0.0),
+        a: Vec2::new(0.0, 0.0),
+        phi: 0.0,
+        cos: 1.0,
+        sin: 0.0,
+        omega: 0.0,
+    };
+
+    /// Turn the frame by `dphi` at additional rate `domega` about its origin.
+    fn turned(&self, dphi: f64, domega: f64) -> Frame {
+        let phi = self.phi + dphi;
+        let (sin, cos) = phi.sin_cos();
+        Frame {
+            phi,
+            cos,
+            sin,
+            omega: self.omega + domega,
+            ..*self
+        }
+    }
+
+    /// A local vector expressed in world axes.
+    fn world_axes(&self, local: Vec2) -> Vec2 {
+        Vec2::new(
+            self.cos * local.x - self.sin * local.y,
+            self.sin * local.x + self.cos * local.y,
+        )
+    }
+
     /// Position, velocity and velocity-product acceleration of a point fixed in the frame.
     fn point(&self, local: Vec2) -> (Vec2, Vec2, Vec2) {
-        let r = rotate(local, self.phi);
+        let r = self.world_axes(local);
         (
             self.o + r,
             self.v + perp(r) * self.omega,
@@ -376,19 +406,13 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
     }
 
     fn kinematics(&self, s: &State<N, P>) -> Kinematics<N, P> {
-        let mut f = Frame {
-            o: Vec2::zeros(),
-            v: Vec2::zeros(),
-            a: Vec2::zeros(),
-            phi: 0.0,
-            omega: 0.0,
-        };
+        let mut f = Frame::WORLD;
         let mut base_axes = [Axis::Prismatic(Vec2::zeros()); P];
         for (j, joint) in self.base.joints.iter().enumerate() {
             let (x, xd) = (s.xb[j], s.xbd[j]);
             match *joint {
                 BaseJoint::Translation { direction } => {
-                    let e = rotate(direction, f.phi);
+                    let e = f.world_axes(direction);
                     base_axes[j] = Axis::Prismatic(e);
                     let (o, v, a) = f.point(direction * x);
                     // Sliding along a rotating axis adds the Coriolis term 2 ω ẑ×(e ẋ).
@@ -397,11 +421,9 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
                     f.a = a + perp(e) * (2.0 * f.omega * xd);
                 }
                 BaseJoint::Rotation { pivot } => {
-                    let mut p = f.shifted(pivot);
+                    let p = f.shifted(pivot);
                     base_axes[j] = Axis::Revolute(p.o);
-                    p.phi += x;
-                    p.omega += xd;
-                    f = p.shifted(-pivot);
+                    f = p.turned(x, xd).shifted(-pivot);
                 }
             }
         }
@@ -410,8 +432,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         let mut coms = [Vec2::zeros(); N];
         let mut com_acc = [Vec2::zeros(); N];
         for (i, link) in self.links.iter().enumerate() {
-            f.phi += s.q[i];
-            f.omega += s.qd[i];
+            f = f.turned(s.q[i], s.qd[i]);
             pivots[i] = f.o;
             let (c, _, a) = f.point(Vec2::new(link.com, 0.0));
             coms[i] = c;

@@ -1,0 +1,63 @@
+//! Controllers: the slow tracking part `ū` (a trait, with a PD law here and the fuzzy
+//! controller in `crate::fuzzy`), the boundary-layer stabilizer `u_f` (eq. 28), and the
+//! composite control `u = ū + u_f` through the linearizing torque of eq. (9) (eq. 19).
+
+mod composite;
+mod pd;
+pub mod riccati;
+mod stabilizer;
+
+pub use composite::{CompositeController, ControlOutput};
+pub use pd::Pd;
+pub use riccati::RiccatiError;
+pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
+
+use nalgebra::SVector;
+
+/// A desired joint trajectory sample: `q_d`, `q̇_d`, `q̈_d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reference<const N: usize> {
+    /// Desired joint angles.
+    pub q: SVector<f64, N>,
+    /// Desired joint rates.
+    pub qd: SVector<f64, N>,
+    /// Desired joint accelerations.
+    pub qdd: SVector<f64, N>,
+}
+
+impl<const N: usize> Reference<N> {
+    /// Hold a constant posture.
+    pub fn hold(q: SVector<f64, N>) -> Self {
+        Self {
+            q,
+            qd: SVector::zeros(),
+            qdd: SVector::zeros(),
+        }
+    }
+}
+
+/// The slow (tracking) controller of eq. (20): from the joint error `e = q_d − q`, its rate
+/// `ė` and the reference, the slow auxiliary input `ū` (a joint acceleration command).
+///
+/// Implementations are pure functions of their inputs, so a controller can be evaluated
+/// inside an ODE right-hand side as well as at a sample rate.
+pub trait TrackingController<const N: usize> {
+    /// The slow control `ū`.
+    fn slow_control(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> SVector<f64, N>;
+}
+
+impl<const N: usize, T: TrackingController<N> + ?Sized> TrackingController<N> for &T {
+    fn slow_control(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> SVector<f64, N> {
+        (**self).slow_control(e, e_dot, reference)
+    }
+}

@@ -1,0 +1,96 @@
+//! Inverse system dynamics and input/output feedback linearization (eqs. 5–12).
+//!
+//! The blocks `H_ij` of the inverse mass matrix (eq. 5) follow from the block factorization
+//! of `M` ([`MassFactor`]) without inverting the full `(N+P)×(N+P)` matrix. With
+//! `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (the Schur complement of `M_bb`):
+//!
+//! ```text
+//! H11 = S⁻¹                       H12 = −S⁻¹ M_rb M_bb⁻¹ = H21ᵀ
+//! H22 = M_bb⁻¹ + M_bb⁻¹ M_rbᵀ S⁻¹ M_rb M_bb⁻¹
+//! ```
+//!
+//! and the Schur complements of eq. (12) are simply
+//!
+//! ```text
+//! H22^a = H22 − H21 H11⁻¹ H12 = M_bb⁻¹        H^a = H21 H11⁻¹ = −M_bb⁻¹ M_rbᵀ
+//! ```
+//!
+//! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
+//! only Cholesky factors of the SPD blocks `M_bb` and `S`.
+
+use crate::model::{Bias, MassBlocks, MassFactor};
+use nalgebra::{SMatrix, SVector};
+
+/// The blocks of the inverse mass matrix, eq. (5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InverseBlocks<const N: usize, const P: usize> {
+    /// `H11` (N×N).
+    pub h11: SMatrix<f64, N, N>,
+    /// `H12` (N×P); `H21 = H12ᵀ`.
+    pub h12: SMatrix<f64, N, P>,
+    /// `H22` (P×P).
+    pub h22: SMatrix<f64, P, P>,
+}
+
+impl<const N: usize, const P: usize> InverseBlocks<N, P> {
+    /// The blocks from a mass factorization.
+    pub fn new(f: &MassFactor<N, P>) -> Self {
+        let h11 = f.chol_schur.inverse();
+        let h12 = -h11 * f.bb_inv_rbt.transpose();
+        let h22 = f.chol_bb.inverse() + f.bb_inv_rbt * h11 * f.bb_inv_rbt.transpose();
+        Self { h11, h12, h22 }
+    }
+
+    /// `H21 = H12ᵀ`.
+    pub fn h21(&self) -> SMatrix<f64, P, N> {
+        self.h12.transpose()
+    }
+}
+
+/// `H22^a = M_bb⁻¹`, the Schur complement of eq. (12).
+pub fn h22a<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, P, P> {
+    f.chol_bb.inverse()
+}
+
+/// `H^a = −M_bb⁻¹ M_rbᵀ`, the input matrix of the base in eq. (12).
+pub fn ha<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, P, N> {
+    -f.bb_inv_rbt
+}
+
+/// The feedback linearization of eq. (9) at one state: `τ = τ₀ + S u` gives `q̈ = u`.
+#[derive(Debug, Clone)]
+pub struct FeedbackLinearization<const N: usize, const P: usize> {
+    /// The block factorization of the mass matrix at this state.
+    pub factor: MassFactor<N, P>,
+    /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
+    pub drift_torque: SVector<f64, N>,
+    /// `M_bb⁻¹ c_base`, the base acceleration at `u = 0` is `−this`.
+    pub base_drift: SVector<f64, P>,
+}
+
+impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
+    /// Build from the mass blocks and bias at a state. `None` if the mass matrix cannot be
+    /// factored (a non-finite state).
+    pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Option<Self> {
+        let factor = mass.factor()?;
+        let c_base = bias.base.total();
+        let base_drift = factor.chol_bb.solve(&c_base);
+        let drift_torque = bias.arm.total() - mass.m_rb * base_drift;
+        Some(Self {
+            factor,
+            drift_torque,
+            base_drift,
+        })
+    }
+
+    /// The torque of eq. (9) for auxiliary input `u`: the joints then obey `q̈ = u` (eq. 10).
+    pub fn torque(&self, u: &SVector<f64, N>) -> SVector<f64, N> {
+        self.drift_torque + self.factor.schur * u
+    }
+
+    /// The reduced base dynamics of eq. (12) under that torque:
+    /// `ẍ_b = −H22^a (C_b ẋ_b + C_br + K_b x_b) + H^a u`.
+    pub fn base_acceleration(&self, u: &SVector<f64, N>) -> SVector<f64, P> {
+        -self.base_drift - self.factor.bb_inv_rbt * u
+    }
+}
