@@ -1,0 +1,347 @@
+//! First-order Takagi–Sugeno–Kang systems over `I` inputs with `M` membership functions per
+//! input: product t-norm, weighted-average defuzzification, linear consequents.
+
+use super::{FuzzyError, MembershipFn};
+
+/// A linear consequent `f(x) = Σ pᵢ xᵢ + r` (MATLAB `linear [p₁ … p_I r]`; a `constant`
+/// output is the case `p = 0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Linear<const I: usize> {
+    /// Input coefficients `p`.
+    pub coeffs: [f64; I],
+    /// Constant term `r`.
+    pub constant: f64,
+}
+
+impl<const I: usize> Linear<I> {
+    /// The zero consequent.
+    pub const ZERO: Self = Self {
+        coeffs: [0.0; I],
+        constant: 0.0,
+    };
+
+    /// `f(x)`.
+    #[inline]
+    pub fn eval(&self, x: &[f64; I]) -> f64 {
+        let mut f = self.constant;
+        for i in 0..I {
+            f += self.coeffs[i] * x[i];
+        }
+        f
+    }
+}
+
+/// One rule: `IF x₁ is A₁ AND … THEN y = f_k(x)`, with antecedent indices resolved at
+/// construction (`None` is MATLAB's 0, "don't care").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rule<const I: usize> {
+    /// The membership function index per input.
+    pub antecedent: [Option<usize>; I],
+    /// The consequent index.
+    pub consequent: usize,
+    /// Rule weight in `(0, 1]`, multiplying the firing strength.
+    pub weight: f64,
+}
+
+/// One input variable: a name, a range and `M` labelled membership functions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input<const M: usize> {
+    /// Variable name.
+    pub name: String,
+    /// Range `[min, max]` (informative; evaluation is not clipped to it).
+    pub range: [f64; 2],
+    /// Membership function labels, e.g. `LN SN ZE SP LP`.
+    pub labels: [String; M],
+    /// The membership functions.
+    pub mfs: [MembershipFn; M],
+}
+
+/// A first-order TSK fuzzy system.
+///
+/// Evaluation ([`Tsk::eval`]) allocates nothing. When every firing strength is zero (an
+/// input far outside the partition, where bells underflow or a triangle's support ends)
+/// the output is the consequent of the rule whose firing strength is largest in log terms
+/// (the limit the weighted average tends to), and where all are exactly zero in log terms
+/// too, the midpoint of the output range (MATLAB's convention). It is never NaN for
+/// finite inputs.
+///
+/// ```
+/// use basedamp::fuzzy::Tsk;
+/// // The paper's layout: 2 inputs, 5 bells each (LN SN ZE SP LP), 25 rules.
+/// let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+/// fis.consequents_mut()[12].constant = 3.0; // the ZE-ZE rule
+/// let y = fis.eval(&[0.0, 0.0]);
+/// assert!(y > 0.0 && y < 3.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tsk<const I: usize, const M: usize> {
+    /// System name.
+    pub name: String,
+    inputs: [Input<M>; I],
+    output_name: String,
+    output_range: [f64; 2],
+    consequent_labels: Vec<String>,
+    consequents: Vec<Linear<I>>,
+    rules: Vec<Rule<I>>,
+}
+
+/// The five labels of the paper (section 4.1), used for `M = 5`.
+pub const PAPER_LABELS: [&str; 5] = ["LN", "SN", "ZE", "SP", "LP"];
+
+impl<const I: usize, const M: usize> Tsk<I, M> {
+    /// Build and validate a system. Errors: an antecedent index `≥ M`, a consequent index out
+    /// of range, a rule weight outside `(0, 1]` or non-finite, non-finite consequents, no
+    /// rules, or an invalid membership function.
+    pub fn new(
+        name: impl Into<String>,
+        inputs: [Input<M>; I],
+        output_name: impl Into<String>,
+        output_range: [f64; 2],
+        consequent_labels: Vec<String>,
+        consequents: Vec<Linear<I>>,
+        rules: Vec<Rule<I>>,
+    ) -> Result<Self, FuzzyError> {
+        for input in &inputs {
+            for mf in &input.mfs {
+                mf.validated()?;
+            }
+        }
+        if rules.is_empty() || consequents.is_empty() {
+            return Err(FuzzyError::Structure(
+                "a system needs at least one rule and one consequent".into(),
+            ));
+        }
+        if consequent_labels.len() != consequents.len() {
+            return Err(FuzzyError::Structure(format!(
+                "{} consequent labels for {} consequents",
+                consequent_labels.len(),
+                consequents.len()
+            )));
+        }
+        for (k, c) in consequents.iter().enumerate() {
+            if !(c.constant.is_finite() && c.coeffs.iter().all(|v| v.is_finite())) {
+                return Err(FuzzyError::Structure(format!(
+                    "consequent {} is not finite",
+                    k + 1
+                )));
+            }
+        }
+        for (r, rule) in rules.iter().enumerate() {
+            if rule.antecedent.iter().flatten().any(|&m| m >= M) {
+                return Err(FuzzyError::Structure(format!(
+                    "rule {} names a membership function beyond the {M} of its input",
+                    r + 1
+                )));
+            }
+            if rule.consequent >= consequents.len() {
+                return Err(FuzzyError::Structure(format!(
+                    "rule {} names consequent {} of {}",
+                    r + 1,
+                    rule.consequent + 1,
+                    consequents.len()
+                )));
+            }
+            if !(rule.weight > 0.0 && rule.weight <= 1.0) {
+                return Err(FuzzyError::Structure(format!(
+                    "rule {} has weight {} outside (0, 1]",
+                    r + 1,
+                    rule.weight
+                )));
+            }
+        }
+        Ok(Self {
+            name: name.into(),
+            inputs,
+            output_name: output_name.into(),
+            output_range,
+            consequent_labels,
+            consequents,
+            rules,
+        })
+    }
+
+    /// MATLAB `genfis1`'s grid partition: per input `M` bells with centres evenly spaced over
+    /// its range, `a = range / (2(M − 1))`, `b = 2`; one rule per combination (the last input
+    /// varying fastest, as MATLAB orders them) with a zero consequent each. Errors for
+    /// `M < 2` or an empty or non-finite range.
+    pub fn grid(ranges: [[f64; 2]; I]) -> Result<Self, FuzzyError> {
+        if M < 2 {
+            return Err(FuzzyError::Structure(
+                "a grid partition needs at least 2 functions per input".into(),
+            ));
+        }
+        let mut inputs = Vec::with_capacity(I);
+        for (i, [lo, hi]) in ranges.iter().copied().enumerate() {
+            if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+                return Err(FuzzyError::Structure(format!(
+                    "input {} has an empty or non-finite range [{lo}, {hi}]",
+                    i + 1
+                )));
+            }
+            let a = (hi - lo) / (2.0 * (M - 1) as f64);
+            let mut mfs = [MembershipFn::Bell {
+                a: 1.0,
+                b: 2.0,
+                c: 0.0,
+            }; M];
+            for (m, mf) in mfs.iter_mut().enumerate() {
+                *mf = MembershipFn::bell(a, 2.0, lo + (hi - lo) * m as f64 / (M - 1) as f64)?;
+            }
+            let labels = std::array::from_fn(|m| {
+                if M == 5 {
+                    PAPER_LABELS[m].to_string()
+                } else {
+                    format!("in{}mf{}", i + 1, m + 1)
+                }
+            });
+            inputs.push(Input {
+                name: format!("input{}", i + 1),
+                range: [lo, hi],
+                labels,
+                mfs,
+            });
+        }
+        let inputs: [Input<M>; I] = match inputs.try_into() {
+            Ok(a) => a,
+            Err(_) => unreachable!("one input per range"),
+        };
+        let n_rules = M.pow(I as u32);
+        let rules = (0..n_rules)
+            .map(|r| {
+                let mut antecedent = [None; I];
+                let mut rest = r;
+                for i in (0..I).rev() {
+                    antecedent[i] = Some(rest % M);
+                    rest /= M;
+                }
+                Rule {
+                    antecedent,
+                    consequent: r,
+                    weight: 1.0,
+                }
+            })
+            .collect();
+        let labels = (0..n_rules).map(|r| format!("out1mf{}", r + 1)).collect();
+        Self::new(
+            "anfis",
+            inputs,
+            "output",
+            [0.0, 0.0],
+            labels,
+            vec![Linear::ZERO; n_rules],
+            rules,
+        )
+    }
+
+    /// The inputs.
+    pub fn inputs(&self) -> &[Input<M>; I] {
+        &self.inputs
+    }
+
+    /// The rules.
+    pub fn rules(&self) -> &[Rule<I>] {
+        &self.rules
+    }
+
+    /// The consequents.
+    pub fn consequents(&self) -> &[Linear<I>] {
+        &self.consequents
+    }
+
+    /// Mutable consequents (their values need no validation beyond finiteness, which
+    /// evaluation does not rely on).
+    pub fn consequents_mut(&mut self) -> &mut [Linear<I>] {
+        &mut self.consequents
+    }
+
+    /// The consequent labels.
+    pub fn consequent_labels(&self) -> &[String] {
+        &self.consequent_labels
+    }
+
+    /// The output variable's name and range.
+    pub fn output(&self) -> (&str, [f64; 2]) {
+        (&self.output_name, self.output_range)
+    }
+
+    /// Set the output range (written to `.fis` files; used by the zero-firing fallback).
+    pub fn set_output_range(&mut self, range: [f64; 2]) {
+        self.output_range = range;
+    }
+
+    /// Replace one membership function (validated).
+    pub fn set_membership(
+        &mut self,
+        input: usize,
+        mf: usize,
+        f: MembershipFn,
+    ) -> Result<(), FuzzyError> {
+        self.inputs[input].mfs[mf] = f.validated()?;
+        Ok(())
+    }
+
+    pub(crate) fn membership_mut(&mut self, input: usize, mf: usize) -> &mut MembershipFn {
+        &mut self.inputs[input].mfs[mf]
+    }
+
+    /// Membership degrees of every function at `x`.
+    #[inline]
+    pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
+        let mut mu = [[0.0; M]; I];
+        for i in 0..I {
+            for m in 0..M {
+                mu[i][m] = self.inputs[i].mfs[m].eval(x[i]);
+            }
+        }
+        mu
+    }
+
+    /// The firing strength of rule `r` from precomputed memberships.
+    #[inline]
+    pub fn firing(&self, rule: &Rule<I>, mu: &[[f64; M]; I]) -> f64 {
+        let mut w = rule.weight;
+        for i in 0..I {
+            if let Some(m) = rule.antecedent[i] {
+                w *= mu[i][m];
+            }
+        }
+        w
+    }
+
+    /// The system output at `x`.
+    #[inline]
+    pub fn eval(&self, x: &[f64; I]) -> f64 {
+        let mu = self.memberships(x);
+        let (mut sw, mut swf) = (0.0, 0.0);
+        for rule in &self.rules {
+            let w = self.firing(rule, &mu);
+            sw += w;
+            swf += w * self.consequents[rule.consequent].eval(x);
+        }
+        if sw > 0.0 && swf.is_finite() {
+            swf / sw
+        } else {
+            self.dominant_rule_output(x)
+        }
+    }
+
+    /// The zero-firing fallback documented on [`Tsk`].
+    fn dominant_rule_output(&self, x: &[f64; I]) -> f64 {
+        let mut best = (f64::NEG_INFINITY, None);
+        for rule in &self.rules {
+            let mut lw = rule.weight.ln();
+            for i in 0..I {
+                if let Some(m) = rule.antecedent[i] {
+                    lw += self.inputs[i].mfs[m].log_eval(x[i]);
+                }
+            }
+            if lw > best.0 {
+                best = (lw, Some(rule.consequent));
+            }
+        }
+        match best.1 {
+            Some(k) => self.consequents[k].eval(x),
+            None => 0.5 * (self.output_range[0] + self.output_range[1]),
+        }
+    }
+}
