@@ -2,6 +2,7 @@
 
 pub mod control;
 pub mod error;
+pub mod experiments;
 pub mod fuzzy;
 pub mod integrate;
 pub mod inverse;

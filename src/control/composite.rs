@@ -1,6 +1,6 @@
 //! The composite controller `u = ū + u_f` (eq. 19) realised by the torque of eq. (9).
 
-use super::{Reference, Stabilizer, TrackingController};
+use super::{Controller, Reference, Stabilizer, TrackingController};
 use crate::inverse::FeedbackLinearization;
 use crate::model::{BaseManipulator, State};
 use crate::perturbation::SlowFast;
@@ -61,7 +61,16 @@ where
         let u_bar = self.tracking.slow_control(&e, &e_dot, reference);
         let sf = SlowFast::new(&self.model, &state.q, &state.qd, &u_bar)?;
         let eta = state.xb - sf.slow_manifold;
-        let u_f = self.stabilizer.command(&sf, &eta, &state.xbd);
+        let eta_dot = fast_rate(
+            &self.model,
+            &self.tracking,
+            &self.stabilizer,
+            state,
+            reference,
+            &u_bar,
+            &sf,
+        )?;
+        let u_f = self.stabilizer.command(&sf, &eta, &eta_dot);
         let mass = self.model.mass_blocks(&state.q, &state.xb);
         let fl = FeedbackLinearization::new(&mass, &self.model.bias(state))?;
         Some(ControlOutput {
@@ -72,4 +81,50 @@ where
             eta,
         })
     }
+}
+
+impl<M, T, const N: usize, const P: usize> Controller<N, P> for CompositeController<M, T, N, P>
+where
+    M: BaseManipulator<N, P>,
+    T: TrackingController<N>,
+{
+    fn control(
+        &self,
+        state: &State<N, P>,
+        reference: &Reference<N>,
+    ) -> Option<ControlOutput<N, P>> {
+        self.step(state, reference)
+    }
+}
+
+/// The fast rate the stabilizer feeds back: `ẋ_b`, or `ẋ_b − dx̄_b/dt` with
+/// [`Stabilizer::relative_rate`], the slow manifold's rate taken by a forward difference
+/// along the predicted slow motion `q̈ = ū` over `δ = 1e-4 s`.
+pub(crate) fn fast_rate<M, T, const N: usize, const P: usize>(
+    model: &M,
+    tracking: &T,
+    stabilizer: &Stabilizer<N, P>,
+    state: &State<N, P>,
+    reference: &Reference<N>,
+    u_bar: &SVector<f64, N>,
+    sf: &SlowFast<N, P>,
+) -> Option<SVector<f64, P>>
+where
+    M: BaseManipulator<N, P>,
+    T: TrackingController<N>,
+{
+    if !stabilizer.relative_rate || matches!(stabilizer.gain, super::FastGain::Off) {
+        return Some(state.xbd);
+    }
+    const DELTA: f64 = 1e-4;
+    let q = state.q + state.qd * DELTA + u_bar * (0.5 * DELTA * DELTA);
+    let qd = state.qd + u_bar * DELTA;
+    let r = Reference {
+        q: reference.q + reference.qd * DELTA,
+        qd: reference.qd + reference.qdd * DELTA,
+        qdd: reference.qdd,
+    };
+    let u_next = tracking.slow_control(&(r.q - q), &(r.qd - qd), &r);
+    let next = SlowFast::new(model, &q, &qd, &u_next)?;
+    Some(state.xbd - (next.slow_manifold - sf.slow_manifold) / DELTA)
 }

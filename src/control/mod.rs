@@ -2,17 +2,28 @@
 //! controller in `crate::fuzzy`), the boundary-layer stabilizer `u_f` (eq. 28), and the
 //! composite control `u = ū + u_f` through the linearizing torque of eq. (9) (eq. 19).
 
+mod addon;
 mod composite;
 mod pd;
 pub mod riccati;
 mod stabilizer;
 
+pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 
+use crate::model::State;
 use nalgebra::SVector;
+
+/// A joint-torque controller of the arm on its base: what a sampled or continuous loop
+/// calls. `None` when the state is not finite.
+pub trait Controller<const N: usize, const P: usize> {
+    /// The control at a (measured) state for a reference sample.
+    fn control(&self, state: &State<N, P>, reference: &Reference<N>)
+    -> Option<ControlOutput<N, P>>;
+}
 
 /// A desired joint trajectory sample: `q_d`, `q̇_d`, `q̈_d`.
 #[derive(Debug, Clone, Copy, PartialEq)]

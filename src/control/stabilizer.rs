@@ -44,13 +44,22 @@ pub enum FastGain<const N: usize, const P: usize> {
 pub struct Stabilizer<const N: usize, const P: usize> {
     /// The gain law.
     pub gain: FastGain<N, P>,
-    /// Damping `λ` of the pseudo-inverse `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by pole placement
-    /// (m/rad for a translational base). Where the arm loses authority over the base
-    /// (`σ_min(H̄^a) → 0`: `N < P`, or a posture where `M_rb` loses rank) it bounds the
-    /// command by `|v| / 2λ` instead of letting it blow up.
+    /// Relative damping `ρ` of the pseudo-inverse `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by the
+    /// rescheduled gains, with `λ = ρ · SlowFast::authority_scale` (the largest `‖H̄^a‖` the
+    /// inertias allow). Where the arm loses authority over the base (`σ_min(H̄^a) → 0`:
+    /// `N < P`, or a posture where `M_rb` loses rank, such as the paper's arm pointing
+    /// straight up or down) it bounds the command by `|v| / 2λ` instead of letting it blow
+    /// up; elsewhere it costs a fraction `≈ (λ/σ)²` of the damping. Default 0.1.
     pub regularization: f64,
     /// Bound on `‖u_f‖∞` (rad/s²); the command is scaled down to meet it.
     pub max_command: f64,
+    /// Feed back the base rate relative to the slow manifold's own rate, `η̇ = ẋ_b − dx̄_b/dt`,
+    /// instead of the paper's `ζ₂ = ε ξ̇` (which neglects `dξ̄/dt`, exact only as `ε → 0`).
+    /// With it the stabilizer stops reacting to the quasi-static deflection that the slow
+    /// control itself causes, which otherwise closes a loop through the joints whose gain is
+    /// about `2ζ ω_slow / ω_fast`. `dx̄_b/dt` is a finite difference along the predicted slow
+    /// motion (`q̈ = ū`), costing one more slow-manifold evaluation per step.
+    pub relative_rate: bool,
 }
 
 impl<const N: usize, const P: usize> Stabilizer<N, P> {
@@ -73,8 +82,9 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     pub fn with_gain(gain: FastGain<N, P>) -> Self {
         Self {
             gain,
-            regularization: 1e-3,
+            regularization: 0.1,
             max_command: f64::INFINITY,
+            relative_rate: false,
         }
     }
 
@@ -99,11 +109,11 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
             FastGain::Off => return SVector::zeros(),
             FastGain::PolePlacement { omega, zeta } => {
                 let v = sf.k_cl * eta - eta * (omega * omega) - eta_dot * (2.0 * zeta * omega);
-                self.pseudo_inverse_apply(&sf.h_a, &v)
+                self.pseudo_inverse_apply(sf, &v)
             }
             FastGain::Damping { zeta } => {
                 let v = -(sqrt_stiffness(&sf.k_cl) * eta_dot) * (2.0 * zeta);
-                self.pseudo_inverse_apply(&sf.h_a, &v)
+                self.pseudo_inverse_apply(sf, &v)
             }
             FastGain::Fixed { kp, kd } => -(kp * eta + kd * eta_dot),
         };
@@ -115,9 +125,11 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         }
     }
 
-    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v`.
-    fn pseudo_inverse_apply(&self, h: &SMatrix<f64, P, N>, v: &SVector<f64, P>) -> SVector<f64, N> {
-        let lambda2 = self.regularization * self.regularization;
+    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v` with `λ = ρ · authority_scale`.
+    fn pseudo_inverse_apply(&self, sf: &SlowFast<N, P>, v: &SVector<f64, P>) -> SVector<f64, N> {
+        let h = &sf.h_a;
+        let lambda = self.regularization * sf.authority_scale;
+        let lambda2 = lambda * lambda;
         let g = h * h.transpose() + SMatrix::<f64, P, P>::identity() * lambda2;
         match g.cholesky() {
             Some(c) => h.transpose() * c.solve(v),

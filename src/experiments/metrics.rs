@@ -1,0 +1,93 @@
+//! The paper's metrics, defined precisely.
+//!
+//! - **Steady-state tracking error** of a joint over a window: the RMS of its error over
+//!   the samples of the window that lie at least `settle` seconds after the latest reference
+//!   switch (the settled part of each pulse; the paper's "from 5 to 8 s", Fig. 10(b), with
+//!   `settle = 0.5 s`).
+//! - **Steady-state base displacement** over a window: the RMS of `x_b` over the window (the
+//!   paper's "from 6.25 to 7 s", Fig. 11(e)).
+//! - **Normalized RMS** of a signal: its RMS over the whole run divided by the peak `|·|` of
+//!   the reference run (the run without the stabilizer), so that both runs share one scale and
+//!   their ratio is the ratio of their RMS values (the paper's 0.632 → 0.382).
+//! - **Normalized RMS tip error** (circle): the RMS of the world-frame distance between tip
+//!   and desired tip, divided by the circle's radius (the paper's 0.447 → 0.155).
+//! - **Reduction**: `1 − with/without`, in percent.
+
+use super::closed_loop::Sample;
+
+/// Root mean square; zero for no values.
+pub fn rms(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for v in values {
+        sum += v * v;
+        n += 1;
+    }
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
+/// The samples with `t0 ≤ t ≤ t1`.
+pub fn window<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    t0: f64,
+    t1: f64,
+) -> impl Iterator<Item = &Sample<N, P>> {
+    s.iter()
+        .filter(move |x| x.t >= t0 - 1e-12 && x.t <= t1 + 1e-12)
+}
+
+/// Steady-state tracking error of `joint` over `[t0, t1]` (definition in the module docs).
+pub fn steady_state_error<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    joint: usize,
+    (t0, t1): (f64, f64),
+    switches: &[f64],
+    settle: f64,
+) -> f64 {
+    let settled = |t: f64| {
+        let last = switches
+            .iter()
+            .copied()
+            .filter(|w| *w <= t + 1e-12)
+            .fold(f64::NEG_INFINITY, f64::max);
+        t - last >= settle - 1e-12
+    };
+    rms(window(s, t0, t1)
+        .filter(|x| settled(x.t))
+        .map(|x| x.error()[joint]))
+}
+
+/// RMS of base coordinate `dof` over `[t0, t1]`.
+pub fn base_rms<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    dof: usize,
+    (t0, t1): (f64, f64),
+) -> f64 {
+    rms(window(s, t0, t1).map(|x| x.state.xb[dof]))
+}
+
+/// Peak `|x_b[dof]|` over the run.
+pub fn base_peak<const N: usize, const P: usize>(s: &[Sample<N, P>], dof: usize) -> f64 {
+    s.iter().map(|x| x.state.xb[dof].abs()).fold(0.0, f64::max)
+}
+
+/// Normalized RMS of base coordinate `dof`: RMS over the run over `reference_peak`.
+pub fn normalized_base_rms<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    dof: usize,
+    reference_peak: f64,
+) -> f64 {
+    rms(s.iter().map(|x| x.state.xb[dof])) / reference_peak
+}
+
+/// RMS world-frame tip error over the run divided by `radius`.
+pub fn normalized_tip_error<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    radius: f64,
+) -> f64 {
+    rms(s.iter().map(|x| (x.tip - x.tip_d).norm())) / radius
+}
+
+/// `1 − with/without` in percent.
+pub fn reduction(without: f64, with: f64) -> f64 {
+    100.0 * (1.0 - with / without)
+}

@@ -1,0 +1,59 @@
+//! The paper's experiments: trajectories, the sampled closed loop, metrics, and output
+//! (CSV and SVG) for plotting.
+
+pub mod closed_loop;
+pub mod metrics;
+mod noise;
+pub mod output;
+pub mod paper;
+pub mod trajectory;
+
+pub use closed_loop::{LoopOptions, Sample, simulate};
+pub use paper::{PaperExperiment, Report, Structure};
+pub use trajectory::{JointSweep, StepPulse, Trajectory};
+
+use crate::error::{ModelError, SimulationError};
+use crate::fuzzy::FuzzyError;
+use std::fmt;
+
+/// Why an experiment could not run.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ExperimentError {
+    /// The plant or model parameters are invalid.
+    Model(ModelError),
+    /// The fuzzy controllers could not be trained.
+    Fuzzy(FuzzyError),
+    /// The simulation diverged or its steps are unusable.
+    Simulation(SimulationError),
+}
+
+impl fmt::Display for ExperimentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Model(e) => write!(f, "model: {e}"),
+            Self::Fuzzy(e) => write!(f, "fuzzy controller: {e}"),
+            Self::Simulation(e) => write!(f, "simulation: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for ExperimentError {}
+
+impl From<ModelError> for ExperimentError {
+    fn from(e: ModelError) -> Self {
+        Self::Model(e)
+    }
+}
+
+impl From<FuzzyError> for ExperimentError {
+    fn from(e: FuzzyError) -> Self {
+        Self::Fuzzy(e)
+    }
+}
+
+impl From<SimulationError> for ExperimentError {
+    fn from(e: SimulationError) -> Self {
+        Self::Simulation(e)
+    }
+}

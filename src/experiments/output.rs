@@ -1,0 +1,250 @@
+//! Output without plotting dependencies: CSV time series and small SVG line charts.
+
+use super::closed_loop::Sample;
+use std::fmt::Write as _;
+use std::io;
+use std::path::Path;
+
+/// Write a run as CSV: `t, q…, q_d…, e…, x_b…, ẋ_b…, τ…, u_f…, tip_x, tip_y, tip_d_x, tip_d_y`.
+pub fn write_csv<const N: usize, const P: usize>(
+    path: &Path,
+    samples: &[Sample<N, P>],
+) -> io::Result<()> {
+    let mut s = String::from("t");
+    for name in ["q", "q_d", "e"] {
+        for i in 1..=N {
+            let _ = write!(s, ",{name}{i}");
+        }
+    }
+    for name in ["x_b", "xd_b"] {
+        for j in 1..=P {
+            let _ = write!(s, ",{name}{j}");
+        }
+    }
+    for name in ["tau", "u_f"] {
+        for i in 1..=N {
+            let _ = write!(s, ",{name}{i}");
+        }
+    }
+    s.push_str(",tip_x,tip_y,tip_d_x,tip_d_y\n");
+    for x in samples {
+        let _ = write!(s, "{}", x.t);
+        let e = x.error();
+        for v in x
+            .state
+            .q
+            .iter()
+            .chain(x.q_d.iter())
+            .chain(e.iter())
+            .chain(x.state.xb.iter())
+            .chain(x.state.xbd.iter())
+            .chain(x.tau.iter())
+            .chain(x.u_f.iter())
+        {
+            let _ = write!(s, ",{v:e}");
+        }
+        let _ = writeln!(
+            s,
+            ",{:e},{:e},{:e},{:e}",
+            x.tip.x, x.tip.y, x.tip_d.x, x.tip_d.y
+        );
+    }
+    std::fs::write(path, s)
+}
+
+/// One data series of a chart.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// SVG colour.
+    pub color: &'static str,
+    /// Dash pattern (`""` for solid).
+    pub dash: &'static str,
+    /// Points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One chart panel.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// Title.
+    pub title: String,
+    /// Axis labels.
+    pub x_label: String,
+    /// Axis labels.
+    pub y_label: String,
+    /// The x range to show (the data are clipped to it); `None` for all.
+    pub x_range: Option<(f64, f64)>,
+    /// Equal scales on both axes (for paths in the plane).
+    pub equal_aspect: bool,
+    /// The series.
+    pub series: Vec<Series>,
+}
+
+const W: f64 = 760.0;
+const H: f64 = 260.0;
+const ML: f64 = 80.0;
+const MR: f64 = 20.0;
+const MT: f64 = 30.0;
+const MB: f64 = 45.0;
+
+/// Render panels stacked vertically as one SVG document.
+pub fn svg(panels: &[Panel]) -> String {
+    let mut s = String::new();
+    let total = H * panels.len() as f64;
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{total}" viewBox="0 0 {W} {total}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    for (k, p) in panels.iter().enumerate() {
+        panel(&mut s, p, k as f64 * H);
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = (hi - lo).max(1e-300);
+    let raw = span / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| span / s <= 6.0)
+        .unwrap_or(10.0 * mag);
+    let mut t = (lo / step).ceil() * step;
+    let mut out = Vec::new();
+    while t <= hi + 1e-9 * step {
+        out.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
+        t += step;
+    }
+    out
+}
+
+fn panel(s: &mut String, p: &Panel, top: f64) {
+    let pts = |se: &Series| -> Vec<(f64, f64)> {
+        se.points
+            .iter()
+            .copied()
+            .filter(|(x, y)| {
+                x.is_finite() && y.is_finite() && p.x_range.is_none_or(|(a, b)| *x >= a && *x <= b)
+            })
+            .collect()
+    };
+    let all: Vec<(f64, f64)> = p.series.iter().flat_map(pts).collect();
+    if all.is_empty() {
+        return;
+    }
+    let (mut x0, mut x1) = p.x_range.unwrap_or_else(|| {
+        all.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| {
+                (a.min(*x), b.max(*x))
+            })
+    });
+    let (mut y0, mut y1) = all
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, y)| {
+            (a.min(*y), b.max(*y))
+        });
+    if y1 - y0 < 1e-15 {
+        y0 -= 1.0;
+        y1 += 1.0;
+    }
+    let pad = 0.05 * (y1 - y0);
+    y0 -= pad;
+    y1 += pad;
+    let (pw, ph) = (W - ML - MR, H - MT - MB);
+    if p.equal_aspect {
+        // Widen the range of the axis that needs it so that one unit is as long on both.
+        let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        (x0, x1) = (cx - 0.5 * scale * pw, cx + 0.5 * scale * pw);
+        (y0, y1) = (cy - 0.5 * scale * ph, cy + 0.5 * scale * ph);
+    }
+    let sx = |x: f64| ML + (x - x0) / (x1 - x0) * pw;
+    let sy = |y: f64| top + MT + (1.0 - (y - y0) / (y1 - y0)) * ph;
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" font-size="14" font-weight="bold">{}</text>"#,
+        ML,
+        top + 18.0,
+        p.title
+    );
+    let _ = writeln!(
+        s,
+        r##"<rect x="{ML}" y="{}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##,
+        top + MT
+    );
+    for t in nice_ticks(x0, x1) {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0}" y1="{1}" x2="{0}" y2="{2}" stroke="#ddd"/><text x="{0}" y="{3}" text-anchor="middle">{4}</text>"##,
+            sx(t),
+            top + MT,
+            top + MT + ph,
+            top + MT + ph + 16.0,
+            fmt_tick(t)
+        );
+    }
+    for t in nice_ticks(y0, y1) {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{ML}" y1="{0}" x2="{1}" y2="{0}" stroke="#ddd"/><text x="{2}" y="{3}" text-anchor="end">{4}</text>"##,
+            sy(t),
+            ML + pw,
+            ML - 6.0,
+            sy(t) + 4.0,
+            fmt_tick(t)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+        ML + pw / 2.0,
+        top + H - 8.0,
+        p.x_label
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="16" y="{0}" text-anchor="middle" transform="rotate(-90 16 {0})">{1}</text>"#,
+        top + MT + ph / 2.0,
+        p.y_label
+    );
+    for (k, se) in p.series.iter().enumerate() {
+        let path: Vec<String> = pts(se)
+            .iter()
+            .map(|(x, y)| format!("{:.2},{:.2}", sx(*x), sy(*y)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{}" stroke-width="1.4" stroke-dasharray="{}" points="{}"/>"#,
+            se.color,
+            se.dash,
+            path.join(" ")
+        );
+        let ly = top + MT + 14.0 + 16.0 * k as f64;
+        let _ = writeln!(
+            s,
+            r#"<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="2" stroke-dasharray="{4}"/><text x="{5}" y="{6}">{7}</text>"#,
+            ML + pw - 170.0,
+            ly,
+            ML + pw - 145.0,
+            se.color,
+            se.dash,
+            ML + pw - 140.0,
+            ly + 4.0,
+            se.label
+        );
+    }
+}
+
+fn fmt_tick(t: f64) -> String {
+    let a = t.abs();
+    if a != 0.0 && !(1e-3..1e4).contains(&a) {
+        format!("{t:.1e}")
+    } else {
+        format!("{}", (t * 1e6).round() / 1e6)
+    }
+}

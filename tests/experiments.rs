@@ -1,0 +1,182 @@
+//! The paper's experiments on the Table 1 plant: what physics guarantees, the metrics'
+//! definitions on signals with known answers, and the closed loop's options.
+
+use basedamp::SimulationError;
+use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::experiments::metrics::*;
+use basedamp::experiments::*;
+use basedamp::model::{SeedPaper, State};
+use nalgebra::{SVector, Vector1, Vector2};
+
+fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
+    Sample {
+        t,
+        state: State {
+            xb: Vector1::new(xb),
+            ..State::at_rest(Vector2::new(0.0, -e2), Vector1::zeros())
+        },
+        q_d: Vector2::zeros(),
+        tau: Vector2::zeros(),
+        u_f: Vector2::zeros(),
+        tip: Vector2::new(tip_err, 0.0),
+        tip_d: Vector2::zeros(),
+    }
+}
+
+#[test]
+fn metrics_compute_their_definitions_on_known_signals() {
+    let w = std::f64::consts::TAU * 5.0;
+    let s: Vec<Sample<2, 1>> = (0..=10_000)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            // e₂ = 1 during the first 0.5 s after each whole second, 0.1 after; x_b a sine.
+            let e2 = if t.fract() < 0.5 { 1.0 } else { 0.1 };
+            sample(t, e2, 2.0 * (w * t).sin(), 0.03)
+        })
+        .collect();
+    let switches: Vec<f64> = (0..=10).map(f64::from).collect();
+    assert!((steady_state_error(&s, 1, (5.0, 8.0), &switches, 0.5) - 0.1).abs() < 1e-12);
+    assert!(steady_state_error(&s, 1, (5.0, 8.0), &switches, 0.0) > 0.5);
+    assert!((base_rms(&s, 0, (6.0, 7.0)) - 2.0 / 2f64.sqrt()).abs() < 1e-3);
+    assert!((base_peak(&s, 0) - 2.0).abs() < 1e-6);
+    assert!((normalized_base_rms(&s, 0, 4.0) - 0.5 / 2f64.sqrt()).abs() < 1e-3);
+    assert!((normalized_tip_error(&s, 0.3) - 0.1).abs() < 1e-12);
+    assert!((reduction(2.0, 0.5) - 75.0).abs() < 1e-12);
+    assert_eq!(rms(std::iter::empty()), 0.0);
+}
+
+#[test]
+fn trajectories_are_the_papers() {
+    let p = StepPulse::paper(Vector2::zeros());
+    assert_eq!(p.at(0.5).q, Vector2::new(1.0, 1.0));
+    assert_eq!(p.at(1.5).q, Vector2::zeros());
+    assert_eq!(p.at(2.0).q, Vector2::new(1.0, 1.0));
+    assert_eq!(p.switch_times(3.0), vec![0.0, 1.0, 2.0, 3.0]);
+    let c = JointSweep {
+        start: Vector2::zeros(),
+        sweep: std::f64::consts::TAU,
+        duration: 3.0,
+    };
+    assert_eq!(c.at(0.0).q[0], 0.0);
+    assert!((c.at(3.0).q[0] - std::f64::consts::TAU).abs() < 1e-12);
+    assert_eq!(c.at(3.5).qd[0], 0.0);
+    // Rates are the derivatives of the angles.
+    for t in [0.3, 1.1, 2.2] {
+        let h = 1e-6;
+        let fd = (c.at(t + h).q[0] - c.at(t - h).q[0]) / (2.0 * h);
+        let fdd = (c.at(t + h).qd[0] - c.at(t - h).qd[0]) / (2.0 * h);
+        assert!((fd - c.at(t).qd[0]).abs() < 1e-6 && (fdd - c.at(t).qdd[0]).abs() < 1e-5);
+    }
+}
+
+fn per_step_ratios(r: &Report) -> (f64, f64) {
+    let (mut rms_worst, mut peak_worst) = (0.0f64, 0.0f64);
+    for k in 0..10 {
+        let (a, b) = (k as f64, k as f64 + 1.0);
+        let pk = |s: &[Sample<2, 1>]| {
+            window(s, a, b)
+                .map(|x| x.state.xb[0].abs())
+                .fold(0.0, f64::max)
+        };
+        rms_worst = rms_worst.max(base_rms(&r.with, 0, (a, b)) / base_rms(&r.without, 0, (a, b)));
+        peak_worst = peak_worst.max(pk(&r.with) / pk(&r.without));
+    }
+    (rms_worst, peak_worst)
+}
+
+#[test]
+fn composite_stabilizer_lowers_base_rms_and_peak_after_every_step_and_tracks() {
+    let r = PaperExperiment::default().step().unwrap();
+    let (rms_ratio, peak_ratio) = per_step_ratios(&r);
+    // Measured worst ratios over the ten pulses: 0.32 (rms) and 0.38 (peak).
+    println!("composite: worst per-step base rms ratio {rms_ratio:.3}, peak ratio {peak_ratio:.3}");
+    assert!(rms_ratio < 0.5 && peak_ratio < 0.55);
+    // It tracks the step train: the settled error (≥ 0.5 s after each switch) is small on
+    // both links.
+    let switches: Vec<f64> = (0..=10).map(f64::from).collect();
+    for j in 0..2 {
+        let e = steady_state_error(&r.with, j, (0.0, 10.0), &switches, 0.5);
+        assert!(e < 0.1, "link {} settled error {e}", j + 1);
+    }
+    let e_late = steady_state_error(&r.with, 1, (0.0, 10.0), &switches, 0.9);
+    assert!(
+        e_late < 0.02,
+        "link 2 error at the end of each pulse {e_late}"
+    );
+}
+
+#[test]
+fn addon_stabilizer_also_lowers_the_link2_tracking_error() {
+    let r = PaperExperiment {
+        structure: Structure::AddOn,
+        ..Default::default()
+    }
+    .step()
+    .unwrap();
+    let (rms_ratio, peak_ratio) = per_step_ratios(&r);
+    println!("add-on: worst per-step base rms ratio {rms_ratio:.3}, peak ratio {peak_ratio:.3}");
+    assert!(rms_ratio < 0.55 && peak_ratio < 0.6);
+    let row = &r.rows[0];
+    // Measured 4.7e-2 → 3.6e-2 rad (−25%).
+    println!(
+        "add-on link-2 steady-state error {:.3e} → {:.3e}",
+        row.without, row.with
+    );
+    assert!(row.with < 0.9 * row.without);
+}
+
+#[test]
+fn runs_are_reproducible_and_options_are_checked() {
+    let plant = SeedPaper::default().build().unwrap();
+    let ctrl = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let traj = StepPulse::paper(SVector::zeros());
+    let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
+    let noisy = LoopOptions {
+        duration: 1.0,
+        base_noise: 1e-4,
+        base_rate_noise: 1e-3,
+        encoder_resolution: Some(1e-3),
+        noise_seed: 7,
+        ..Default::default()
+    };
+    let a = simulate(&plant, &ctrl, &traj, x0, &noisy).unwrap();
+    let b = simulate(&plant, &ctrl, &traj, x0, &noisy).unwrap();
+    assert_eq!(a, b);
+    let c = simulate(
+        &plant,
+        &ctrl,
+        &traj,
+        x0,
+        &LoopOptions {
+            noise_seed: 8,
+            ..noisy
+        },
+    )
+    .unwrap();
+    assert_ne!(a, c);
+    assert_eq!(a.len(), 1001);
+    let limited = simulate(
+        &plant,
+        &ctrl,
+        &traj,
+        x0,
+        &LoopOptions {
+            duration: 0.2,
+            torque_limit: Some(0.5),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(limited.iter().all(|s| s.tau.amax() <= 0.5));
+    let bad = simulate(
+        &plant,
+        &ctrl,
+        &traj,
+        x0,
+        &LoopOptions {
+            sample_rate: 0.0,
+            ..Default::default()
+        },
+    );
+    assert!(matches!(bad, Err(SimulationError::BadStep { .. })));
+}
