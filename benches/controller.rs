@@ -1,38 +1,65 @@
-//! One composite controller step (eq. 19 through eq. 9) with a PD slow part.
+//! One composite controller step (eq. 19 through eq. 9) against the literal baseline: the
+//! Table 1 model with PD and with two 25-rule fuzzy slow parts, and sweeps over N and P.
 
 mod support;
 
 use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
 use basedamp::model::{BaseManipulator, SeedPaper};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
-use support::{chain, state};
+use support::{chain, fuzzy_pair, literal_step, state};
 
-fn bench_step<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
+fn bench_pd<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     c: &mut Criterion,
-    name: &str,
-    model: M,
+    label: &str,
+    model: &M,
 ) {
     let s = state::<N, P>();
     let r = Reference::hold(SVector::<f64, N>::repeat(0.5));
-    let mut g = c.benchmark_group(name);
-    for (label, st) in [
-        ("pd_damping", Stabilizer::damping(0.7)),
-        ("pd_pole_placement", Stabilizer::pole_placement(20.0, 0.7)),
-        ("pd_off", Stabilizer::off()),
-    ] {
-        let ctrl = CompositeController::new(&model, Pd::from_poles(3.0, 1.0), st);
-        g.bench_function(label, |b| {
-            b.iter(|| ctrl.step(black_box(&s), black_box(&r)))
-        });
-    }
-    g.finish();
+    let st = Stabilizer::damping(0.7);
+    let pd = Pd::from_poles(5.0, 1.0);
+    let ctrl = CompositeController::new(model, pd, st);
+    c.bench_with_input(BenchmarkId::new("composite_pd", label), &s, |b, s| {
+        b.iter(|| ctrl.step(black_box(s), black_box(&r)))
+    });
+    c.bench_with_input(BenchmarkId::new("literal_pd", label), &s, |b, s| {
+        b.iter(|| literal_step(model, &pd, &st, black_box(s), black_box(&r)))
+    });
+}
+
+macro_rules! sweep {
+    ($c:expr; $(($n:literal, $p:literal)),*) => {
+        $( bench_pd(&mut *$c, concat!("N", $n, "_P", $p), &chain::<$n, $p>()); )*
+    };
 }
 
 fn controller(c: &mut Criterion) {
-    bench_step(c, "controller_2x1", SeedPaper::default().build().unwrap());
-    bench_step(c, "controller_6x3", chain::<6, 3>());
+    let plant = SeedPaper::default().build().unwrap();
+    bench_pd(c, "table1", &plant);
+    let fuzzy = fuzzy_pair();
+    let s = state::<2, 1>();
+    let r = Reference::hold(SVector::<f64, 2>::repeat(0.5));
+    let st = Stabilizer::damping(0.7);
+    let ctrl = CompositeController::new(&plant, &fuzzy, st);
+    c.bench_function("composite_fuzzy/table1", |b| {
+        b.iter(|| ctrl.step(black_box(&s), black_box(&r)))
+    });
+    c.bench_function("literal_fuzzy/table1", |b| {
+        b.iter(|| literal_step(&plant, &fuzzy, &st, black_box(&s), black_box(&r)))
+    });
+    let rel = CompositeController::new(
+        &plant,
+        &fuzzy,
+        Stabilizer {
+            relative_rate: true,
+            ..st
+        },
+    );
+    c.bench_function("composite_fuzzy_relative_rate/table1", |b| {
+        b.iter(|| rel.step(black_box(&s), black_box(&r)))
+    });
+    sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 
 criterion_group!(benches, controller);

@@ -1,45 +1,28 @@
-//! One 25-rule TSK evaluation and one ANFIS epoch on the 441-sample reference surface.
+//! One 25-rule TSK evaluation (fast bell powers against one `powf` per bell) and one ANFIS
+//! epoch on the 441-sample reference surface.
+
+mod support;
 
 use basedamp::fuzzy::Tsk;
-use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};
+use basedamp::fuzzy::anfis::{AnfisOptions, train};
 use basedamp::integrate::Flow;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-
-fn reference() -> Dataset<2> {
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    for i in 0..21 {
-        for j in 0..21 {
-            let (e, ed) = (-1.0 + 0.1 * i as f64, -1.0 + 0.1 * j as f64);
-            xs.push([e, ed]);
-            ys.push(1.5 * (2.0 * e).tanh() + 0.8 * ed.tanh());
-        }
-    }
-    Dataset::new(xs, ys).unwrap()
-}
+use support::{naive_eval, reference_surface, trained_fis};
 
 fn fuzzy(c: &mut Criterion) {
-    let data = reference();
+    let data = reference_surface();
     let initial = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
-    // A trained system: slopes no longer integers, as after ANFIS.
-    let trained = train(
-        &initial,
-        &data,
-        None,
-        &AnfisOptions {
-            epochs: 20,
-            ..Default::default()
-        },
-        |_: &_| Flow::Continue,
-    )
-    .unwrap()
-    .system;
+    let trained = trained_fis();
+    let x = [0.31, -0.47];
+    assert!((trained.eval(&x) - naive_eval(&trained, &x)).abs() < 1e-12);
     let mut g = c.benchmark_group("fuzzy");
-    g.bench_function("eval_25_rules_trained", |b| {
-        b.iter(|| trained.eval(black_box(&[0.31, -0.47])))
+    g.bench_function("eval_25_rules", |b| b.iter(|| trained.eval(black_box(&x))));
+    g.bench_function("eval_25_rules_naive_powf", |b| {
+        b.iter(|| naive_eval(&trained, black_box(&x)))
     });
-    g.bench_function("eval_25_rules_integer_b", |b| {
-        b.iter(|| initial.eval(black_box(&[0.31, -0.47])))
+    g.bench_function("eval_25_rules_integer_slopes", |b| {
+        b.iter(|| initial.eval(black_box(&x)))
     });
     g.sample_size(20);
     g.bench_function("anfis_epoch_441", |b| {

@@ -1,45 +1,55 @@
-//! Dynamics terms, forward dynamics and one RK4 plant step.
+//! The dynamics terms, forward dynamics and one RK4 plant step: the Table 1 plant, and
+//! sweeps over N (P = 1) and P (N = 6).
 
 mod support;
 
 use basedamp::integrate::{DrivenPlant, Rk4};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
 use support::{chain, state};
 
 fn bench_model<const N: usize, const P: usize>(
     c: &mut Criterion,
-    name: &str,
+    label: &str,
     m: &PlanarArmOnBase<N, P>,
 ) {
     let s = state::<N, P>();
-    let mut g = c.benchmark_group(name);
-    g.bench_function("mass_blocks", |b| {
-        b.iter(|| m.mass_blocks(black_box(&s.q), black_box(&s.xb)))
-    });
-    g.bench_function("bias", |b| b.iter(|| m.bias(black_box(&s))));
     let tau = SVector::<f64, N>::repeat(0.1);
     let fd = SVector::<f64, P>::zeros();
-    g.bench_function("forward_dynamics", |b| {
-        b.iter(|| m.forward_dynamics(black_box(&s), black_box(&tau), black_box(&fd)))
+    c.bench_with_input(BenchmarkId::new("terms", label), &s, |b, s| {
+        b.iter(|| m.terms(black_box(s)))
+    });
+    c.bench_with_input(BenchmarkId::new("mass_blocks", label), &s, |b, s| {
+        b.iter(|| m.mass_blocks(black_box(&s.q), black_box(&s.xb)))
+    });
+    c.bench_with_input(BenchmarkId::new("bias_split", label), &s, |b, s| {
+        b.iter(|| m.bias(black_box(s)))
+    });
+    c.bench_with_input(BenchmarkId::new("forward_dynamics", label), &s, |b, s| {
+        b.iter(|| m.forward_dynamics(black_box(s), black_box(&tau), black_box(&fd)))
     });
     let sys = DrivenPlant::unexcited(m, tau);
     let rk = Rk4::new(1e-4);
-    g.bench_function("rk4_step", |b| {
+    c.bench_with_input(BenchmarkId::new("rk4_step", label), &s, |b, s| {
         b.iter(|| {
-            let mut x = black_box(s);
+            let mut x = black_box(*s);
             rk.step(&sys, 0.0, &mut x, 1e-4);
             x
         })
     });
-    g.finish();
+}
+
+macro_rules! sweep {
+    ($c:expr; $(($n:literal, $p:literal)),*) => {
+        $( bench_model(&mut *$c, concat!("N", $n, "_P", $p), &chain::<$n, $p>()); )*
+    };
 }
 
 fn plant(c: &mut Criterion) {
-    bench_model(c, "table1_2x1", &SeedPaper::default().build().unwrap());
-    bench_model(c, "chain_6x3", &chain::<6, 3>());
+    bench_model(c, "table1", &SeedPaper::default().build().unwrap());
+    sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 
 criterion_group!(benches, plant);

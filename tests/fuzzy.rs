@@ -424,3 +424,21 @@ fn bad_training_data_is_rejected() {
     .unwrap_err();
     assert!(e.to_string().contains("75 consequent parameters"), "{e}");
 }
+
+#[test]
+fn integer_slope_shortcut_matches_powf() {
+    // Slopes 1..=16 take powi; compare with the straightforward powf to 1e-12 relative.
+    let mut worst: f64 = 0.0;
+    for b in 1..=16 {
+        for k in 0..2000 {
+            let x = -40.0 + 0.04 * k as f64;
+            let mf = MembershipFn::bell(1.7, b as f64, 0.3).unwrap();
+            let naive = 1.0 / (1.0 + ((x - 0.3) / 1.7f64).abs().powf(2.0 * b as f64));
+            let got = mf.eval(x);
+            if naive > 0.0 {
+                worst = worst.max(((got - naive) / naive).abs());
+            }
+        }
+    }
+    assert!(worst <= 1e-12, "worst relative error {worst:e}");
+}

@@ -1,8 +1,13 @@
-//! Shared bench models.
+//! Shared bench models and the naive baselines the optimized paths are measured against.
 #![allow(dead_code)]
 
-use basedamp::model::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, State};
-use nalgebra::{SMatrix, SVector, Vector2};
+use basedamp::control::{Reference, Stabilizer, TrackingController};
+use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};
+use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
+use basedamp::integrate::Flow;
+use basedamp::model::{BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, State};
+use basedamp::perturbation::SlowFast;
+use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
 
 /// A chain of uniform rods on a base alternating translations and rotations.
 pub fn chain<const N: usize, const P: usize>() -> PlanarArmOnBase<N, P> {
@@ -37,4 +42,138 @@ pub fn state<const N: usize, const P: usize>() -> State<N, P> {
         qd: SVector::from_fn(|i, _| 0.5 - 0.2 * i as f64),
         xbd: SVector::from_fn(|i, _| 0.1 * i as f64),
     }
+}
+
+/// The 441-sample reference surface `1.5 tanh(2e) + 0.8 tanh(ė)`.
+pub fn reference_surface() -> Dataset<2> {
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for i in 0..21 {
+        for j in 0..21 {
+            let (e, ed) = (-1.0 + 0.1 * i as f64, -1.0 + 0.1 * j as f64);
+            xs.push([e, ed]);
+            ys.push(1.5 * (2.0 * e).tanh() + 0.8 * ed.tanh());
+        }
+    }
+    Dataset::new(xs, ys).unwrap()
+}
+
+/// A 25-rule system after 20 ANFIS epochs (slopes no longer integers).
+pub fn trained_fis() -> Tsk<2, 5> {
+    let initial = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
+    train(
+        &initial,
+        &reference_surface(),
+        None,
+        &AnfisOptions {
+            epochs: 20,
+            ..Default::default()
+        },
+        |_: &_| Flow::Continue,
+    )
+    .unwrap()
+    .system
+}
+
+/// Two trained 25-rule controllers, for the Table 1 arm.
+pub fn fuzzy_pair() -> FuzzyTracking<2, 5> {
+    let f = trained_fis();
+    FuzzyTracking {
+        joints: [f.clone(), f],
+        feedforward: true,
+    }
+}
+
+/// The straightforward evaluation: one `powf` per bell, then the rules.
+pub fn naive_eval(sys: &Tsk<2, 5>, x: &[f64; 2]) -> f64 {
+    let mut mu = [[0.0; 5]; 2];
+    for i in 0..2 {
+        for m in 0..5 {
+            mu[i][m] = match sys.inputs()[i].mfs[m] {
+                MembershipFn::Bell { a, b, c } => {
+                    1.0 / (1.0 + ((x[i] - c) / a).abs().powf(2.0 * b))
+                }
+                other => other.eval(x[i]),
+            };
+        }
+    }
+    let (mut sw, mut swf) = (0.0, 0.0);
+    for rule in sys.rules() {
+        let w = sys.firing(rule, &mu);
+        sw += w;
+        swf += w * sys.consequents()[rule.consequent].eval(x);
+    }
+    swf / sw
+}
+
+fn full<const N: usize, const P: usize>(m: &basedamp::model::MassBlocks<N, P>) -> DMatrix<f64> {
+    let mut f = DMatrix::zeros(N + P, N + P);
+    f.view_mut((0, 0), (N, N)).copy_from(&m.m_r);
+    f.view_mut((0, N), (N, P)).copy_from(&m.m_rb);
+    f.view_mut((N, 0), (P, N)).copy_from(&m.m_rb.transpose());
+    f.view_mut((N, N), (P, P)).copy_from(&m.m_bb);
+    f
+}
+
+/// `(H11, H12, H21, H22)` by inverting the whole mass matrix (eq. 5).
+fn inverse_blocks<const N: usize, const P: usize>(
+    m: &basedamp::model::MassBlocks<N, P>,
+) -> [DMatrix<f64>; 4] {
+    let h = full(m).try_inverse().unwrap();
+    [
+        h.view((0, 0), (N, N)).clone_owned(),
+        h.view((0, N), (N, P)).clone_owned(),
+        h.view((N, 0), (P, N)).clone_owned(),
+        h.view((N, N), (P, P)).clone_owned(),
+    ]
+}
+
+fn dvec<const D: usize>(v: &SVector<f64, D>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(D, 1, v.as_slice())
+}
+
+/// The composite controller computed the way eqs. (5)–(9), (12), (15) and (22) are
+/// written: invert the full `(N+P)×(N+P)` mass matrix (at the state, and at the slow state
+/// for the slow manifold), take its blocks, form the Schur complements by inverting `H11`,
+/// and apply eq. (9) with `H11⁻¹`.
+pub fn literal_step<M, T, const N: usize, const P: usize>(
+    model: &M,
+    tracking: &T,
+    stabilizer: &Stabilizer<N, P>,
+    s: &State<N, P>,
+    r: &Reference<N>,
+) -> SVector<f64, N>
+where
+    M: BaseManipulator<N, P>,
+    T: TrackingController<N>,
+{
+    let u_bar = tracking.slow_control(&(r.q - s.q), &(r.qd - s.qd), r);
+    // Slow manifold and fast subsystem at ε = 0 (eqs. 12, 15, 22).
+    let slow = State {
+        xb: SVector::zeros(),
+        xbd: SVector::zeros(),
+        ..*s
+    };
+    let [h11, h12, h21, h22] = inverse_blocks(&model.mass_blocks(&slow.q, &slow.xb));
+    let h11_inv = h11.clone().try_inverse().unwrap();
+    let h22a = &h22 - &h21 * &h11_inv * &h12;
+    let ha = &h21 * &h11_inv;
+    let k_b = DMatrix::from_column_slice(P, P, model.base_stiffness().as_slice());
+    let k_cl = &h22a * &k_b;
+    let c_br = dvec(&model.bias(&slow).base.total());
+    let x_bar = k_cl.clone().try_inverse().unwrap() * (-&h22a * c_br + &ha * dvec(&u_bar));
+    let sf = SlowFast {
+        k_cl: SMatrix::from_column_slice(k_cl.as_slice()),
+        h_a: SMatrix::from_column_slice(ha.as_slice()),
+        slow_manifold: SVector::from_column_slice(x_bar.as_slice()),
+        authority_scale: 1.0,
+    };
+    let u_f = stabilizer.command(&sf, &(s.xb - sf.slow_manifold), &s.xbd);
+    // Eq. (9) at the state.
+    let [h11, h12, _, _] = inverse_blocks(&model.mass_blocks(&s.q, &s.xb));
+    let bias = model.bias(s);
+    let c_arm = dvec(&bias.arm.total());
+    let c_base = dvec(&bias.base.total());
+    let u = dvec(&(u_bar + u_f));
+    let tau = h11.clone().try_inverse().unwrap() * (&h11 * c_arm + &h12 * c_base + u);
+    SVector::from_column_slice(tau.as_slice())
 }

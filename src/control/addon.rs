@@ -4,6 +4,7 @@
 
 use super::composite::fast_rate;
 use super::{ControlOutput, Controller, Reference, Stabilizer, TrackingController};
+use crate::inverse::FeedbackLinearization;
 use crate::model::{BaseManipulator, State};
 use crate::perturbation::SlowFast;
 
@@ -33,7 +34,9 @@ where
         let e = reference.q - state.q;
         let e_dot = reference.qd - state.qd;
         let u_bar = self.tracking.slow_control(&e, &e_dot, reference);
-        let sf = SlowFast::new(&self.model, &state.q, &state.qd, &u_bar)?;
+        let terms = self.model.terms(state);
+        let fl = FeedbackLinearization::from_terms(&terms)?;
+        let sf = SlowFast::at(&self.model, state, &terms, &fl, &u_bar)?;
         let eta = state.xb - sf.slow_manifold;
         let eta_dot = fast_rate(
             &self.model,
@@ -50,12 +53,10 @@ where
             xbd: nalgebra::SVector::zeros(),
             ..*state
         };
-        let mass = self.model.mass_blocks(&state.q, &state.xb);
         let arm = self.model.bias(&rigid).arm;
-        let tau_track = mass.m_r * u_bar + arm.coriolis + arm.gravity + arm.friction;
-        let schur = mass.factor()?.schur;
+        let tau_track = terms.mass.m_r * u_bar + arm.coriolis + arm.gravity + arm.friction;
         Some(ControlOutput {
-            tau: tau_track + schur * u_f,
+            tau: tau_track + fl.schur_mul(&u_f),
             u_bar,
             u_f,
             slow_manifold: sf.slow_manifold,

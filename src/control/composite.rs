@@ -59,7 +59,9 @@ where
         let e = reference.q - state.q;
         let e_dot = reference.qd - state.qd;
         let u_bar = self.tracking.slow_control(&e, &e_dot, reference);
-        let sf = SlowFast::new(&self.model, &state.q, &state.qd, &u_bar)?;
+        let terms = self.model.terms(state);
+        let fl = FeedbackLinearization::from_terms(&terms)?;
+        let sf = SlowFast::at(&self.model, state, &terms, &fl, &u_bar)?;
         let eta = state.xb - sf.slow_manifold;
         let eta_dot = fast_rate(
             &self.model,
@@ -71,8 +73,6 @@ where
             &sf,
         )?;
         let u_f = self.stabilizer.command(&sf, &eta, &eta_dot);
-        let mass = self.model.mass_blocks(&state.q, &state.xb);
-        let fl = FeedbackLinearization::new(&mass, &self.model.bias(state))?;
         Some(ControlOutput {
             tau: fl.torque(&(u_bar + u_f)),
             u_bar,

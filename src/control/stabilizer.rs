@@ -139,17 +139,27 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     }
 }
 
-/// The principal square root of `K^cl = M_bb⁻¹ K_b` (real positive eigenvalues), by the
-/// Denman–Beavers iteration, scaled by the trace so that the iteration starts near its fixed
-/// point. `P = 1` takes the scalar root directly.
+/// The principal square root of `K^cl = M_bb⁻¹ K_b` (real positive eigenvalues). `P = 1`
+/// takes the scalar root; `P = 2` the closed form `√A = (A + √det A · I) / √(tr A + 2√det A)`;
+/// larger `P` the Denman–Beavers iteration, started from the trace-scaled matrix so that
+/// it converges in a handful of iterations, stopped once an update no longer changes the
+/// iterate beyond rounding.
 fn sqrt_stiffness<const P: usize>(k: &SMatrix<f64, P, P>) -> SMatrix<f64, P, P> {
     if P == 1 {
         return k.map(f64::sqrt);
     }
+    if P == 2 {
+        let d = (k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)])
+            .max(0.0)
+            .sqrt();
+        let t = (k.trace() + 2.0 * d).sqrt();
+        return (k + SMatrix::<f64, P, P>::identity() * d) / t;
+    }
     let scale = k.trace() / P as f64;
     let mut y = k / scale;
     let mut z = SMatrix::<f64, P, P>::identity();
-    for _ in 0..30 {
+    let mut last_change = f64::INFINITY;
+    for _ in 0..20 {
         let (Some(y_inv), Some(z_inv)) = (y.try_inverse(), z.try_inverse()) else {
             break;
         };
@@ -157,9 +167,11 @@ fn sqrt_stiffness<const P: usize>(k: &SMatrix<f64, P, P>) -> SMatrix<f64, P, P> 
         z = (z + y_inv) * 0.5;
         let change = (y_next - y).amax();
         y = y_next;
-        if change <= 1e-14 * y.amax() {
+        // Quadratic convergence: stop at rounding level, or when rounding stalls it.
+        if change <= 1e-13 * y.amax() || change >= last_change {
             break;
         }
+        last_change = change;
     }
     y * scale.sqrt()
 }

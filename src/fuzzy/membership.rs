@@ -143,6 +143,7 @@ impl MembershipFn {
     }
 
     /// How many parameters ANFIS trains: 3 for a bell, 2 for a gaussian, 0 otherwise.
+    #[inline]
     pub fn trainable(&self) -> usize {
         match self {
             Self::Bell { .. } => 3,
@@ -190,6 +191,7 @@ impl MembershipFn {
 
     /// `ln μ(x)`, accurate where `μ` underflows (far in the tails), for choosing the
     /// dominant rule when every firing strength is zero. `−∞` outside a finite support.
+    #[inline]
     pub fn log_eval(&self, x: f64) -> f64 {
         match *self {
             Self::Bell { a, b, c } => {
@@ -216,6 +218,7 @@ impl MembershipFn {
     /// For the bell, with `t = (x − c)/a`, `z = |t|^(2b)` and `μ = 1/(1 + z)`:
     /// `∂μ/∂a = 2b z μ²/a`, `∂μ/∂b = −2 ln|t| z μ²`, `∂μ/∂c = 2b sgn(t) |t|^(2b−1) μ²/a`,
     /// each taken at its limit 0 at `x = c` (where `ln|t| · z` is the naive `∞ · 0`).
+    #[inline]
     pub fn gradient(&self, x: f64) -> (f64, [f64; 3], usize) {
         match *self {
             Self::Bell { a, b, c } => {
@@ -266,15 +269,17 @@ impl MembershipFn {
     }
 }
 
-/// `|t|^(2b)`: the one transcendental of the bell. Integer and half-integer slopes (the
-/// common initial `b = 2`, and many hand-designed systems) take exact repeated
-/// multiplication; others `exp(2b ln|t|)`.
+/// `|t|^(2b)`: the one transcendental of the bell. Integer slopes up to 16 (the common
+/// initial `b = 2`, and many hand-designed systems) take exact repeated multiplication
+/// (`powi`, 2.3× faster than `powf` in a 25-rule evaluation); others `powf`, which the
+/// platform's table-driven `pow` already makes about 13 ns (an inline `exp(b ln t²)` by
+/// polynomials was tried and measured twice as slow, see BENCHMARKS.md).
 #[inline]
 fn bell_power(t: f64, b: f64) -> f64 {
-    let t2 = t * t;
-    if b == b.trunc() && b <= 16.0 {
-        t2.powi(b as i32)
+    // A cast, not `trunc`: without SSE4.1 `trunc` is a library call.
+    if b <= 16.0 && b == (b as i32) as f64 {
+        (t * t).powi(b as i32)
     } else {
-        t2.powf(b)
+        t.abs().powf(2.0 * b)
     }
 }

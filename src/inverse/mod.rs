@@ -18,8 +18,8 @@
 //! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
 //! only Cholesky factors of the SPD blocks `M_bb` and `S`.
 
-use crate::model::{Bias, MassBlocks, MassFactor};
-use nalgebra::{SMatrix, SVector};
+use crate::model::{Bias, MassBlocks, MassFactor, Terms};
+use nalgebra::{Cholesky, Const, SMatrix, SVector};
 
 /// The blocks of the inverse mass matrix, eq. (5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,39 +58,66 @@ pub fn ha<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, 
 }
 
 /// The feedback linearization of eq. (9) at one state: `τ = τ₀ + S u` gives `q̈ = u`.
+///
+/// Only `M_bb` (P×P) is factored: `S u = M_r u − M_rb (M_bb⁻¹ M_rbᵀ u)` costs `O(N² + NP)`
+/// and needs no factorization of `S`.
 #[derive(Debug, Clone)]
 pub struct FeedbackLinearization<const N: usize, const P: usize> {
-    /// The block factorization of the mass matrix at this state.
-    pub factor: MassFactor<N, P>,
+    /// The mass blocks at this state.
+    pub mass: MassBlocks<N, P>,
+    /// Cholesky factor of `M_bb`.
+    pub chol_bb: Cholesky<f64, Const<P>>,
+    /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a`.
+    pub bb_inv_rbt: SMatrix<f64, P, N>,
     /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
     pub drift_torque: SVector<f64, N>,
-    /// `M_bb⁻¹ c_base`, the base acceleration at `u = 0` is `−this`.
+    /// `M_bb⁻¹ c_base`; the base acceleration at `u = 0` is its negative.
     pub base_drift: SVector<f64, P>,
 }
 
 impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
-    /// Build from the mass blocks and bias at a state. `None` if the mass matrix cannot be
-    /// factored (a non-finite state).
+    /// Build from the mass blocks and bias at a state. `None` if `M_bb` cannot be factored
+    /// (a non-finite state).
     pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Option<Self> {
-        let factor = mass.factor()?;
-        let c_base = bias.base.total();
-        let base_drift = factor.chol_bb.solve(&c_base);
-        let drift_torque = bias.arm.total() - mass.m_rb * base_drift;
+        Self::from_parts(mass, &bias.arm.total(), &bias.base.total())
+    }
+
+    /// Build from [`Terms`].
+    pub fn from_terms(terms: &Terms<N, P>) -> Option<Self> {
+        Self::from_parts(&terms.mass, &terms.arm, &terms.base.total())
+    }
+
+    fn from_parts(
+        mass: &MassBlocks<N, P>,
+        c_arm: &SVector<f64, N>,
+        c_base: &SVector<f64, P>,
+    ) -> Option<Self> {
+        let chol_bb = mass.m_bb.cholesky()?;
+        let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
+        let base_drift = chol_bb.solve(c_base);
         Some(Self {
-            factor,
-            drift_torque,
+            mass: *mass,
+            chol_bb,
+            bb_inv_rbt,
+            drift_torque: c_arm - mass.m_rb * base_drift,
             base_drift,
         })
     }
 
+    /// `S u = H11⁻¹ u`, the torque that produces joint acceleration `u` with the drift
+    /// cancelled.
+    pub fn schur_mul(&self, u: &SVector<f64, N>) -> SVector<f64, N> {
+        self.mass.m_r * u - self.mass.m_rb * (self.bb_inv_rbt * u)
+    }
+
     /// The torque of eq. (9) for auxiliary input `u`: the joints then obey `q̈ = u` (eq. 10).
     pub fn torque(&self, u: &SVector<f64, N>) -> SVector<f64, N> {
-        self.drift_torque + self.factor.schur * u
+        self.drift_torque + self.schur_mul(u)
     }
 
     /// The reduced base dynamics of eq. (12) under that torque:
     /// `ẍ_b = −H22^a (C_b ẋ_b + C_br + K_b x_b) + H^a u`.
     pub fn base_acceleration(&self, u: &SVector<f64, N>) -> SVector<f64, P> {
-        -self.base_drift - self.factor.bb_inv_rbt * u
+        -self.base_drift - self.bb_inv_rbt * u
     }
 }

@@ -112,6 +112,18 @@ pub struct Bias<const N: usize, const P: usize> {
     pub base: BaseBias<P>,
 }
 
+/// Everything the hot paths need at one state: the mass blocks, the whole arm-row bias
+/// `C_r + C_b/r` and the split base-row bias.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Terms<const N: usize, const P: usize> {
+    /// The mass matrix blocks.
+    pub mass: MassBlocks<N, P>,
+    /// `C_r + C_b/r` (Coriolis, centripetal, coupling, gravity and friction).
+    pub arm: SVector<f64, N>,
+    /// The base-row terms.
+    pub base: BaseBias<P>,
+}
+
 /// Generalized accelerations `(q̈, ẍ_b)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Accelerations<const N: usize, const P: usize> {
@@ -142,6 +154,34 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
     /// Gravitational plus elastic potential energy at `(q, x_b)`.
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64;
 
+    /// The mass blocks and the bias at once, with the arm-row bias as one total. The
+    /// default calls [`mass_blocks`](Self::mass_blocks) and [`bias`](Self::bias);
+    /// implementations override it to share their kinematics.
+    fn terms(&self, state: &State<N, P>) -> Terms<N, P> {
+        let bias = self.bias(state);
+        Terms {
+            mass: self.mass_blocks(&state.q, &state.xb),
+            arm: bias.arm.total(),
+            base: bias.base,
+        }
+    }
+
+    /// The base compliance `K_b⁻¹`. The default factors `K_b` on every call (NaN where it
+    /// is not positive definite); implementations that validated `K_b` return a stored one.
+    fn base_compliance(&self) -> SMatrix<f64, P, P> {
+        self.base_stiffness()
+            .cholesky()
+            .map_or(SMatrix::repeat(f64::NAN), |c| c.inverse())
+    }
+
+    /// Whether every base DOF is a translation, so that the mass matrix and all the
+    /// velocity and gravity terms are independent of `x_b` and `ẋ_b`. Controllers then
+    /// evaluate the slow-manifold terms (at `x_b = ẋ_b = 0`) from the terms at the actual
+    /// state, exactly. Defaults to `false` (always correct, just slower).
+    fn base_translational(&self) -> bool {
+        false
+    }
+
     /// Kinetic energy `½ Ẋᵀ M Ẋ`.
     fn kinetic_energy(&self, state: &State<N, P>) -> f64 {
         let m = self.mass_blocks(&state.q, &state.xb);
@@ -166,10 +206,10 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        let bias = self.bias(state);
-        let rhs_arm = tau - bias.arm.total();
-        let rhs_base = f_d - bias.base.total();
-        match self.mass_blocks(&state.q, &state.xb).factor() {
+        let t = self.terms(state);
+        let rhs_arm = tau - t.arm;
+        let rhs_base = f_d - t.base.total();
+        match t.mass.factor() {
             Some(f) => {
                 let (qdd, xbdd) = f.solve(&rhs_arm, &rhs_base);
                 Accelerations { qdd, xbdd }
@@ -196,6 +236,15 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
     }
     fn base_damping(&self) -> &SMatrix<f64, P, P> {
         (**self).base_damping()
+    }
+    fn terms(&self, state: &State<N, P>) -> Terms<N, P> {
+        (**self).terms(state)
+    }
+    fn base_translational(&self) -> bool {
+        (**self).base_translational()
+    }
+    fn base_compliance(&self) -> SMatrix<f64, P, P> {
+        (**self).base_compliance()
     }
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
         (**self).potential_energy(q, xb)

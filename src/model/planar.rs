@@ -7,7 +7,7 @@
 //! `[1, a_y, −a_x]`, a prismatic axis along unit `e` has `[0, e_x, e_y]`.
 
 use super::validate::{finite, non_negative, positive, symmetric_definite};
-use super::{ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State};
+use super::{ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms};
 use crate::error::ModelError;
 use nalgebra::{Cholesky, Const, SMatrix, SVector, Vector2, Vector3};
 
@@ -78,8 +78,14 @@ impl Link {
         Ok(())
     }
 
+    #[inline]
     fn friction(&self, rate: f64) -> f64 {
-        self.viscous * rate + self.coulomb * (self.sharpness * rate).tanh()
+        let coulomb = if self.coulomb == 0.0 {
+            0.0
+        } else {
+            self.coulomb * (self.sharpness * rate).tanh()
+        };
+        self.viscous * rate + coulomb
     }
 }
 
@@ -159,6 +165,7 @@ pub struct PlanarArmOnBase<const N: usize, const P: usize> {
     gravity: Vec2,
     spring_rest: SVector<f64, P>,
     stiffness_chol: Cholesky<f64, Const<P>>,
+    compliance: SMatrix<f64, P, P>,
 }
 
 /// A joint axis in world coordinates.
@@ -169,6 +176,7 @@ enum Axis {
 }
 
 impl Axis {
+    #[inline]
     fn motion(self) -> Vector3<f64> {
         match self {
             Axis::Revolute(a) => Vector3::new(1.0, a.y, -a.x),
@@ -177,6 +185,7 @@ impl Axis {
     }
 
     /// Generalized force of a world wrench (moment `n` about the origin, force `f`).
+    #[inline]
     fn project(self, n: f64, f: Vec2) -> f64 {
         match self {
             Axis::Revolute(a) => n - cross(a, f),
@@ -185,11 +194,13 @@ impl Axis {
     }
 }
 
+#[inline]
 fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
 /// `ẑ × v`.
+#[inline]
 fn perp(v: Vec2) -> Vec2 {
     Vec2::new(-v.y, v.x)
 }
@@ -221,6 +232,7 @@ impl Frame {
     };
 
     /// Turn the frame by `dphi` at additional rate `domega` about its origin.
+    #[inline]
     fn turned(&self, dphi: f64, domega: f64) -> Frame {
         let phi = self.phi + dphi;
         let (sin, cos) = phi.sin_cos();
@@ -234,6 +246,7 @@ impl Frame {
     }
 
     /// A local vector expressed in world axes.
+    #[inline]
     fn world_axes(&self, local: Vec2) -> Vec2 {
         Vec2::new(
             self.cos * local.x - self.sin * local.y,
@@ -242,6 +255,7 @@ impl Frame {
     }
 
     /// Position, velocity and velocity-product acceleration of a point fixed in the frame.
+    #[inline]
     fn point(&self, local: Vec2) -> (Vec2, Vec2, Vec2) {
         let r = self.world_axes(local);
         (
@@ -251,6 +265,7 @@ impl Frame {
         )
     }
 
+    #[inline]
     fn shifted(&self, local: Vec2) -> Frame {
         let (o, v, a) = self.point(local);
         Frame { o, v, a, ..*self }
@@ -277,6 +292,7 @@ struct Composite {
 
 impl Composite {
     /// The planar spatial inertia times a motion vector: the momentum wrench `[n, f]`.
+    #[inline]
     fn apply(&self, s: &Vector3<f64>) -> Vector3<f64> {
         Vector3::new(
             self.j * s.x - self.h.y * s.y + self.h.x * s.z,
@@ -338,6 +354,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
             base,
             gravity,
             spring_rest: SVector::zeros(),
+            compliance: stiffness_chol.inverse(),
             stiffness_chol,
         })
     }
@@ -448,58 +465,8 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         }
     }
 
-    /// Generalized forces `Jᵀ f` of forces `f[i]` applied at the link centres of mass.
-    fn project(
-        &self,
-        k: &Kinematics<N, P>,
-        forces: &[Vec2; N],
-    ) -> (SVector<f64, N>, SVector<f64, P>) {
-        let mut arm = SVector::<f64, N>::zeros();
-        let mut base = SVector::<f64, P>::zeros();
-        // Accumulate the wrench of the outboard links about the world origin.
-        let (mut n, mut f) = (0.0, Vec2::zeros());
-        for i in (0..N).rev() {
-            f += forces[i];
-            n += cross(k.coms[i], forces[i]);
-            arm[i] = Axis::Revolute(k.pivots[i]).project(n, f);
-        }
-        for (j, axis) in k.base_axes.iter().enumerate() {
-            base[j] = axis.project(n, f);
-        }
-        (arm, base)
-    }
-
-    /// Velocity-product (Coriolis and centripetal) generalized forces.
-    fn velocity_terms(&self, k: &Kinematics<N, P>) -> (SVector<f64, N>, SVector<f64, P>) {
-        let mut forces = [Vec2::zeros(); N];
-        for (i, link) in self.links.iter().enumerate() {
-            forces[i] = k.com_acc[i] * link.mass;
-        }
-        self.project(k, &forces)
-    }
-
-    fn gravity_terms_at(&self, k: &Kinematics<N, P>) -> (SVector<f64, N>, SVector<f64, P>) {
-        let mut forces = [Vec2::zeros(); N];
-        for (i, link) in self.links.iter().enumerate() {
-            forces[i] = -self.gravity * link.mass;
-        }
-        let (arm, base) = self.project(k, &forces);
-        (arm, base + self.base.own_weight)
-    }
-
-    /// Gravity generalized forces `∂V_g/∂X` (arm rows, base rows).
-    fn gravity_terms(
-        &self,
-        q: &SVector<f64, N>,
-        xb: &SVector<f64, P>,
-    ) -> (SVector<f64, N>, SVector<f64, P>) {
-        self.gravity_terms_at(&self.kinematics(&State::at_rest(*q, *xb)))
-    }
-}
-
-impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N, P> {
-    fn mass_blocks(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> MassBlocks<N, P> {
-        let k = self.kinematics(&State::at_rest(*q, *xb));
+    /// The mass blocks by the composite-rigid-body method over one kinematic pass.
+    fn mass_from(&self, k: &Kinematics<N, P>) -> MassBlocks<N, P> {
         // Composite inertias of links i..N, accumulated from the tip inwards.
         let mut comp = [Composite::default(); N];
         let mut acc = Composite::default();
@@ -538,6 +505,100 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
         MassBlocks { m_r, m_rb, m_bb }
     }
 
+    /// Generalized forces `Jᵀ f` of forces `f[i]` applied at the link centres of mass.
+    fn project(
+        &self,
+        k: &Kinematics<N, P>,
+        forces: &[Vec2; N],
+    ) -> (SVector<f64, N>, SVector<f64, P>) {
+        let mut arm = SVector::<f64, N>::zeros();
+        let mut base = SVector::<f64, P>::zeros();
+        // Accumulate the wrench of the outboard links about the world origin.
+        let (mut n, mut f) = (0.0, Vec2::zeros());
+        for i in (0..N).rev() {
+            f += forces[i];
+            n += cross(k.coms[i], forces[i]);
+            arm[i] = Axis::Revolute(k.pivots[i]).project(n, f);
+        }
+        for (j, axis) in k.base_axes.iter().enumerate() {
+            base[j] = axis.project(n, f);
+        }
+        (arm, base)
+    }
+
+    fn friction(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| self.links[i].friction(qd[i]))
+    }
+
+    fn base_terms(
+        &self,
+        s: &State<N, P>,
+        coupling: SVector<f64, P>,
+        gravity: SVector<f64, P>,
+    ) -> BaseBias<P> {
+        BaseBias {
+            coupling,
+            damping: self.base.damping * s.xbd,
+            stiffness: self.base.stiffness * (s.xb - self.spring_rest),
+            gravity,
+        }
+    }
+
+    /// Velocity-product (Coriolis and centripetal) generalized forces.
+    fn velocity_terms(&self, k: &Kinematics<N, P>) -> (SVector<f64, N>, SVector<f64, P>) {
+        let mut forces = [Vec2::zeros(); N];
+        for (i, link) in self.links.iter().enumerate() {
+            forces[i] = k.com_acc[i] * link.mass;
+        }
+        self.project(k, &forces)
+    }
+
+    fn gravity_terms_at(&self, k: &Kinematics<N, P>) -> (SVector<f64, N>, SVector<f64, P>) {
+        let mut forces = [Vec2::zeros(); N];
+        for (i, link) in self.links.iter().enumerate() {
+            forces[i] = -self.gravity * link.mass;
+        }
+        let (arm, base) = self.project(k, &forces);
+        (arm, base + self.base.own_weight)
+    }
+
+    /// Gravity generalized forces `∂V_g/∂X` (arm rows, base rows).
+    fn gravity_terms(
+        &self,
+        q: &SVector<f64, N>,
+        xb: &SVector<f64, P>,
+    ) -> (SVector<f64, N>, SVector<f64, P>) {
+        self.gravity_terms_at(&self.kinematics(&State::at_rest(*q, *xb)))
+    }
+}
+
+impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N, P> {
+    fn mass_blocks(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> MassBlocks<N, P> {
+        self.mass_from(&self.kinematics(&State::at_rest(*q, *xb)))
+    }
+
+    fn terms(&self, s: &State<N, P>) -> Terms<N, P> {
+        let k = self.kinematics(s);
+        let (vel_arm, vel_base) = self.velocity_terms(&k);
+        let (g_arm, g_base) = self.gravity_terms_at(&k);
+        Terms {
+            mass: self.mass_from(&k),
+            arm: vel_arm + g_arm + self.friction(&s.qd),
+            base: self.base_terms(s, vel_base, g_base),
+        }
+    }
+
+    fn base_compliance(&self) -> SMatrix<f64, P, P> {
+        self.compliance
+    }
+
+    fn base_translational(&self) -> bool {
+        self.base
+            .joints
+            .iter()
+            .all(|j| matches!(j, BaseJoint::Translation { .. }))
+    }
+
     fn bias(&self, s: &State<N, P>) -> Bias<N, P> {
         let k = self.kinematics(s);
         let (vel_arm, vel_base) = self.velocity_terms(&k);
@@ -548,20 +609,14 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
         };
         let (coriolis, _) = self.velocity_terms(&self.kinematics(&fixed_base));
         let (g_arm, g_base) = self.gravity_terms_at(&k);
-        let friction = SVector::<f64, N>::from_fn(|i, _| self.links[i].friction(s.qd[i]));
         Bias {
             arm: ArmBias {
                 coriolis,
                 coupling: vel_arm - coriolis,
                 gravity: g_arm,
-                friction,
+                friction: self.friction(&s.qd),
             },
-            base: BaseBias {
-                coupling: vel_base,
-                damping: self.base.damping * s.xbd,
-                stiffness: self.base.stiffness * (s.xb - self.spring_rest),
-                gravity: g_base,
-            },
+            base: self.base_terms(s, vel_base, g_base),
         }
     }
 

@@ -19,8 +19,9 @@
 //! `M_bb = L Lᵀ`), the squared lowest natural frequency of the base with the joints held,
 //! so that `ε` is the slowest fast time scale and `K̃^cl` has eigenvalues `≥ 1`.
 
-use crate::model::{BaseManipulator, MassBlocks, State};
-use nalgebra::{DMatrix, SMatrix, SVector};
+use crate::inverse::FeedbackLinearization;
+use crate::model::{BaseManipulator, MassBlocks, State, Terms};
+use nalgebra::{Cholesky, Const, DMatrix, SMatrix, SVector};
 
 /// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,9 +74,10 @@ pub struct SlowFast<const N: usize, const P: usize> {
     pub h_a: SMatrix<f64, P, N>,
     /// The slow manifold in physical units, `x̄_b = ε² ξ̄` (eq. 22).
     pub slow_manifold: SVector<f64, P>,
-    /// The largest `‖H̄^a‖` the inertias allow, `‖M̄_bb⁻¹‖ √(‖M̄_r‖ ‖M̄_bb‖)` (Frobenius
-    /// norms; positive definiteness bounds `‖M_rb‖` by `√(‖M_r‖ ‖M_bb‖)`): the scale that
-    /// controllability margins are judged against.
+    /// The scale of `‖H̄^a‖` the inertias allow, `√(‖M̄_r‖ / ‖M̄_bb‖)` (Frobenius norms:
+    /// positive definiteness bounds `‖M_rb‖` by `√(‖M_r‖ ‖M_bb‖)`, and `H^a = −M_bb⁻¹M_rbᵀ`),
+    /// in the units of `H̄^a`: the scale that controllability margins and the stabilizer's
+    /// regularization are judged against.
     pub authority_scale: f64,
 }
 
@@ -94,11 +96,41 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             qd: *qd,
             xbd: SVector::zeros(),
         };
-        let mass = model.mass_blocks(q, &slow.xb);
+        let t = model.terms(&slow);
         // At x_b = ẋ_b = 0 the base-row bias is exactly C̄_br (velocity coupling, gravity,
         // and the spring preload of the chosen origin).
-        let c_br = model.bias(&slow).base.total();
-        Self::from_terms(&mass, &c_br, model.base_stiffness(), u_bar)
+        Self::from_terms(&t.mass, &t.base.total(), model.base_stiffness(), u_bar)
+    }
+
+    /// The decomposition at `state`'s slow variables. When the model's base is
+    /// translational, `M` and the bias do not depend on `x_b, ẋ_b`, so the terms and the
+    /// linearization already evaluated at `state` serve (`C̄_br` is the base-row bias less
+    /// its damping and linear spring parts); otherwise the model is evaluated at
+    /// `x_b = ẋ_b = 0`.
+    pub fn at<M: BaseManipulator<N, P>>(
+        model: &M,
+        state: &State<N, P>,
+        terms: &Terms<N, P>,
+        fl: &FeedbackLinearization<N, P>,
+        u_bar: &SVector<f64, N>,
+    ) -> Option<Self> {
+        if model.base_translational() {
+            let k_b = model.base_stiffness();
+            let c_br =
+                terms.base.coupling + terms.base.gravity + terms.base.stiffness - k_b * state.xb;
+            let compliance = model.base_compliance();
+            Some(Self::from_factored(
+                &terms.mass,
+                &fl.chol_bb,
+                &fl.bb_inv_rbt,
+                &c_br,
+                k_b,
+                &compliance,
+                u_bar,
+            ))
+        } else {
+            Self::new(model, &state.q, &state.qd, u_bar)
+        }
     }
 
     /// The decomposition from terms already evaluated at `x_b = ẋ_b = 0`.
@@ -109,18 +141,36 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         u_bar: &SVector<f64, N>,
     ) -> Option<Self> {
         let chol_bb = mass.m_bb.cholesky()?;
-        let chol_k = k_b.cholesky()?;
-        let k_cl = chol_bb.solve(k_b);
-        let h_a = -chol_bb.solve(&mass.m_rb.transpose());
-        let slow_manifold = -chol_k.solve(&(c_br + mass.m_rb.transpose() * u_bar));
-        let authority_scale =
-            chol_bb.inverse().norm() * (mass.m_r.norm() * mass.m_bb.norm()).sqrt();
-        Some(Self {
-            k_cl,
-            h_a,
-            slow_manifold,
-            authority_scale,
-        })
+        let compliance = k_b.cholesky()?.inverse();
+        let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
+        Some(Self::from_factored(
+            mass,
+            &chol_bb,
+            &bb_inv_rbt,
+            c_br,
+            k_b,
+            &compliance,
+            u_bar,
+        ))
+    }
+
+    /// The decomposition from factored terms: `M̄_bb = LLᵀ`, `M̄_bb⁻¹ M̄_rbᵀ`, and the
+    /// compliance `K_b⁻¹`.
+    fn from_factored(
+        mass: &MassBlocks<N, P>,
+        chol_bb: &Cholesky<f64, Const<P>>,
+        bb_inv_rbt: &SMatrix<f64, P, N>,
+        c_br: &SVector<f64, P>,
+        k_b: &SMatrix<f64, P, P>,
+        compliance: &SMatrix<f64, P, P>,
+        u_bar: &SVector<f64, N>,
+    ) -> Self {
+        Self {
+            k_cl: chol_bb.solve(k_b),
+            h_a: -bb_inv_rbt,
+            slow_manifold: -(compliance * (c_br + mass.m_rb.transpose() * u_bar)),
+            authority_scale: (mass.m_r.norm() / mass.m_bb.norm()).sqrt(),
+        }
     }
 
     /// The fast subsystem of eq. (26) in physical time, `d/dt [η; η̇] = A [η; η̇] + B u_f`:

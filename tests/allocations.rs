@@ -1,0 +1,108 @@
+//! No heap allocation in the hot paths: a counting global allocator proves zero
+//! allocations per controller step (PD and fuzzy slow parts, both stabilizer laws, the
+//! add-on structure), per RK4 plant step, and per forward-dynamics and fuzzy evaluation.
+
+#![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
+
+use basedamp::control::{
+    AddOnController, CompositeController, Controller, Pd, Reference, Stabilizer,
+};
+use basedamp::fuzzy::{FuzzyTracking, Tsk};
+use basedamp::integrate::{DrivenPlant, Rk4};
+use basedamp::model::{BaseManipulator, SeedPaper, State};
+use nalgebra::{Vector1, Vector2};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+#[test]
+fn hot_paths_allocate_nothing() {
+    let plant = SeedPaper::default().build().unwrap();
+    let s = State {
+        q: Vector2::new(0.3, 0.4),
+        xb: Vector1::new(0.01),
+        qd: Vector2::new(0.5, 0.3),
+        xbd: Vector1::new(0.1),
+    };
+    let r = Reference::hold(Vector2::new(0.5, 0.5));
+    let fuzzy = FuzzyTracking {
+        joints: [
+            Tsk::<2, 5>::grid([[-1.0, 1.0], [-5.0, 5.0]]).unwrap(),
+            Tsk::<2, 5>::grid([[-1.0, 1.0], [-5.0, 5.0]]).unwrap(),
+        ],
+        feedforward: true,
+    };
+    let stabilizers = [
+        Stabilizer::damping(0.7),
+        Stabilizer::pole_placement(20.0, 0.7),
+        Stabilizer {
+            relative_rate: true,
+            ..Stabilizer::damping(0.3)
+        },
+    ];
+    for st in stabilizers {
+        let pd = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), st);
+        let fz = CompositeController::new(&plant, &fuzzy, st);
+        let addon = AddOnController {
+            model: &plant,
+            tracking: &fuzzy,
+            stabilizer: st,
+        };
+        // Warm up once (lazy statics in the standard library, if any), then count.
+        let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.control(&s, &r));
+        let n = allocations_in(|| {
+            for _ in 0..100 {
+                std::hint::black_box(pd.step(std::hint::black_box(&s), &r));
+                std::hint::black_box(fz.step(std::hint::black_box(&s), &r));
+                std::hint::black_box(addon.control(std::hint::black_box(&s), &r));
+            }
+        });
+        assert_eq!(
+            n, 0,
+            "controller steps allocated {n} times with {:?}",
+            st.gain
+        );
+    }
+    let sys = DrivenPlant::unexcited(&plant, Vector2::new(0.1, 0.2));
+    let rk = Rk4::new(1e-4);
+    let mut x = s;
+    let n = allocations_in(|| {
+        for _ in 0..100 {
+            rk.step(&sys, 0.0, &mut x, 1e-4);
+            std::hint::black_box(plant.forward_dynamics(&x, &Vector2::zeros(), &Vector1::zeros()));
+            std::hint::black_box(fuzzy.joints[0].eval(&[0.3, -0.2]));
+        }
+    });
+    assert_eq!(n, 0, "RK4 steps allocated {n} times");
+    // The counter does count: a Vec allocates.
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))) > 0);
+}
