@@ -7,108 +7,44 @@
 
 mod common;
 
-use basedamp::experiments::output::{Panel, Series, svg, write_csv};
-use std::process::ExitCode;
-use std::time::Instant;
+use basedamp::experiments::output::Panel;
+use basedamp::experiments::{PaperExperiment, Report};
+use common::{pair, series};
 
-fn main() -> ExitCode {
-    let cli = match common::parse("circle") {
-        Ok(Some(c)) => c,
-        Ok(None) => {
-            println!(
-                "circle_experiment: the paper's circle experiment\n{}",
-                common::HELP
-            );
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            eprintln!("circle_experiment: {e}\n{}", common::HELP);
-            return ExitCode::from(2);
-        }
+fn figures(r: &Report) -> Vec<(&'static str, Vec<Panel>)> {
+    let path = Panel {
+        title: "Fig. 12: tip path".into(),
+        x_label: "x (m)".into(),
+        y_label: "y (m)".into(),
+        x_range: None,
+        equal_aspect: true,
+        series: vec![
+            series("desired", "#000000", "", &r.with, |x| {
+                (x.tip_d.x, x.tip_d.y)
+            }),
+            series("with stabilizer", "#c0392b", "6 3", &r.with, |x| {
+                (x.tip.x, x.tip.y)
+            }),
+            series("without stabilizer", "#1f5fbf", "2 2", &r.without, |x| {
+                (x.tip.x, x.tip.y)
+            }),
+        ],
     };
-    let started = Instant::now();
-    let report = match cli.experiment.circle() {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("circle_experiment: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let elapsed = started.elapsed();
-    println!(
-        "Circle experiment, Table 1 plant, {:?} structure, {:?}",
-        cli.experiment.structure, cli.experiment.stabilizer.gain
+    let error = pair(
+        "tip error (world frame)",
+        "|tip − desired| (mm)",
+        None,
+        r,
+        |x| 1e3 * (x.tip - x.tip_d).norm(),
     );
-    print!("{}", report.table());
-    let (w, s) = (&report.without, &report.with);
-    let path = |label: &str,
-                color: &'static str,
-                dash: &'static str,
-                run: &[basedamp::experiments::Sample<2, 1>],
-                desired: bool| Series {
-        label: label.into(),
-        color,
-        dash,
-        points: run
-            .iter()
-            .map(|x| {
-                if desired {
-                    (x.tip_d.x, x.tip_d.y)
-                } else {
-                    (x.tip.x, x.tip.y)
-                }
-            })
-            .collect(),
-    };
-    let error = |label: &str,
-                 color: &'static str,
-                 dash: &'static str,
-                 run: &[basedamp::experiments::Sample<2, 1>]| Series {
-        label: label.into(),
-        color,
-        dash,
-        points: run
-            .iter()
-            .map(|x| (x.t, 1e3 * (x.tip - x.tip_d).norm()))
-            .collect(),
-    };
-    let panels = [
-        Panel {
-            title: "Fig. 12: tip path".into(),
-            x_label: "x (m)".into(),
-            y_label: "y (m)".into(),
-            x_range: None,
-            equal_aspect: true,
-            series: vec![
-                path("desired", "#000000", "", s, true),
-                path("with stabilizer", "#c0392b", "6 3", s, false),
-                path("without stabilizer", "#1f5fbf", "2 2", w, false),
-            ],
-        },
-        Panel {
-            title: "tip error (world frame)".into(),
-            x_label: "t (s)".into(),
-            y_label: "|tip − desired| (mm)".into(),
-            x_range: None,
-            equal_aspect: false,
-            series: vec![
-                error("without stabilizer", "#1f5fbf", "6 3", w),
-                error("with stabilizer", "#c0392b", "", s),
-            ],
-        },
-    ];
-    let written = std::fs::create_dir_all(&cli.out)
-        .and_then(|_| write_csv(&cli.out.join("without_stabilizer.csv"), w))
-        .and_then(|_| write_csv(&cli.out.join("with_stabilizer.csv"), s))
-        .and_then(|_| std::fs::write(cli.out.join("fig12_tip_path.svg"), svg(&panels)));
-    if let Err(e) = written {
-        eprintln!("circle_experiment: writing {}: {e}", cli.out.display());
-        return ExitCode::FAILURE;
-    }
-    println!(
-        "wrote CSV and SVG figures to {}/ ({:.0} ms for training and both runs)",
-        cli.out.display(),
-        elapsed.as_secs_f64() * 1e3
-    );
-    ExitCode::SUCCESS
+    vec![("fig12_tip_path.svg", vec![path, error])]
+}
+
+fn main() -> std::process::ExitCode {
+    common::run(
+        "circle",
+        "Circle experiment",
+        PaperExperiment::circle,
+        figures,
+    )
 }

@@ -84,3 +84,109 @@ pub fn parse(name: &str) -> Result<Option<Cli>, String> {
     };
     Ok(Some(Cli { experiment: e, out }))
 }
+
+/// The whole of an experiment example: parse the options, run both simulations, print the
+/// metrics table, and write both runs as CSV and the figures `figures(report)` as SVG.
+pub fn run(
+    name: &str,
+    title: &str,
+    experiment: impl Fn(
+        &PaperExperiment,
+    )
+        -> Result<basedamp::experiments::Report, basedamp::experiments::ExperimentError>,
+    figures: impl Fn(
+        &basedamp::experiments::Report,
+    ) -> Vec<(&'static str, Vec<basedamp::experiments::output::Panel>)>,
+) -> std::process::ExitCode {
+    use basedamp::experiments::output::{svg, write_csv};
+    use std::process::ExitCode;
+    let program = format!("{name}_experiment");
+    let cli = match parse(name) {
+        Ok(Some(c)) => c,
+        Ok(None) => {
+            println!("{program}: the paper's {title}\n{HELP}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("{program}: {e}\n{HELP}");
+            return ExitCode::from(2);
+        }
+    };
+    let started = std::time::Instant::now();
+    let report = match experiment(&cli.experiment) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("{program}: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let elapsed = started.elapsed();
+    println!(
+        "{title}, Table 1 plant, {:?} structure, {:?}",
+        cli.experiment.structure, cli.experiment.stabilizer.gain
+    );
+    print!("{}", report.table());
+    let written = std::fs::create_dir_all(&cli.out)
+        .and_then(|_| write_csv(&cli.out.join("without_stabilizer.csv"), &report.without))
+        .and_then(|_| write_csv(&cli.out.join("with_stabilizer.csv"), &report.with))
+        .and_then(|_| {
+            figures(&report)
+                .iter()
+                .try_for_each(|(file, panels)| std::fs::write(cli.out.join(file), svg(panels)))
+        });
+    if let Err(e) = written {
+        eprintln!("{program}: writing {}: {e}", cli.out.display());
+        return ExitCode::FAILURE;
+    }
+    println!(
+        "wrote CSV and SVG figures to {}/ ({:.0} ms for training and both runs)",
+        cli.out.display(),
+        elapsed.as_secs_f64() * 1e3
+    );
+    ExitCode::SUCCESS
+}
+
+/// A time series of one run.
+pub fn series(
+    label: &str,
+    color: &'static str,
+    dash: &'static str,
+    run: &[basedamp::experiments::Sample<2, 1>],
+    f: impl Fn(&basedamp::experiments::Sample<2, 1>) -> (f64, f64),
+) -> basedamp::experiments::output::Series {
+    basedamp::experiments::output::Series {
+        label: label.into(),
+        color,
+        dash,
+        points: run.iter().map(f).collect(),
+    }
+}
+
+/// A panel of one quantity over time, without (dashed blue) and with (red) the stabilizer.
+pub fn pair(
+    title: &str,
+    y_label: &str,
+    x_range: Option<(f64, f64)>,
+    report: &basedamp::experiments::Report,
+    f: impl Fn(&basedamp::experiments::Sample<2, 1>) -> f64 + Copy,
+) -> basedamp::experiments::output::Panel {
+    basedamp::experiments::output::Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y_label.into(),
+        x_range,
+        equal_aspect: false,
+        series: vec![
+            series(
+                "without stabilizer",
+                "#1f5fbf",
+                "6 3",
+                &report.without,
+                move |x| (x.t, f(x)),
+            ),
+            series("with stabilizer", "#c0392b", "", &report.with, move |x| {
+                (x.t, f(x))
+            }),
+        ],
+    }
+}

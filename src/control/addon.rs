@@ -2,11 +2,9 @@
 //! ignores the base (computed torque on the arm's own rigid-base model), with the
 //! boundary-layer stabilizer's torque added on top.
 
-use super::composite::fast_rate;
+use super::composite::two_time_scale_parts;
 use super::{ControlOutput, Controller, Reference, Stabilizer, TrackingController};
-use crate::inverse::FeedbackLinearization;
 use crate::model::{BaseManipulator, State};
-use crate::perturbation::SlowFast;
 
 /// `τ = M_r(q) ū + V(q, q̇) + G(q) + F(q̇)` from the tracking law alone (the base treated as
 /// rigid and at rest), plus `S(q) u_f`, the torque that realises the stabilizer's joint
@@ -31,36 +29,26 @@ where
         state: &State<N, P>,
         reference: &Reference<N>,
     ) -> Option<ControlOutput<N, P>> {
-        let e = reference.q - state.q;
-        let e_dot = reference.qd - state.qd;
-        let u_bar = self.tracking.slow_control(&e, &e_dot, reference);
-        let terms = self.model.terms(state);
-        let fl = FeedbackLinearization::from_terms(&terms)?;
-        let sf = SlowFast::at(&self.model, state, &terms, &fl, &u_bar)?;
-        let eta = state.xb - sf.slow_manifold;
-        let eta_dot = fast_rate(
+        let p = two_time_scale_parts(
             &self.model,
             &self.tracking,
             &self.stabilizer,
             state,
             reference,
-            &u_bar,
-            &sf,
         )?;
-        let u_f = self.stabilizer.command(&sf, &eta, &eta_dot);
         // The existing controller's view: the arm on a rigid base at rest.
         let rigid = State {
             xbd: nalgebra::SVector::zeros(),
             ..*state
         };
         let arm = self.model.bias(&rigid).arm;
-        let tau_track = terms.mass.m_r * u_bar + arm.coriolis + arm.gravity + arm.friction;
+        let tau_track = p.terms.mass.m_r * p.u_bar + arm.coriolis + arm.gravity + arm.friction;
         Some(ControlOutput {
-            tau: tau_track + fl.schur_mul(&u_f),
-            u_bar,
-            u_f,
-            slow_manifold: sf.slow_manifold,
-            eta,
+            tau: tau_track + p.linearization.schur_mul(&p.u_f),
+            u_bar: p.u_bar,
+            u_f: p.u_f,
+            slow_manifold: p.slow_fast.slow_manifold,
+            eta: p.eta,
         })
     }
 }

@@ -2,7 +2,7 @@
 
 use super::{Controller, Reference, Stabilizer, TrackingController};
 use crate::inverse::FeedbackLinearization;
-use crate::model::{BaseManipulator, State};
+use crate::model::{BaseManipulator, State, Terms};
 use crate::perturbation::SlowFast;
 use nalgebra::SVector;
 
@@ -56,31 +56,71 @@ where
         state: &State<N, P>,
         reference: &Reference<N>,
     ) -> Option<ControlOutput<N, P>> {
-        let e = reference.q - state.q;
-        let e_dot = reference.qd - state.qd;
-        let u_bar = self.tracking.slow_control(&e, &e_dot, reference);
-        let terms = self.model.terms(state);
-        let fl = FeedbackLinearization::from_terms(&terms)?;
-        let sf = SlowFast::at(&self.model, state, &terms, &fl, &u_bar)?;
-        let eta = state.xb - sf.slow_manifold;
-        let eta_dot = fast_rate(
+        let p = two_time_scale_parts(
             &self.model,
             &self.tracking,
             &self.stabilizer,
             state,
             reference,
-            &u_bar,
-            &sf,
         )?;
-        let u_f = self.stabilizer.command(&sf, &eta, &eta_dot);
         Some(ControlOutput {
-            tau: fl.torque(&(u_bar + u_f)),
-            u_bar,
-            u_f,
-            slow_manifold: sf.slow_manifold,
-            eta,
+            tau: p.linearization.torque(&(p.u_bar + p.u_f)),
+            u_bar: p.u_bar,
+            u_f: p.u_f,
+            slow_manifold: p.slow_fast.slow_manifold,
+            eta: p.eta,
         })
     }
+}
+
+/// What both controller structures compute before they form their torque.
+pub(crate) struct TwoTimeScaleParts<const N: usize, const P: usize> {
+    /// The dynamics terms at the state.
+    pub terms: Terms<N, P>,
+    /// Eq. (9)'s linearization at the state.
+    pub linearization: FeedbackLinearization<N, P>,
+    /// The slow/fast decomposition for `u_bar`.
+    pub slow_fast: SlowFast<N, P>,
+    /// The slow control `ū`.
+    pub u_bar: SVector<f64, N>,
+    /// `η = x_b − x̄_b`.
+    pub eta: SVector<f64, P>,
+    /// The fast control `u_f`.
+    pub u_f: SVector<f64, N>,
+}
+
+/// `ū` from the joint error, the terms and linearization at the state, the slow manifold
+/// and `η`, and the stabilizer's `u_f` (eqs. 19–28).
+pub(crate) fn two_time_scale_parts<M, T, const N: usize, const P: usize>(
+    model: &M,
+    tracking: &T,
+    stabilizer: &Stabilizer<N, P>,
+    state: &State<N, P>,
+    reference: &Reference<N>,
+) -> Option<TwoTimeScaleParts<N, P>>
+where
+    M: BaseManipulator<N, P>,
+    T: TrackingController<N>,
+{
+    let e = reference.q - state.q;
+    let e_dot = reference.qd - state.qd;
+    let u_bar = tracking.slow_control(&e, &e_dot, reference);
+    let terms = model.terms(state);
+    let linearization = FeedbackLinearization::from_terms(&terms)?;
+    let slow_fast = SlowFast::at(model, state, &terms, &linearization, &u_bar)?;
+    let eta = state.xb - slow_fast.slow_manifold;
+    let eta_dot = fast_rate(
+        model, tracking, stabilizer, state, reference, &u_bar, &slow_fast,
+    )?;
+    let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
+    Some(TwoTimeScaleParts {
+        terms,
+        linearization,
+        slow_fast,
+        u_bar,
+        eta,
+        u_f,
+    })
 }
 
 impl<M, T, const N: usize, const P: usize> Controller<N, P> for CompositeController<M, T, N, P>
