@@ -191,7 +191,7 @@ fn stabilizer_makes_the_base_settle_five_times_faster() {
     let ts = TimeScale::of(&plant, &q0).unwrap();
     // The slow loop at 3 rad/s, a fifth of the base frequency (15 rad/s): the two-time-scale
     // premise. Closer (5 rad/s) the stabilizer's joint motion feeds back through the slow
-    // loop and the ratio falls to 4.9 (see the closing note of the controller issue).
+    // loop (gain ≈ 2ζ ω_slow/ω_fast) and the ratio drops to about 5.
     let (off, _) = step_response(&plant, Stabilizer::off(), q0, 1.0, 3.0, 15.0);
     let (on, err) = step_response(
         &plant,
