@@ -98,7 +98,15 @@ where
     }
     let substeps = (period / options.plant_step).ceil().max(1.0) as usize;
     let h = period / substeps as f64;
-    let n_samples = (options.duration * options.sample_rate).round() as usize;
+    let n_samples = (options.duration * options.sample_rate).round();
+    // The samples are kept in memory: refuse runs that could not be.
+    if n_samples > 1e8 {
+        return Err(SimulationError::BadStep {
+            step: period,
+            span: options.duration,
+        });
+    }
+    let n_samples = n_samples as usize;
     let rk = Rk4::new(h);
     let mut noise = Gaussian::new(options.noise_seed);
     let mut samples = Vec::with_capacity(n_samples + 1);

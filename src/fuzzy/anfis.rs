@@ -259,8 +259,9 @@ pub fn train<const I: usize, const M: usize>(
     }
     let mut sys = initial.clone();
     let mut step = o.initial_step;
-    let mut history: Vec<EpochReport> = Vec::with_capacity(o.epochs);
-    let mut errors = Vec::with_capacity(o.epochs);
+    // Capacity bounded so that an absurd epoch count cannot abort on allocation.
+    let mut history: Vec<EpochReport> = Vec::with_capacity(o.epochs.min(100_000));
+    let mut errors = Vec::with_capacity(o.epochs.min(100_000));
     let (mut last_inc, mut last_dec) = (0usize, 0usize);
     let mut best: Option<(f64, usize, Tsk<I, M>)> = None;
     let mut termination = Termination::EpochLimit;

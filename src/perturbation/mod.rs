@@ -242,6 +242,9 @@ fn fast_matrices<const N: usize, const P: usize>(
 
 /// The `rank`-th largest singular value (zero if the matrix has fewer).
 fn smallest_singular_value(m: &DMatrix<f64>, rank: usize) -> f64 {
+    if rank == 0 {
+        return f64::INFINITY;
+    }
     let mut s: Vec<f64> = m.singular_values().iter().copied().collect();
     s.sort_by(|a, b| b.total_cmp(a));
     s.get(rank - 1).copied().unwrap_or(0.0)
