@@ -201,10 +201,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 mfs,
             });
         }
-        let inputs: [Input<M>; I] = match inputs.try_into() {
-            Ok(a) => a,
-            Err(_) => unreachable!("one input per range"),
-        };
+        let inputs: [Input<M>; I] = inputs
+            .try_into()
+            .map_err(|_| FuzzyError::Structure("one input per range".into()))?;
         let n_rules = M.pow(I as u32);
         let rules = (0..n_rules)
             .map(|r| {
