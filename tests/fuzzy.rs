@@ -442,3 +442,30 @@ fn integer_slope_shortcut_matches_powf() {
     }
     assert!(worst <= 1e-12, "worst relative error {worst:e}");
 }
+
+#[test]
+fn separated_grid_sums_equal_the_rule_by_rule_sums() {
+    // The same system with its rules listed in reverse order takes the general path.
+    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
+    let reversed = Tsk::<2, 7>::new(
+        "reversed",
+        sys.inputs().clone(),
+        "out",
+        sys.output().1,
+        sys.consequent_labels().to_vec(),
+        sys.consequents().to_vec(),
+        sys.rules().iter().rev().copied().collect(),
+    )
+    .unwrap();
+    for k in 0..400 {
+        let x = [
+            -6.0 + 0.059 * k as f64,
+            17.0 * ((k * 37) % 400) as f64 / 400.0,
+        ];
+        let (a, b) = (sys.eval(&x), reversed.eval(&x));
+        assert!(
+            (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+            "{x:?}: {a} vs {b}"
+        );
+    }
+}

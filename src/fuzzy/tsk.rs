@@ -83,6 +83,9 @@ pub struct Tsk<const I: usize, const M: usize> {
     consequent_labels: Vec<String>,
     consequents: Vec<Linear<I>>,
     rules: Vec<Rule<I>>,
+    /// The rules are the canonical full grid of two inputs (rule `i·M + j` has antecedent
+    /// `(i, j)`, consequent `i·M + j`, weight 1), so the weighted sums separate.
+    grid2: bool,
 }
 
 /// The five labels of the paper (section 4.1), used for `M = 5`.
@@ -149,7 +152,17 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 )));
             }
         }
+        let grid2 = I == 2
+            && rules.len() == M * M
+            && consequents.len() == M * M
+            && rules.iter().enumerate().all(|(r, rule)| {
+                rule.weight == 1.0
+                    && rule.consequent == r
+                    && rule.antecedent[0] == Some(r / M)
+                    && rule.antecedent[1] == Some(r % M)
+            });
         Ok(Self {
+            grid2,
             name: name.into(),
             inputs,
             output_name: output_name.into(),
@@ -311,17 +324,47 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval(&self, x: &[f64; I]) -> f64 {
         let mu = self.memberships(x);
-        let (mut sw, mut swf) = (0.0, 0.0);
-        for rule in &self.rules {
-            let w = self.firing(rule, &mu);
-            sw += w;
-            swf += w * self.consequents[rule.consequent].eval(x);
-        }
+        let (sw, swf) = if self.grid2 {
+            self.grid_sums(x, &mu)
+        } else {
+            self.rule_sums(x, &mu)
+        };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
         } else {
             self.dominant_rule_output(x)
         }
+    }
+
+    /// `(Σ w_r, Σ w_r f_r(x))` rule by rule.
+    #[inline]
+    fn rule_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
+        let (mut sw, mut swf) = (0.0, 0.0);
+        for rule in &self.rules {
+            let w = self.firing(rule, mu);
+            sw += w;
+            swf += w * self.consequents[rule.consequent].eval(x);
+        }
+        (sw, swf)
+    }
+
+    /// The same sums on the canonical two-input grid, separated:
+    /// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
+    #[inline]
+    fn grid_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
+        let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
+        for j in 0..M {
+            s2 += mu[1][j];
+        }
+        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
+            let mut acc = 0.0;
+            for (j, c) in row.iter().enumerate() {
+                acc += mu[1][j] * c.eval(x);
+            }
+            s1 += mu[0][i];
+            swf += mu[0][i] * acc;
+        }
+        (s1 * s2, swf)
     }
 
     /// The zero-firing fallback documented on [`Tsk`].
