@@ -18,7 +18,7 @@
 //! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
 //! only Cholesky factors of the SPD blocks `M_bb` and `S`.
 
-use crate::model::{Bias, MassBlocks, MassFactor, Terms};
+use crate::model::{Bias, MassBlocks, MassFactor, Terms, llt};
 use nalgebra::{Cholesky, Const, SMatrix, SVector};
 
 /// The blocks of the inverse mass matrix, eq. (5).
@@ -92,7 +92,7 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
         c_arm: &SVector<f64, N>,
         c_base: &SVector<f64, P>,
     ) -> Option<Self> {
-        let chol_bb = mass.m_bb.cholesky()?;
+        let chol_bb = llt(&mass.m_bb)?;
         let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
         let base_drift = chol_bb.solve(c_base);
         Some(Self {

@@ -30,12 +30,12 @@ impl<const N: usize, const P: usize> MassBlocks<N, P> {
     /// `S = M_r − M_rb M_bb⁻¹ M_rbᵀ`. Returns `None` when either block is not positive
     /// definite (which for a valid model only happens at non-finite states).
     pub fn factor(&self) -> Option<MassFactor<N, P>> {
-        let chol_bb = Cholesky::new(self.m_bb)?;
+        let chol_bb = llt(&self.m_bb)?;
         let bb_inv_rbt = chol_bb.solve(&self.m_rb.transpose());
         let schur = self.m_r - self.m_rb * bb_inv_rbt;
         // Symmetrize: rounding leaves a 1-ulp asymmetry that Cholesky would ignore anyway.
         let schur = (schur + schur.transpose()) * 0.5;
-        let chol_schur = Cholesky::new(schur)?;
+        let chol_schur = llt(&schur)?;
         Some(MassFactor {
             chol_bb,
             chol_schur,
@@ -74,4 +74,33 @@ impl<const N: usize, const P: usize> MassFactor<N, P> {
         let b = bb_inv_rb - self.bb_inv_rbt * a;
         (a, b)
     }
+}
+
+/// Cholesky factorization of a small symmetric matrix (its lower triangle is read), by the
+/// plain `LLᵀ` recurrence over fixed-size loops: several times faster than the general
+/// column-operation code for the 1×1 to 6×6 blocks of the hot paths. `None` unless every
+/// pivot is positive (so also for NaN).
+#[inline]
+pub fn llt<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<Cholesky<f64, nalgebra::Const<D>>> {
+    let mut l = *a;
+    for j in 0..D {
+        let mut d = l[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d > 0.0) {
+            return None;
+        }
+        let ljj = d.sqrt();
+        l[(j, j)] = ljj;
+        for i in j + 1..D {
+            let mut s = l[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / ljj;
+        }
+    }
+    // The strict upper triangle is left as it was: nalgebra's solves read only `L`.
+    Some(Cholesky::pack_dirty(l))
 }

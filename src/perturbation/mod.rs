@@ -20,7 +20,7 @@
 //! so that `ε` is the slowest fast time scale and `K̃^cl` has eigenvalues `≥ 1`.
 
 use crate::inverse::FeedbackLinearization;
-use crate::model::{BaseManipulator, MassBlocks, State, Terms};
+use crate::model::{BaseManipulator, MassBlocks, State, Terms, llt};
 use nalgebra::{Cholesky, Const, DMatrix, SMatrix, SVector};
 
 /// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16).
@@ -140,8 +140,8 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         k_b: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
     ) -> Option<Self> {
-        let chol_bb = mass.m_bb.cholesky()?;
-        let compliance = k_b.cholesky()?.inverse();
+        let chol_bb = llt(&mass.m_bb)?;
+        let compliance = llt(k_b)?.inverse();
         let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
         Some(Self::from_factored(
             mass,
