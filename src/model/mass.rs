@@ -88,7 +88,7 @@ pub fn llt<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<Cholesky<f64, nalge
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return None;
         }
         let ljj = d.sqrt();
