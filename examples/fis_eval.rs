@@ -14,9 +14,14 @@ use std::process::ExitCode;
 fn run<const I: usize, const M: usize>(text: &str, args: &[String]) -> Result<(), String> {
     let sys = Tsk::<I, M>::from_fis(text).map_err(|e| e.to_string())?;
     let parse = |fields: &[&str], line: usize| -> Result<[f64; I], String> {
+        let place = if line == 0 {
+            "arguments".to_string()
+        } else {
+            format!("line {line}")
+        };
         if fields.len() != I {
             return Err(format!(
-                "line {line}: {} values for a system of {I} inputs",
+                "{place}: {} values for a system of {I} inputs",
                 fields.len()
             ));
         }
@@ -24,7 +29,7 @@ fn run<const I: usize, const M: usize>(text: &str, args: &[String]) -> Result<()
         for (i, f) in fields.iter().enumerate() {
             x[i] = f
                 .parse()
-                .map_err(|_| format!("line {line}: '{f}' is not a number"))?;
+                .map_err(|_| format!("{place}: '{f}' is not a number"))?;
         }
         Ok(x)
     };
