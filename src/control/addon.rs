@@ -41,8 +41,9 @@ where
             xbd: nalgebra::SVector::zeros(),
             ..*state
         };
-        let arm = self.model.bias(&rigid).arm;
-        let tau_track = p.terms.mass.m_r * p.u_bar + arm.coriolis + arm.gravity + arm.friction;
+        // With ẋ_b = 0 the arm-row bias is V + G + F exactly (the coupling C_b/r vanishes).
+        let arm = self.model.terms(&rigid).arm;
+        let tau_track = p.terms.mass.m_r * p.u_bar + arm;
         Some(ControlOutput {
             tau: tau_track + p.linearization.schur_mul(&p.u_f),
             u_bar: p.u_bar,
