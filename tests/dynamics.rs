@@ -153,10 +153,6 @@ fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCase
     Ok(())
 }
 
-fn states(n: usize) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(-2.0..2.0f64, n)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]

@@ -23,17 +23,6 @@ fn drift<const N: usize, const P: usize>(
     worst
 }
 
-/// Least-squares slope of log(drift) against log(h).
-fn fitted_order(hs: &[f64], drifts: &[f64]) -> f64 {
-    let xs: Vec<f64> = hs.iter().map(|h| h.ln()).collect();
-    let ys: Vec<f64> = drifts.iter().map(|d| d.ln()).collect();
-    let n = xs.len() as f64;
-    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
-}
-
 /// RK4's global error is O(h⁴), so the energy error is at least fourth order. On these
 /// mostly oscillatory motions it is observed nearer h⁵: for a linear oscillator RK4's energy
 /// error per step is O(h⁶) (|R(iωh)|² = 1 − (ωh)⁶/72 + …), so the h⁴ term is small. Accept
@@ -61,7 +50,7 @@ fn undamped_seed_plant_conserves_energy_to_fourth_order() {
     };
     let hs = [4e-3, 2e-3, 1e-3];
     let d: Vec<f64> = hs.iter().map(|&h| drift(&plant, s0, h)).collect();
-    let order = fitted_order(&hs, &d);
+    let order = common::log_log_slope(&hs, &d);
     println!("energy drift {d:?}, fitted order {order:.3}");
     assert_fourth_order(order);
     // A tolerance tied to h⁴: |ΔE| ≤ K h⁴ with K = 1e5 J/s⁴, about the constant the coarsest
@@ -92,7 +81,7 @@ fn undamped_mixed_chain_conserves_energy_to_fourth_order() {
     };
     let hs = [2e-3, 1e-3, 5e-4];
     let d: Vec<f64> = hs.iter().map(|&h| drift(&m, s0, h)).collect();
-    let order = fitted_order(&hs, &d);
+    let order = common::log_log_slope(&hs, &d);
     println!("energy drift {d:?}, fitted order {order:.3}");
     assert_fourth_order(order);
 }

@@ -47,10 +47,6 @@ fn check<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCaseErro
     Ok(())
 }
 
-fn states(n: usize) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(-2.0..2.0f64, n)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]

@@ -26,6 +26,14 @@ fn xy_model() -> PlanarArmOnBase<3, 2> {
     PlanarArmOnBase::new(*m.links(), base, m.gravity()).unwrap()
 }
 
+/// The decomposition at posture `q`, at rest, with zero slow control.
+fn at_rest<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
+    m: &M,
+    q: &SVector<f64, N>,
+) -> SlowFast<N, P> {
+    SlowFast::new(m, q, &SVector::zeros(), &SVector::zeros()).unwrap()
+}
+
 /// Damping ratios of the eigenvalues of a matrix.
 fn damping_ratios(a: &DMatrix<f64>) -> Vec<f64> {
     a.complex_eigenvalues()
@@ -117,7 +125,7 @@ fn slow_manifold_is_the_quasi_static_base_position() {
 fn stretched_fast_system_is_the_physical_one_in_sigma_time() {
     let plant = SeedPaper::default().build().unwrap();
     let q = Vector2::new(0.3, 0.9);
-    let sf = SlowFast::new(&plant, &q, &Vector2::zeros(), &Vector2::zeros()).unwrap();
+    let sf = at_rest(&plant, &q);
     let ts = TimeScale::of(&plant, &q).unwrap();
     let (a, _) = sf.fast_system();
     let (a_s, _) = sf.fast_system_stretched(&ts);
@@ -139,26 +147,14 @@ fn stretched_fast_system_is_the_physical_one_in_sigma_time() {
 #[test]
 fn controllability_detects_lost_authority() {
     let plant = SeedPaper::default().build().unwrap();
-    let z = Vector2::zeros();
-    let c = SlowFast::new(&plant, &Vector2::new(0.3, 0.5), &z, &z)
-        .unwrap()
-        .controllability();
+    let c = at_rest(&plant, &Vector2::new(0.3, 0.5)).controllability();
     assert!(c.controllable && c.sigma_min_ha > 1e-3);
     // Arm hanging straight down: joint motion is horizontal, it cannot push a vertical base.
-    let c = SlowFast::new(&plant, &SeedPaper::hanging(), &z, &z)
-        .unwrap()
-        .controllability();
+    let c = at_rest(&plant, &SeedPaper::hanging()).controllability();
     assert!(!c.controllable && c.sigma_min_ha < 1e-12, "{c:?}");
     // N < P: one joint cannot steer two base DOF.
     let m = mixed_model::<1, 2>();
-    let c = SlowFast::new(
-        &m,
-        &SVector::<f64, 1>::new(0.4),
-        &SVector::zeros(),
-        &SVector::zeros(),
-    )
-    .unwrap()
-    .controllability();
+    let c = at_rest(&m, &SVector::<f64, 1>::new(0.4)).controllability();
     assert!(c.sigma_min_ha == 0.0);
 }
 
@@ -166,13 +162,7 @@ fn controllability_detects_lost_authority() {
 fn pole_placement_puts_the_fast_poles_where_asked() {
     let (omega, zeta) = (30.0, 0.7);
     let plant = SeedPaper::default().build().unwrap();
-    let sf = SlowFast::new(
-        &plant,
-        &Vector2::new(0.3, 0.5),
-        &Vector2::zeros(),
-        &Vector2::zeros(),
-    )
-    .unwrap();
+    let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
     let st = Stabilizer::<2, 1> {
         regularization: 0.0,
         ..Stabilizer::pole_placement(omega, zeta)
@@ -180,7 +170,7 @@ fn pole_placement_puts_the_fast_poles_where_asked() {
     check_poles(&closed_loop_fast(&sf, &st), omega, zeta);
     let m = xy_model();
     let q = SVector::<f64, 3>::new(0.2, -0.5, 1.0);
-    let sf = SlowFast::new(&m, &q, &SVector::zeros(), &SVector::zeros()).unwrap();
+    let sf = at_rest(&m, &q);
     let st = Stabilizer::<3, 2> {
         regularization: 0.0,
         ..Stabilizer::pole_placement(omega, zeta)
@@ -205,7 +195,7 @@ fn stabilizer_command_stays_bounded_where_authority_is_lost() {
     // Sweep through the singular (hanging) posture.
     for k in -50..=50 {
         let q = Vector2::new(-std::f64::consts::FRAC_PI_2 + k as f64 * 1e-4, 0.0);
-        let sf = SlowFast::new(&plant, &q, &Vector2::zeros(), &Vector2::zeros()).unwrap();
+        let sf = at_rest(&plant, &q);
         let v = (sf.k_cl * eta - eta * 225.0 - eta_d * 21.0).amax();
         let u = st.command(&sf, &eta, &eta_d);
         assert!(u.iter().all(|x| x.is_finite()));
@@ -218,26 +208,14 @@ fn stabilizer_command_stays_bounded_where_authority_is_lost() {
         max_command: 50.0,
         ..st
     };
-    let sf = SlowFast::new(
-        &plant,
-        &Vector2::new(-1.5, 0.0),
-        &Vector2::zeros(),
-        &Vector2::zeros(),
-    )
-    .unwrap();
+    let sf = at_rest(&plant, &Vector2::new(-1.5, 0.0));
     assert!(st.command(&sf, &eta, &eta_d).amax() <= 50.0 + 1e-12);
 }
 
 #[test]
 fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let plant = SeedPaper::default().build().unwrap();
-    let sf = SlowFast::new(
-        &plant,
-        &Vector2::new(0.3, 0.5),
-        &Vector2::zeros(),
-        &Vector2::zeros(),
-    )
-    .unwrap();
+    let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
     let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
     let acl = closed_loop_fast(&sf, &st);
     let z = damping_ratios(&acl);
@@ -249,14 +227,14 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
     }
     let m = xy_model();
     let q = SVector::<f64, 3>::new(0.2, -0.5, 1.0);
-    let sf = SlowFast::new(&m, &q, &SVector::zeros(), &SVector::zeros()).unwrap();
+    let sf = at_rest(&m, &q);
     let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(3,2) damping ratios {z:?}");
     assert!(z.iter().all(|z| *z > 0.5 && *z < 0.9));
     let m = mixed_model::<6, 3>();
     let q = SVector::<f64, 6>::repeat(0.4);
-    let sf = SlowFast::new(&m, &q, &SVector::zeros(), &SVector::zeros()).unwrap();
+    let sf = at_rest(&m, &q);
     let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(6,3) damping ratios {z:?}");
@@ -267,7 +245,7 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
 fn damping_gain_keeps_frequencies_and_sets_the_damping_ratio() {
     let m = mixed_model::<6, 3>();
     let q = SVector::<f64, 6>::repeat(0.4);
-    let sf = SlowFast::new(&m, &q, &SVector::zeros(), &SVector::zeros()).unwrap();
+    let sf = at_rest(&m, &q);
     let st = Stabilizer::<6, 3> {
         regularization: 0.0,
         ..Stabilizer::damping(0.7)

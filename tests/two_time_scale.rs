@@ -102,24 +102,14 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
     }
 }
 
-fn slope(xs: &[f64], ys: &[f64]) -> f64 {
-    let lx: Vec<f64> = xs.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = ys.iter().map(|v| v.ln()).collect();
-    let n = lx.len() as f64;
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let num: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let den: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
-    num / den
-}
-
 #[test]
 fn tikhonov_full_solution_is_order_epsilon_close_to_the_reduced_one() {
     let on: Vec<Run> = (0..5).map(|k| tikhonov_run(k, true)).collect();
     let eps: Vec<f64> = on.iter().map(|r| r.epsilon).collect();
     let slow: Vec<f64> = on.iter().map(|r| r.slow_error).collect();
     let fast: Vec<f64> = on.iter().map(|r| r.fast_error).collect();
-    let s_slow = slope(&eps, &slow);
-    let s_fast = slope(&eps, &fast);
+    let s_slow = common::log_log_slope(&eps, &slow);
+    let s_fast = common::log_log_slope(&eps, &fast);
     println!(
         "ε {eps:?}\nmax|q − q̄| {slow:?} slope {s_slow:.3}\nmax|ξ − ξ̄| (t ≥ 0.5 s) {fast:?} slope {s_fast:.3}"
     );
@@ -131,7 +121,7 @@ fn tikhonov_full_solution_is_order_epsilon_close_to_the_reduced_one() {
     // (The joints still follow q̄ exactly: with exact feedback linearization, q̈ = ū.)
     let off: Vec<Run> = (0..5).map(|k| tikhonov_run(k, false)).collect();
     let fast_off: Vec<f64> = off.iter().map(|r| r.fast_error).collect();
-    let s_off = slope(&eps, &fast_off);
+    let s_off = common::log_log_slope(&eps, &fast_off);
     println!("stabilizer off: max|ξ − ξ̄| {fast_off:?} slope {s_off:.3}");
     assert!(
         s_off < 0.3,

@@ -3,6 +3,7 @@
 
 use basedamp::model::{BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, State};
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
+use proptest::prelude::*;
 
 /// A model with varied links (distributed mass, friction) and a base whose DOF alternate
 /// between translations along tilted directions and rotations about offset pivots.
@@ -109,4 +110,20 @@ pub fn velocity_terms<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
         .chain(b.base.coupling.iter())
         .copied()
         .collect()
+}
+
+/// Flat random states in [−2, 2] (see [`state_from`]).
+pub fn states(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-2.0..2.0f64, n)
+}
+
+/// Least-squares slope of `ln y` against `ln x`: a fitted convergence order.
+pub fn log_log_slope(xs: &[f64], ys: &[f64]) -> f64 {
+    let lx: Vec<f64> = xs.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = ys.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    let num: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let den: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
+    num / den
 }
