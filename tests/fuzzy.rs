@@ -5,7 +5,7 @@ use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
     sum_squared_error, train,
 };
-use basedamp::fuzzy::{FuzzyError, MembershipFn, Tsk, fis};
+use basedamp::fuzzy::{FuzzyError, Linear, MembershipFn, Tsk, fis};
 use basedamp::integrate::Flow;
 use proptest::prelude::*;
 use std::path::PathBuf;
@@ -468,4 +468,123 @@ fn separated_grid_sums_equal_the_rule_by_rule_sums() {
             "{x:?}: {a} vs {b}"
         );
     }
+}
+
+/// A small xorshift generator: the accuracy sweeps need millions of cases, more than
+/// proptest's shrinking machinery is for.
+fn uniform(seed: &mut u64) -> f64 {
+    *seed ^= *seed << 13;
+    *seed ^= *seed >> 7;
+    *seed ^= *seed << 17;
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The documented bound of `pow_abs`: relative error at most `2e-15 + 6e-16 |y ln x|`.
+fn pow_bound(x: f64, y: f64) -> f64 {
+    2e-15 + 6e-16 * (y * x.ln()).abs()
+}
+
+#[test]
+fn pow_abs_meets_its_error_bound_against_the_platform_pow() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15;
+    let (mut worst, mut checked) = (0.0f64, 0);
+    for k in 0..3_000_000 {
+        // Bases over 2^±60 and, every other case, within 10% of 1 where ln x is small.
+        let x = if k % 2 == 0 {
+            ((uniform(&mut seed) - 0.5) * 120.0).exp2()
+        } else {
+            1.0 + (uniform(&mut seed) - 0.5) * 0.2
+        };
+        let y = uniform(&mut seed) * 30.0;
+        let reference = x.powf(y);
+        if !(1e-300..1e300).contains(&reference) {
+            continue;
+        }
+        let err = (basedamp::fuzzy::pow_abs(x, y) / reference - 1.0).abs();
+        worst = worst.max(err / pow_bound(x, y));
+        checked += 1;
+    }
+    assert!(checked > 2_000_000);
+    assert!(worst <= 1.0, "worst error is {worst} times the bound");
+    // Below the 1e-12 the fuzzy evaluation promises even at the fast path's |y ln x| = 700.
+    assert!(pow_bound(std::f64::consts::E, 700.0) < 4.3e-13);
+    println!("worst error: {worst:.3} of the bound");
+}
+
+#[test]
+fn pow_abs_special_cases_follow_the_platform_pow() {
+    use basedamp::fuzzy::pow_abs;
+    let cases = [
+        (0.0, 2.5),
+        (-0.0, 2.5),
+        (0.0, 0.0),
+        (f64::INFINITY, 3.1),
+        (f64::MIN_POSITIVE / 8.0, 0.3), // subnormal base
+        (1e-200, 5.3),                  // underflows past e^-700
+        (1e200, 5.3),                   // overflows past e^700
+        (1.0, 7.7),
+        (2.0, -1.5),
+    ];
+    for (x, y) in cases {
+        let (got, want) = (pow_abs(x, y), x.abs().powf(y));
+        assert!(
+            got == want || (got / want - 1.0).abs() < pow_bound(x.abs(), y),
+            "{x}^{y}: {got} vs {want}"
+        );
+    }
+    assert!(pow_abs(f64::NAN, 2.0).is_nan());
+    assert!((pow_abs(-0.5, 3.3) / 0.5f64.powf(3.3) - 1.0).abs() < pow_bound(0.5, 3.3));
+}
+
+#[test]
+fn trained_bells_evaluate_within_1e_12_of_the_powf_evaluation() {
+    // Non-integer slopes take the table-driven power; the reference takes one powf per bell.
+    let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+    let mut seed = 7;
+    for i in 0..2 {
+        for m in 0..5 {
+            let MembershipFn::Bell { a, b, c } = fis.inputs()[i].mfs[m] else {
+                unreachable!()
+            };
+            let bell = MembershipFn::bell(
+                a * (0.8 + 0.4 * uniform(&mut seed)),
+                b + 0.9 * uniform(&mut seed) + 0.05,
+                c + 0.1 * (uniform(&mut seed) - 0.5),
+            );
+            fis.set_membership(i, m, bell.unwrap()).unwrap();
+        }
+    }
+    for (k, c) in fis.consequents_mut().iter_mut().enumerate() {
+        *c = Linear {
+            coeffs: [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()],
+            constant: k as f64 * 0.1 - 1.0,
+        };
+    }
+    let reference = |x: &[f64; 2]| {
+        let mu: [[f64; 5]; 2] = std::array::from_fn(|i| {
+            std::array::from_fn(|m| match fis.inputs()[i].mfs[m] {
+                MembershipFn::Bell { a, b, c } => {
+                    1.0 / (1.0 + ((x[i] - c) / a).abs().powf(2.0 * b))
+                }
+                _ => unreachable!(),
+            })
+        });
+        let (mut sw, mut swf) = (0.0, 0.0);
+        for rule in fis.rules() {
+            let w = fis.firing(rule, &mu);
+            sw += w;
+            swf += w * fis.consequents()[rule.consequent].eval(x);
+        }
+        swf / sw
+    };
+    let mut worst = 0.0f64;
+    for _ in 0..20_000 {
+        let x = [
+            (uniform(&mut seed) - 0.5) * 3.0,
+            (uniform(&mut seed) - 0.5) * 6.0,
+        ];
+        let want = reference(&x);
+        worst = worst.max((fis.eval(&x) - want).abs() / want.abs().max(1.0));
+    }
+    assert!(worst < 1e-12, "worst relative difference {worst:e}");
 }

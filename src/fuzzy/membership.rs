@@ -3,6 +3,7 @@
 //! evaluation is total: finite inputs give values in `[0, 1]`, never NaN.
 
 use super::FuzzyError;
+use super::power::pow_abs;
 
 /// A membership function of one input.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -270,16 +271,19 @@ impl MembershipFn {
 }
 
 /// `|t|^(2b)`: the one transcendental of the bell. Integer slopes up to 16 (the common
-/// initial `b = 2`, and many hand-designed systems) take exact repeated multiplication
-/// (`powi`, 2.3× faster than `powf` in a 25-rule evaluation); others `powf`, which the
-/// platform's table-driven `pow` already makes about 13 ns (an inline `exp(b ln t²)` by
-/// polynomials was tried and measured twice as slow, see BENCHMARKS.md).
+/// initial `b = 2`, and many hand-designed systems) take exact repeated multiplication;
+/// others the table-driven [`pow_abs`] (relative error below `2e-15 + 6e-16 |2b ln t|`).
 #[inline]
 fn bell_power(t: f64, b: f64) -> f64 {
-    // A cast, not `trunc`: without SSE4.1 `trunc` is a library call.
-    if b <= 16.0 && b == (b as i32) as f64 {
+    if small_integer(b) {
         (t * t).powi(b as i32)
     } else {
-        t.abs().powf(2.0 * b)
+        pow_abs(t, 2.0 * b)
     }
+}
+
+/// `b ∈ {1, …, 16}` (a cast, not `trunc`: without SSE4.1 `trunc` is a library call).
+#[inline]
+fn small_integer(b: f64) -> bool {
+    b <= 16.0 && b == (b as i32) as f64
 }

@@ -6,10 +6,12 @@ pub mod anfis;
 mod controller;
 pub mod fis;
 mod membership;
+mod power;
 mod tsk;
 
 pub use controller::FuzzyTracking;
 pub use membership::MembershipFn;
+pub use power::pow_abs;
 pub use tsk::{Input, Linear, PAPER_LABELS, Rule, Tsk};
 
 use std::fmt;

@@ -1,0 +1,165 @@
+//! `x^y` for `x ≥ 0`: the one transcendental of the bell membership function, computed as
+//! `exp(y ln x)` with table-driven reductions of both the logarithm and the exponential.
+//!
+//! The platform `pow` is correctly rounded and pays for it (double-double logarithm,
+//! special cases, a call); the ten powers of a 25-rule evaluation need neither. Here:
+//!
+//! * `ln x = e ln 2 + ln c + ln(1 + r)` with `x = 2^e m`, `m ∈ [0.6875, 1.375)`, `c` the
+//!   centre of one of 128 bins of `m` (a table of `c`, `1/c` and `ln c`),
+//!   `r = (m − c)/c`, `|r| < 2⁻⁸`, and `ln(1 + r)` by its Taylor polynomial of degree 6
+//!   (truncation below `3e-18`).
+//! * `exp z = 2^(k/128) e^s` with `k = round(128 z / ln 2)`, `|s| ≤ ln 2 / 256`, `2^(j/128)`
+//!   from a table and `e^s` by its Taylor polynomial of degree 5 (truncation below `6e-19`).
+//!
+//! Both `ln 2` products use the classic two-part constant (32 leading bits exact). What is
+//! left is rounding: of `z = y ln x` itself, and of the tables (within 3 ulp, computed at
+//! compile time by series). The relative error of the result is at most
+//! `2e-15 + 6e-16 |y ln x|` (checked against the platform `pow` over three million cases in
+//! `tests/fuzzy.rs`, the worst at 0.72 of it): below `1e-14` for `|y ln x| ≤ 13` (a bell at
+//! `μ ≥ 2e-6`) and `4.2e-13` at the largest `|y ln x| = 700` of the fast path. Outside
+//! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
+//!
+//! Speed: 7.6 ns against the platform's 10.5 ns (one call, this machine). The arithmetic
+//! (about 40 floating-point operations) saturates the two scalar FP ports; see
+//! BENCHMARKS.md for why ten of them do not go faster without wider vector units.
+//!
+//! The tables are computed at compile time (`const fn`, below), not pasted as literals.
+
+/// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants).
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+
+/// Bins per octave of both tables.
+const BITS: u32 = 7;
+const BINS: usize = 1 << BITS;
+
+const MANTISSA: u64 = (1 << 52) - 1;
+
+/// `ln v` for `v ∈ [0.7, 1.5]` by `2 atanh((v − 1)/(v + 1))`, at compile time.
+const fn ln_series(v: f64) -> f64 {
+    let s = (v - 1.0) / (v + 1.0);
+    let s2 = s * s;
+    let mut term = s;
+    let mut sum = 0.0;
+    let mut k = 0;
+    while k < 40 {
+        sum += term / (2 * k + 1) as f64;
+        term *= s2;
+        k += 1;
+    }
+    2.0 * sum
+}
+
+/// `e^v` for `|v| ≤ 1` by its Taylor series, at compile time.
+const fn exp_series(v: f64) -> f64 {
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    let mut k = 1;
+    while k < 30 {
+        term *= v / k as f64;
+        sum += term;
+        k += 1;
+    }
+    sum
+}
+
+/// Where the logarithm's reduction starts: `x = 2^e m` with `m ∈ [0.6875, 1.375)`, so that
+/// near `x = 1` (where `ln x` is small) `e = 0` and nothing cancels.
+const LOG_OFFSET: u64 = 0x3fe6_0000_0000_0000;
+
+/// `(c, 1/c, ln c)` per bin of `m`, `c` the bin's centre (a double, so `m − c` is exact).
+const LOG_TABLE: [(f64, f64, f64); BINS] = {
+    let mut t = [(0.0, 0.0, 0.0); BINS];
+    let mut i = 0;
+    while i < BINS {
+        let c = f64::from_bits(LOG_OFFSET + ((2 * i as u64 + 1) << (51 - BITS)));
+        t[i] = (c, 1.0 / c, ln_series(c));
+        i += 1;
+    }
+    t
+};
+
+/// `2^(j/128)` for `j = 0, …, 127`.
+const EXP_TABLE: [f64; BINS] = {
+    let mut t = [0.0; BINS];
+    let mut j = 0;
+    while j < BINS {
+        t[j] = exp_series(j as f64 * std::f64::consts::LN_2 / BINS as f64);
+        j += 1;
+    }
+    t
+};
+
+/// `x^y` for `x ≥ 0` (and any `y`), to the relative accuracy documented in the module
+/// docs. For `x < 0` it returns `|x|^y` (the bell only ever raises `|t|`).
+///
+/// ```
+/// use basedamp::fuzzy::pow_abs;
+/// let p = pow_abs(0.37, 4.3);
+/// assert!((p / 0.37f64.powf(4.3) - 1.0).abs() < 1e-13);
+/// ```
+#[inline]
+pub fn pow_abs(x: f64, y: f64) -> f64 {
+    let bits = x.to_bits() & !(1 << 63);
+    // Normal, finite and non-zero `|x|` only: the exponent field in 1..=2046.
+    if bits.wrapping_sub(1 << 52) >= (0x7ff << 52) - (1 << 52) {
+        return x.abs().powf(y);
+    }
+    let tmp = bits.wrapping_sub(LOG_OFFSET);
+    let z = y * ln_reduced(bits, tmp, ((tmp as i64) >> 52) as f64);
+    if z.abs() > 700.0 {
+        return x.abs().powf(y);
+    }
+    exp_reduced(z)
+}
+
+/// `ln x` from the bits of a positive normal `x`, their offset `tmp = bits − LOG_OFFSET`
+/// and the exponent `e` that `tmp` holds.
+#[inline(always)]
+fn ln_reduced(bits: u64, tmp: u64, e: f64) -> f64 {
+    let (c, invc, lnc) = LOG_TABLE[((tmp >> (52 - BITS)) as usize) & (BINS - 1)];
+    let m = f64::from_bits(bits.wrapping_sub(tmp & !MANTISSA));
+    // `m − c` is exact, so `r` carries no absolute error of order 1 ulp (as `m/c − 1`
+    // would without a fused multiply-add).
+    let r = (m - c) * invc;
+    // ln(1 + r) − r by Estrin's scheme (short dependency chains: ten of these run at once).
+    let r2 = r * r;
+    let tail =
+        r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * ((-0.25 + r * (1.0 / 5.0)) + r2 * (-1.0 / 6.0)));
+    (e * LN2_HI + lnc) + (r + (tail + e * LN2_LO))
+}
+
+/// `e^z` for `|z| ≤ 700`.
+#[inline(always)]
+fn exp_reduced(z: f64) -> f64 {
+    // Round 128 z / ln 2 to an integer by the 1.5·2⁵² shifter (no SSE4.1 `round` needed).
+    const SHIFTER: f64 = 6755399441055744.0;
+    let shifted = z * (BINS as f64 / std::f64::consts::LN_2) + SHIFTER;
+    let k = shifted.to_bits().wrapping_sub(SHIFTER.to_bits());
+    let kf = shifted - SHIFTER;
+    let s = (z - kf * (LN2_HI / BINS as f64)) - kf * (LN2_LO / BINS as f64);
+    let s2 = s * s;
+    let es = (1.0 + s) + s2 * ((0.5 + s * (1.0 / 6.0)) + s2 * (1.0 / 24.0 + s * (1.0 / 120.0)));
+    // 2^(k/128) = 2^⌊k/128⌋ · 2^((k mod 128)/128): add the octave to the exponent field
+    // (`(k << 45)` with the mantissa bits cleared is `⌊k/128⌋ << 52`, also for negative k).
+    let table = EXP_TABLE[(k as usize) & (BINS - 1)].to_bits();
+    f64::from_bits(table.wrapping_add((k << (52 - BITS)) & !MANTISSA)) * es
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The compile-time tables against the platform's `ln` and `exp2`.
+    #[test]
+    fn tables_are_accurate_to_a_few_ulp() {
+        for (c, invc, lnc) in LOG_TABLE {
+            assert_eq!(invc, 1.0 / c);
+            assert!((lnc - c.ln()).abs() <= 3.0 * f64::EPSILON * c.ln().abs().max(1e-3));
+        }
+        for (j, t) in EXP_TABLE.iter().enumerate() {
+            let want = (j as f64 / BINS as f64).exp2();
+            assert!((t - want).abs() <= 3.0 * f64::EPSILON * want);
+        }
+    }
+}
