@@ -588,3 +588,26 @@ fn trained_bells_evaluate_within_1e_12_of_the_powf_evaluation() {
     }
     assert!(worst < 1e-12, "worst relative difference {worst:e}");
 }
+
+#[test]
+fn pow_abs_grid_redoes_only_the_lanes_outside_the_fast_path() {
+    use basedamp::fuzzy::{pow_abs, pow_abs_grid};
+    // One row of ordinary lanes, one mixing every fallback case among ordinary ones.
+    let x = [
+        [0.3, 1.7, 2.5, 0.01, 9.0],
+        [0.0, 1e-200, 0.8, f64::INFINITY, -1.3],
+    ];
+    let y = [[4.2, 4.2, 3.9, 5.1, 2.2], [3.0, 5.3, 4.4, 2.0, 3.3]];
+    let p = pow_abs_grid(&x, &y);
+    for i in 0..2 {
+        for k in 0..5 {
+            let want = x[i][k].abs().powf(y[i][k]);
+            assert!(
+                p[i][k] == want || (p[i][k] / want - 1.0).abs() < pow_bound(x[i][k].abs(), y[i][k]),
+                "lane ({i}, {k}): {} vs {want}",
+                p[i][k]
+            );
+            assert_eq!(p[i][k], pow_abs(x[i][k], y[i][k]));
+        }
+    }
+}

@@ -3,7 +3,7 @@
 //! distance from the slow manifold and `η̇ = ẋ_b` (`ζ₁ = η/ε²`, `ζ₂ = ẋ_b/ε`).
 
 use super::riccati::{RiccatiError, lqr};
-use crate::model::llt;
+use crate::model::ldlt;
 use crate::perturbation::SlowFast;
 use nalgebra::{DMatrix, SMatrix, SVector};
 
@@ -132,7 +132,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         let lambda = self.regularization * sf.authority_scale;
         let lambda2 = lambda * lambda;
         let g = h * h.transpose() + SMatrix::<f64, P, P>::identity() * lambda2;
-        match llt(&g) {
+        match ldlt(&g) {
             Some(c) => h.transpose() * c.solve(v),
             // Only when λ = 0 and H loses rank: no authority, no command.
             None => SVector::zeros(),

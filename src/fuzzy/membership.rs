@@ -284,6 +284,6 @@ fn bell_power(t: f64, b: f64) -> f64 {
 
 /// `b ∈ {1, …, 16}` (a cast, not `trunc`: without SSE4.1 `trunc` is a library call).
 #[inline]
-fn small_integer(b: f64) -> bool {
+pub(crate) fn small_integer(b: f64) -> bool {
     b <= 16.0 && b == (b as i32) as f64
 }

@@ -11,7 +11,7 @@ mod tsk;
 
 pub use controller::FuzzyTracking;
 pub use membership::MembershipFn;
-pub use power::pow_abs;
+pub use power::{pow_abs, pow_abs_grid};
 pub use tsk::{Input, Linear, PAPER_LABELS, Rule, Tsk};
 
 use std::fmt;

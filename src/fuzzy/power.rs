@@ -19,9 +19,9 @@
 //! `μ ≥ 2e-6`) and `4.2e-13` at the largest `|y ln x| = 700` of the fast path. Outside
 //! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
 //!
-//! Speed: 7.6 ns against the platform's 10.5 ns (one call, this machine). The arithmetic
-//! (about 40 floating-point operations) saturates the two scalar FP ports; see
-//! BENCHMARKS.md for why ten of them do not go faster without wider vector units.
+//! Speed: 7.6 ns against the platform's 10.5 ns for one call on this machine; the ten of a
+//! 25-rule evaluation through [`pow_abs_grid`] about 5.7 ns each. The arithmetic (about 40
+//! floating-point operations per power) is what costs: see BENCHMARKS.md.
 //!
 //! The tables are computed at compile time (`const fn`, below), not pasted as literals.
 
@@ -98,25 +98,65 @@ const EXP_TABLE: [f64; BINS] = {
 /// let p = pow_abs(0.37, 4.3);
 /// assert!((p / 0.37f64.powf(4.3) - 1.0).abs() < 1e-13);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn pow_abs(x: f64, y: f64) -> f64 {
-    let bits = x.to_bits() & !(1 << 63);
-    // Normal, finite and non-zero `|x|` only: the exponent field in 1..=2046.
-    if bits.wrapping_sub(1 << 52) >= (0x7ff << 52) - (1 << 52) {
-        return x.abs().powf(y);
-    }
-    let tmp = bits.wrapping_sub(LOG_OFFSET);
-    let z = y * ln_reduced(bits, tmp, ((tmp as i64) >> 52) as f64);
-    if z.abs() > 700.0 {
-        return x.abs().powf(y);
-    }
-    exp_reduced(z)
+    pow_abs_grid(&[[x]], &[[y]])[0][0]
 }
 
-/// `ln x` from the bits of a positive normal `x`, their offset `tmp = bits − LOG_OFFSET`
-/// and the exponent `e` that `tmp` holds.
+/// [`pow_abs`] elementwise over an `I × M` array (the bells of a grid partition), written
+/// stage by stage over all the elements so that the compiler pairs them into packed
+/// instructions: for the paper's 2 × 5 bells about 1.5× faster than one at a time. Elements
+/// outside the fast path are redone by the platform `pow` after the packed stages.
 #[inline(always)]
-fn ln_reduced(bits: u64, tmp: u64, e: f64) -> f64 {
+pub fn pow_abs_grid<const I: usize, const M: usize>(
+    x: &[[f64; M]; I],
+    y: &[[f64; M]; I],
+) -> [[f64; M]; I] {
+    let mut bits = [[0u64; M]; I];
+    let mut fast = [[true; M]; I];
+    let mut z = [[0.0; M]; I];
+    for i in 0..I {
+        for k in 0..M {
+            let b = x[i][k].to_bits() & !(1 << 63);
+            // Normal, finite and non-zero `|x|` only: the exponent field in 1..=2046.
+            fast[i][k] = b.wrapping_sub(1 << 52) < (0x7ff << 52) - (1 << 52);
+            bits[i][k] = if fast[i][k] { b } else { 1.0f64.to_bits() };
+        }
+    }
+    for i in 0..I {
+        for k in 0..M {
+            z[i][k] = y[i][k] * ln_normal(bits[i][k]);
+        }
+    }
+    let mut out = [[0.0; M]; I];
+    let mut all_fast = true;
+    for i in 0..I {
+        for k in 0..M {
+            fast[i][k] &= z[i][k].abs() <= 700.0;
+            all_fast &= fast[i][k];
+            out[i][k] = exp_reduced(if fast[i][k] { z[i][k] } else { 0.0 });
+        }
+    }
+    if !all_fast {
+        for i in 0..I {
+            for k in 0..M {
+                if !fast[i][k] {
+                    out[i][k] = x[i][k].abs().powf(y[i][k]);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// `ln x` from the bits of a positive normal `x`.
+#[inline(always)]
+fn ln_normal(bits: u64) -> f64 {
+    let tmp = bits.wrapping_sub(LOG_OFFSET);
+    // The exponent `tmp` holds (12-bit two's complement), as a double by the 2⁵² trick:
+    // no 64-bit integer conversion, which SSE2 lacks for packed lanes.
+    let biased = ((tmp >> 52) + 2048) & 4095;
+    let e = f64::from_bits(0x4330_0000_0000_0000 | biased) - (4503599627370496.0 + 2048.0);
     let (c, invc, lnc) = LOG_TABLE[((tmp >> (52 - BITS)) as usize) & (BINS - 1)];
     let m = f64::from_bits(bits.wrapping_sub(tmp & !MANTISSA));
     // `m − c` is exact, so `r` carries no absolute error of order 1 ulp (as `m/c − 1`

@@ -1,6 +1,8 @@
 //! First-order Takagi–Sugeno–Kang systems over `I` inputs with `M` membership functions per
 //! input: product t-norm, weighted-average defuzzification, linear consequents.
 
+use super::membership::small_integer;
+use super::power::pow_abs_grid;
 use super::{FuzzyError, MembershipFn};
 
 /// A linear consequent `f(x) = Σ pᵢ xᵢ + r` (MATLAB `linear [p₁ … p_I r]`; a `constant`
@@ -296,16 +298,38 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         &mut self.inputs[input].mfs[mf]
     }
 
-    /// Membership degrees of every function at `x`.
+    /// Membership degrees of every function at `x`. When every function is a bell and some
+    /// slope is not a small integer, the powers are computed together ([`pow_abs_grid`]).
     #[inline]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        let mut mu = [[0.0; M]; I];
+        let mut t = [[0.0; M]; I];
+        let mut two_b = [[0.0; M]; I];
+        let (mut all_bells, mut fractional) = (true, false);
         for i in 0..I {
             for m in 0..M {
-                mu[i][m] = self.inputs[i].mfs[m].eval(x[i]);
+                if let MembershipFn::Bell { a, b, c } = self.inputs[i].mfs[m] {
+                    t[i][m] = (x[i] - c) / a;
+                    two_b[i][m] = 2.0 * b;
+                    fractional |= !small_integer(b);
+                } else {
+                    all_bells = false;
+                }
             }
         }
-        mu
+        if !all_bells {
+            return std::array::from_fn(|i| {
+                std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
+            });
+        }
+        let p = if fractional {
+            pow_abs_grid(&t, &two_b)
+        } else {
+            // Every slope a small integer: exact repeated multiplication.
+            std::array::from_fn(|i| {
+                std::array::from_fn(|m| (t[i][m] * t[i][m]).powi((two_b[i][m] * 0.5) as i32))
+            })
+        };
+        std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
     }
 
     /// The firing strength of rule `r` from precomputed memberships.

@@ -16,10 +16,10 @@
 //! ```
 //!
 //! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
-//! only Cholesky factors of the SPD blocks `M_bb` and `S`.
+//! only factorizations (LDLᵀ) of the SPD blocks `M_bb` and `S`.
 
-use crate::model::{Bias, MassBlocks, MassFactor, Terms, llt};
-use nalgebra::{Cholesky, Const, SMatrix, SVector};
+use crate::model::{Bias, Ldlt, MassBlocks, MassFactor, Terms, ldlt};
+use nalgebra::{SMatrix, SVector};
 
 /// The blocks of the inverse mass matrix, eq. (5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,9 +35,9 @@ pub struct InverseBlocks<const N: usize, const P: usize> {
 impl<const N: usize, const P: usize> InverseBlocks<N, P> {
     /// The blocks from a mass factorization.
     pub fn new(f: &MassFactor<N, P>) -> Self {
-        let h11 = f.chol_schur.inverse();
+        let h11 = f.ldl_schur.inverse();
         let h12 = -h11 * f.bb_inv_rbt.transpose();
-        let h22 = f.chol_bb.inverse() + f.bb_inv_rbt * h11 * f.bb_inv_rbt.transpose();
+        let h22 = f.ldl_bb.inverse() + f.bb_inv_rbt * h11 * f.bb_inv_rbt.transpose();
         Self { h11, h12, h22 }
     }
 
@@ -49,7 +49,7 @@ impl<const N: usize, const P: usize> InverseBlocks<N, P> {
 
 /// `H22^a = M_bb⁻¹`, the Schur complement of eq. (12).
 pub fn h22a<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, P, P> {
-    f.chol_bb.inverse()
+    f.ldl_bb.inverse()
 }
 
 /// `H^a = −M_bb⁻¹ M_rbᵀ`, the input matrix of the base in eq. (12).
@@ -65,8 +65,8 @@ pub fn ha<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, 
 pub struct FeedbackLinearization<const N: usize, const P: usize> {
     /// The mass blocks at this state.
     pub mass: MassBlocks<N, P>,
-    /// Cholesky factor of `M_bb`.
-    pub chol_bb: Cholesky<f64, Const<P>>,
+    /// LDLᵀ factorization of `M_bb`.
+    pub ldl_bb: Ldlt<P>,
     /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a`.
     pub bb_inv_rbt: SMatrix<f64, P, N>,
     /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
@@ -92,12 +92,12 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
         c_arm: &SVector<f64, N>,
         c_base: &SVector<f64, P>,
     ) -> Option<Self> {
-        let chol_bb = llt(&mass.m_bb)?;
-        let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
-        let base_drift = chol_bb.solve(c_base);
+        let ldl_bb = ldlt(&mass.m_bb)?;
+        let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
+        let base_drift = ldl_bb.solve(c_base);
         Some(Self {
             mass: *mass,
-            chol_bb,
+            ldl_bb,
             bb_inv_rbt,
             drift_torque: c_arm - mass.m_rb * base_drift,
             base_drift,

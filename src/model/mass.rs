@@ -1,6 +1,6 @@
 //! The mass matrix of eq. (4) kept as its blocks, and its block (Schur) factorization.
 
-use nalgebra::{Cholesky, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 
 /// The blocks of the mass matrix `M(X) = [M_r M_rb; M_rbᵀ M_bb]` of eq. (4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,19 +26,19 @@ impl<const N: usize, const P: usize> MassBlocks<N, P> {
         )
     }
 
-    /// Factor by block elimination: Cholesky of `M_bb`, then of the Schur complement
+    /// Factor by block elimination: LDLᵀ of `M_bb`, then of the Schur complement
     /// `S = M_r − M_rb M_bb⁻¹ M_rbᵀ`. Returns `None` when either block is not positive
     /// definite (which for a valid model only happens at non-finite states).
     pub fn factor(&self) -> Option<MassFactor<N, P>> {
-        let chol_bb = llt(&self.m_bb)?;
-        let bb_inv_rbt = chol_bb.solve(&self.m_rb.transpose());
+        let ldl_bb = ldlt(&self.m_bb)?;
+        let bb_inv_rbt = ldl_bb.solve(&self.m_rb.transpose());
         let schur = self.m_r - self.m_rb * bb_inv_rbt;
-        // Symmetrize: rounding leaves a 1-ulp asymmetry that Cholesky would ignore anyway.
+        // Symmetrize: rounding leaves a 1-ulp asymmetry that the factorization would ignore.
         let schur = (schur + schur.transpose()) * 0.5;
-        let chol_schur = llt(&schur)?;
+        let ldl_schur = ldlt(&schur)?;
         Some(MassFactor {
-            chol_bb,
-            chol_schur,
+            ldl_bb,
+            ldl_schur,
             schur,
             bb_inv_rbt,
         })
@@ -49,10 +49,10 @@ impl<const N: usize, const P: usize> MassBlocks<N, P> {
 /// inverse-mass blocks `H_ij` of eq. (5) follow without inverting the full matrix.
 #[derive(Debug, Clone)]
 pub struct MassFactor<const N: usize, const P: usize> {
-    /// Cholesky factor of `M_bb`.
-    pub chol_bb: Cholesky<f64, nalgebra::Const<P>>,
-    /// Cholesky factor of the Schur complement `S`.
-    pub chol_schur: Cholesky<f64, nalgebra::Const<N>>,
+    /// LDLᵀ factorization of `M_bb`.
+    pub ldl_bb: Ldlt<P>,
+    /// LDLᵀ factorization of the Schur complement `S`.
+    pub ldl_schur: Ldlt<N>,
     /// The Schur complement `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (equal to `H11⁻¹`).
     pub schur: SMatrix<f64, N, N>,
     /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a` of eq. (12).
@@ -67,40 +67,110 @@ impl<const N: usize, const P: usize> MassFactor<N, P> {
         r_base: &SVector<f64, P>,
     ) -> (SVector<f64, N>, SVector<f64, P>) {
         // Eliminate the base rows: S a = r_arm − M_rb M_bb⁻¹ r_base.
-        let bb_inv_rb = self.chol_bb.solve(r_base);
+        let bb_inv_rb = self.ldl_bb.solve(r_base);
         let a = self
-            .chol_schur
+            .ldl_schur
             .solve(&(r_arm - self.bb_inv_rbt.transpose() * r_base));
         let b = bb_inv_rb - self.bb_inv_rbt * a;
         (a, b)
     }
 }
 
-/// Cholesky factorization of a small symmetric matrix (its lower triangle is read), by the
-/// plain `LLᵀ` recurrence over fixed-size loops: several times faster than the general
-/// column-operation code for the 1×1 to 6×6 blocks of the hot paths. `None` unless every
-/// pivot is positive (so also for NaN).
+/// The factorization `A = L D Lᵀ` (unit lower-triangular `L`, diagonal `D > 0`) of a small
+/// symmetric positive definite matrix, with the reciprocals of `D` kept so that solves
+/// multiply instead of divide.
+///
+/// No square roots: each pivot costs one division, and the pivots form a serial chain, so
+/// for the 1×1 to 6×6 blocks of the hot paths that chain's latency is most of the cost.
+/// Written as plain fixed-size loops, several times faster than nalgebra's general
+/// column-operation `Cholesky` (tested against it in `tests/inverse.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ldlt<const D: usize> {
+    /// The strict lower triangle of `L` (its unit diagonal and upper triangle are not stored
+    /// as such: those entries are zero here).
+    l: SMatrix<f64, D, D>,
+    d: SVector<f64, D>,
+    inv_d: SVector<f64, D>,
+}
+
+/// Factor `a` (its lower triangle is read). `None` unless every pivot is positive (so also
+/// for NaN entries): `a` is then not positive definite.
 #[inline]
-pub fn llt<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<Cholesky<f64, nalgebra::Const<D>>> {
-    let mut l = *a;
+pub fn ldlt<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<Ldlt<D>> {
+    let mut l = SMatrix::<f64, D, D>::zeros();
+    let mut d = SVector::<f64, D>::zeros();
+    let mut inv_d = SVector::<f64, D>::zeros();
+    // `w[(i, k)] = L_ik d_k`, kept to save a multiplication per term.
+    let mut w = SMatrix::<f64, D, D>::zeros();
     for j in 0..D {
-        let mut d = l[(j, j)];
+        let mut dj = a[(j, j)];
         for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
+            dj -= w[(j, k)] * l[(j, k)];
         }
-        if d.is_nan() || d <= 0.0 {
+        if dj.is_nan() || dj <= 0.0 {
             return None;
         }
-        let ljj = d.sqrt();
-        l[(j, j)] = ljj;
+        d[j] = dj;
+        inv_d[j] = 1.0 / dj;
         for i in j + 1..D {
-            let mut s = l[(i, j)];
+            let mut s = a[(i, j)];
             for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
+                s -= w[(i, k)] * l[(j, k)];
             }
-            l[(i, j)] = s / ljj;
+            w[(i, j)] = s;
+            l[(i, j)] = s * inv_d[j];
         }
     }
-    // The strict upper triangle is left as it was: nalgebra's solves read only `L`.
-    Some(Cholesky::pack_dirty(l))
+    Some(Ldlt { l, d, inv_d })
+}
+
+impl<const D: usize> Ldlt<D> {
+    /// The Cholesky factor `L D^½` (lower triangular), for comparison and display; the
+    /// solves do not use it.
+    pub fn cholesky_factor(&self) -> SMatrix<f64, D, D> {
+        SMatrix::from_fn(|i, j| {
+            let unit = if i == j { 1.0 } else { self.l[(i, j)] };
+            unit * self.d[j].sqrt()
+        })
+    }
+
+    /// The pivots `D`.
+    pub fn pivots(&self) -> SVector<f64, D> {
+        self.d
+    }
+
+    /// Solve `A X = B` in place, column by column (`L y = b`, `z = D⁻¹ y`, `Lᵀ x = z`).
+    #[inline]
+    pub fn solve_mut<const C: usize>(&self, b: &mut SMatrix<f64, D, C>) {
+        for c in 0..C {
+            for i in 0..D {
+                let mut s = b[(i, c)];
+                for k in 0..i {
+                    s -= self.l[(i, k)] * b[(k, c)];
+                }
+                b[(i, c)] = s;
+            }
+            for i in (0..D).rev() {
+                let mut s = b[(i, c)] * self.inv_d[i];
+                for k in i + 1..D {
+                    s -= self.l[(k, i)] * b[(k, c)];
+                }
+                b[(i, c)] = s;
+            }
+        }
+    }
+
+    /// `A⁻¹ B`.
+    #[inline]
+    pub fn solve<const C: usize>(&self, b: &SMatrix<f64, D, C>) -> SMatrix<f64, D, C> {
+        let mut x = *b;
+        self.solve_mut(&mut x);
+        x
+    }
+
+    /// `A⁻¹`.
+    #[inline]
+    pub fn inverse(&self) -> SMatrix<f64, D, D> {
+        self.solve(&SMatrix::identity())
+    }
 }

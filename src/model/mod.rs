@@ -18,7 +18,7 @@ mod paper;
 mod planar;
 mod validate;
 
-pub use mass::{MassBlocks, MassFactor, llt};
+pub use mass::{Ldlt, MassBlocks, MassFactor, ldlt};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 

@@ -7,9 +7,9 @@
 //! `[1, a_y, −a_x]`, a prismatic axis along unit `e` has `[0, e_x, e_y]`.
 
 use super::validate::{finite, non_negative, positive, symmetric_definite};
-use super::{ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms};
+use super::{ArmBias, BaseBias, BaseManipulator, Bias, Ldlt, MassBlocks, State, Terms, ldlt};
 use crate::error::ModelError;
-use nalgebra::{Cholesky, Const, SMatrix, SVector, Vector2, Vector3};
+use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
 type Vec2 = Vector2<f64>;
 
@@ -164,7 +164,7 @@ pub struct PlanarArmOnBase<const N: usize, const P: usize> {
     base: PlanarBase<P>,
     gravity: Vec2,
     spring_rest: SVector<f64, P>,
-    stiffness_chol: Cholesky<f64, Const<P>>,
+    stiffness_chol: Ldlt<P>,
     compliance: SMatrix<f64, P, P>,
 }
 
@@ -344,11 +344,10 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         finite("arm mount", 1, base.mount.y)?;
         finite("gravity", 0, gravity.x)?;
         finite("gravity", 1, gravity.y)?;
-        let stiffness_chol =
-            Cholesky::new(base.stiffness).ok_or(ModelError::NotPositiveDefinite {
-                what: "base stiffness K_b",
-                min_eigenvalue: 0.0,
-            })?;
+        let stiffness_chol = ldlt(&base.stiffness).ok_or(ModelError::NotPositiveDefinite {
+            what: "base stiffness K_b",
+            min_eigenvalue: 0.0,
+        })?;
         Ok(Self {
             links,
             base,

@@ -20,8 +20,8 @@
 //! so that `ε` is the slowest fast time scale and `K̃^cl` has eigenvalues `≥ 1`.
 
 use crate::inverse::FeedbackLinearization;
-use crate::model::{BaseManipulator, MassBlocks, State, Terms, llt};
-use nalgebra::{Cholesky, Const, DMatrix, SMatrix, SVector};
+use crate::model::{BaseManipulator, Ldlt, MassBlocks, State, Terms, ldlt};
+use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,7 +121,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             let compliance = model.base_compliance();
             Some(Self::from_factored(
                 &terms.mass,
-                &fl.chol_bb,
+                &fl.ldl_bb,
                 &fl.bb_inv_rbt,
                 &c_br,
                 k_b,
@@ -140,12 +140,12 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         k_b: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
     ) -> Option<Self> {
-        let chol_bb = llt(&mass.m_bb)?;
-        let compliance = llt(k_b)?.inverse();
-        let bb_inv_rbt = chol_bb.solve(&mass.m_rb.transpose());
+        let ldl_bb = ldlt(&mass.m_bb)?;
+        let compliance = ldlt(k_b)?.inverse();
+        let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
         Some(Self::from_factored(
             mass,
-            &chol_bb,
+            &ldl_bb,
             &bb_inv_rbt,
             c_br,
             k_b,
@@ -158,7 +158,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
     /// compliance `K_b⁻¹`.
     fn from_factored(
         mass: &MassBlocks<N, P>,
-        chol_bb: &Cholesky<f64, Const<P>>,
+        ldl_bb: &Ldlt<P>,
         bb_inv_rbt: &SMatrix<f64, P, N>,
         c_br: &SVector<f64, P>,
         k_b: &SMatrix<f64, P, P>,
@@ -166,7 +166,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         u_bar: &SVector<f64, N>,
     ) -> Self {
         Self {
-            k_cl: chol_bb.solve(k_b),
+            k_cl: ldl_bb.solve(k_b),
             h_a: -bb_inv_rbt,
             slow_manifold: -(compliance * (c_br + mass.m_rb.transpose() * u_bar)),
             authority_scale: (mass.m_r.norm() / mass.m_bb.norm()).sqrt(),
