@@ -282,8 +282,10 @@ fn bell_power(t: f64, b: f64) -> f64 {
     }
 }
 
-/// `b ∈ {1, …, 16}` (a cast, not `trunc`: without SSE4.1 `trunc` is a library call).
+/// `b ∈ {1, …, 16}`, by the 2⁵² rounding trick: plain additions, which pair into packed
+/// instructions (a cast to an integer would saturate, and `trunc` needs SSE4.1).
 #[inline]
 pub(crate) fn small_integer(b: f64) -> bool {
-    b <= 16.0 && b == (b as i32) as f64
+    const TWO_52: f64 = 4503599627370496.0;
+    b <= 16.0 && (b + TWO_52) - TWO_52 == b
 }

@@ -1,39 +1,39 @@
 //! `x^y` for `x ≥ 0`: the one transcendental of the bell membership function, computed as
-//! `exp(y ln x)` with table-driven reductions of both the logarithm and the exponential.
+//! `2^(y log₂ x)` with table-driven reductions of both the logarithm and the exponential.
 //!
 //! The platform `pow` is correctly rounded and pays for it (double-double logarithm,
 //! special cases, a call); the ten powers of a 25-rule evaluation need neither. Here:
 //!
-//! * `ln x = e ln 2 + ln c + ln(1 + r)` with `x = 2^e m`, `m ∈ [0.6875, 1.375)`, `c` the
-//!   centre of one of 128 bins of `m` (a table of `c`, `1/c` and `ln c`),
-//!   `r = (m − c)/c`, `|r| < 2⁻⁸`, and `ln(1 + r)` by its Taylor polynomial of degree 6
-//!   (truncation below `3e-18`).
-//! * `exp z = 2^(k/128) e^s` with `k = round(128 z / ln 2)`, `|s| ≤ ln 2 / 256`, `2^(j/128)`
-//!   from a table and `e^s` by its Taylor polynomial of degree 5 (truncation below `6e-19`).
+//! * `log₂ x = e + log₂ c + log₂(1 + r)` with `x = 2^e m`, `m ∈ [0.6875, 1.375)`, `c` the
+//!   centre of one of 256 bins of `m` (a table of `c`, `1/c` and `log₂ c`),
+//!   `r = (m − c)/c`, `|r| < 2⁻⁹`, and `ln(1 + r)` by its Taylor polynomial of degree 5
+//!   (truncation below `1e-17`).
+//! * `2^w = 2^(k/256) e^(s ln 2)` with `k = round(256 w)`, `s = w − k/256` (exact),
+//!   `|s ln 2| ≤ ln 2 / 512`, `2^(j/256)` from a table and `e^σ` by its Taylor polynomial
+//!   of degree 4 (truncation below `4e-17`).
 //!
-//! Both `ln 2` products use the classic two-part constant (32 leading bits exact). What is
-//! left is rounding: of `z = y ln x` itself, and of the tables (within 3 ulp, computed at
-//! compile time by series). The relative error of the result is at most
-//! `2e-15 + 6e-16 |y ln x|` (checked against the platform `pow` over three million cases in
-//! `tests/fuzzy.rs`, the worst at 0.72 of it): below `1e-14` for `|y ln x| ≤ 13` (a bell at
+//! Working in base 2 keeps the exponent `e` and the table index `k/256` exact, so no
+//! two-part `ln 2` is needed. What is left is rounding: of `w = y log₂ x` itself, and of
+//! the tables (within 4 ulp, computed at compile time by series). The relative error of the
+//! result is at most `2e-15 + 6e-16 |y ln x|` (checked against the platform `pow` over
+//! three million cases in `tests/fuzzy.rs`): below `1e-14` for `|y ln x| ≤ 13` (a bell at
 //! `μ ≥ 2e-6`) and `4.2e-13` at the largest `|y ln x| = 700` of the fast path. Outside
 //! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
 //!
-//! Speed: 7.6 ns against the platform's 10.5 ns for one call on this machine; the ten of a
-//! 25-rule evaluation through [`pow_abs_grid`] about 5.7 ns each. The arithmetic (about 40
-//! floating-point operations per power) is what costs: see BENCHMARKS.md.
+//! Speed: see BENCHMARKS.md. About 30 floating-point operations per power; the ten of a
+//! 25-rule evaluation go through [`pow_abs_grid`], which lets the compiler pair them.
 //!
 //! The tables are computed at compile time (`const fn`, below), not pasted as literals.
 
-/// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants).
-const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-
 /// Bins per octave of both tables.
-const BITS: u32 = 7;
+const BITS: u32 = 8;
 const BINS: usize = 1 << BITS;
 
 const MANTISSA: u64 = (1 << 52) - 1;
+
+/// `|y log₂ x|` beyond which the platform `pow` takes over: `700 / ln 2`, so that results
+/// stay normal (`e^±700`).
+const MAX_LOG2: f64 = 700.0 * std::f64::consts::LOG2_E;
 
 /// `ln v` for `v ∈ [0.7, 1.5]` by `2 atanh((v − 1)/(v + 1))`, at compile time.
 const fn ln_series(v: f64) -> f64 {
@@ -64,22 +64,22 @@ const fn exp_series(v: f64) -> f64 {
 }
 
 /// Where the logarithm's reduction starts: `x = 2^e m` with `m ∈ [0.6875, 1.375)`, so that
-/// near `x = 1` (where `ln x` is small) `e = 0` and nothing cancels.
+/// near `x = 1` (where `log x` is small) `e = 0` and nothing cancels.
 const LOG_OFFSET: u64 = 0x3fe6_0000_0000_0000;
 
-/// `(c, 1/c, ln c)` per bin of `m`, `c` the bin's centre (a double, so `m − c` is exact).
+/// `(c, 1/c, log₂ c)` per bin of `m`, `c` the bin's centre (a double, so `m − c` is exact).
 const LOG_TABLE: [(f64, f64, f64); BINS] = {
     let mut t = [(0.0, 0.0, 0.0); BINS];
     let mut i = 0;
     while i < BINS {
         let c = f64::from_bits(LOG_OFFSET + ((2 * i as u64 + 1) << (51 - BITS)));
-        t[i] = (c, 1.0 / c, ln_series(c));
+        t[i] = (c, 1.0 / c, ln_series(c) * std::f64::consts::LOG2_E);
         i += 1;
     }
     t
 };
 
-/// `2^(j/128)` for `j = 0, …, 127`.
+/// `2^(j/256)` for `j = 0, …, 255`.
 const EXP_TABLE: [f64; BINS] = {
     let mut t = [0.0; BINS];
     let mut j = 0;
@@ -125,16 +125,16 @@ pub fn pow_abs_grid<const I: usize, const M: usize>(
     }
     for i in 0..I {
         for k in 0..M {
-            z[i][k] = y[i][k] * ln_normal(bits[i][k]);
+            z[i][k] = y[i][k] * log2_normal(bits[i][k]);
         }
     }
     let mut out = [[0.0; M]; I];
     let mut all_fast = true;
     for i in 0..I {
         for k in 0..M {
-            fast[i][k] &= z[i][k].abs() <= 700.0;
+            fast[i][k] &= z[i][k].abs() <= MAX_LOG2;
             all_fast &= fast[i][k];
-            out[i][k] = exp_reduced(if fast[i][k] { z[i][k] } else { 0.0 });
+            out[i][k] = exp2_reduced(if fast[i][k] { z[i][k] } else { 0.0 });
         }
     }
     if !all_fast {
@@ -149,39 +149,37 @@ pub fn pow_abs_grid<const I: usize, const M: usize>(
     out
 }
 
-/// `ln x` from the bits of a positive normal `x`.
+/// `log₂ x` from the bits of a positive normal `x`.
 #[inline(always)]
-fn ln_normal(bits: u64) -> f64 {
+fn log2_normal(bits: u64) -> f64 {
     let tmp = bits.wrapping_sub(LOG_OFFSET);
     // The exponent `tmp` holds (12-bit two's complement), as a double by the 2⁵² trick:
     // no 64-bit integer conversion, which SSE2 lacks for packed lanes.
     let biased = ((tmp >> 52) + 2048) & 4095;
     let e = f64::from_bits(0x4330_0000_0000_0000 | biased) - (4503599627370496.0 + 2048.0);
-    let (c, invc, lnc) = LOG_TABLE[((tmp >> (52 - BITS)) as usize) & (BINS - 1)];
+    let (c, invc, log2c) = LOG_TABLE[((tmp >> (52 - BITS)) as usize) & (BINS - 1)];
     let m = f64::from_bits(bits.wrapping_sub(tmp & !MANTISSA));
     // `m − c` is exact, so `r` carries no absolute error of order 1 ulp (as `m/c − 1`
     // would without a fused multiply-add).
     let r = (m - c) * invc;
-    // ln(1 + r) − r by Estrin's scheme (short dependency chains: ten of these run at once).
+    // ln(1 + r) by Estrin's scheme (short dependency chains: ten of these run at once).
     let r2 = r * r;
-    let tail =
-        r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * ((-0.25 + r * (1.0 / 5.0)) + r2 * (-1.0 / 6.0)));
-    (e * LN2_HI + lnc) + (r + (tail + e * LN2_LO))
+    let ln1p = r + r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * (-0.25 + r * (1.0 / 5.0)));
+    (e + log2c) + ln1p * std::f64::consts::LOG2_E
 }
 
-/// `e^z` for `|z| ≤ 700`.
+/// `2^w` for `|w| ≤ MAX_LOG2`.
 #[inline(always)]
-fn exp_reduced(z: f64) -> f64 {
-    // Round 128 z / ln 2 to an integer by the 1.5·2⁵² shifter (no SSE4.1 `round` needed).
+fn exp2_reduced(w: f64) -> f64 {
+    // Round 256 w to an integer by the 1.5·2⁵² shifter (no SSE4.1 `round` needed).
     const SHIFTER: f64 = 6755399441055744.0;
-    let shifted = z * (BINS as f64 / std::f64::consts::LN_2) + SHIFTER;
+    let shifted = w * BINS as f64 + SHIFTER;
     let k = shifted.to_bits().wrapping_sub(SHIFTER.to_bits());
-    let kf = shifted - SHIFTER;
-    let s = (z - kf * (LN2_HI / BINS as f64)) - kf * (LN2_LO / BINS as f64);
+    let s = (w - (shifted - SHIFTER) * (1.0 / BINS as f64)) * std::f64::consts::LN_2;
     let s2 = s * s;
-    let es = (1.0 + s) + s2 * ((0.5 + s * (1.0 / 6.0)) + s2 * (1.0 / 24.0 + s * (1.0 / 120.0)));
-    // 2^(k/128) = 2^⌊k/128⌋ · 2^((k mod 128)/128): add the octave to the exponent field
-    // (`(k << 45)` with the mantissa bits cleared is `⌊k/128⌋ << 52`, also for negative k).
+    let es = (1.0 + s) + s2 * ((0.5 + s * (1.0 / 6.0)) + s2 * (1.0 / 24.0));
+    // 2^(k/256) = 2^⌊k/256⌋ · 2^((k mod 256)/256): add the octave to the exponent field
+    // (`k << 44` with the mantissa bits cleared is `⌊k/256⌋ << 52`, also for negative k).
     let table = EXP_TABLE[(k as usize) & (BINS - 1)].to_bits();
     f64::from_bits(table.wrapping_add((k << (52 - BITS)) & !MANTISSA)) * es
 }
@@ -193,9 +191,9 @@ mod tests {
     /// The compile-time tables against the platform's `ln` and `exp2`.
     #[test]
     fn tables_are_accurate_to_a_few_ulp() {
-        for (c, invc, lnc) in LOG_TABLE {
+        for (c, invc, log2c) in LOG_TABLE {
             assert_eq!(invc, 1.0 / c);
-            assert!((lnc - c.ln()).abs() <= 3.0 * f64::EPSILON * c.ln().abs().max(1e-3));
+            assert!((log2c - c.log2()).abs() <= 4.0 * f64::EPSILON * c.log2().abs().max(1e-3));
         }
         for (j, t) in EXP_TABLE.iter().enumerate() {
             let want = (j as f64 / BINS as f64).exp2();

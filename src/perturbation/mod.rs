@@ -169,7 +169,10 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             k_cl: ldl_bb.solve(k_b),
             h_a: -bb_inv_rbt,
             slow_manifold: -(compliance * (c_br + mass.m_rb.transpose() * u_bar)),
-            authority_scale: (mass.m_r.norm() / mass.m_bb.norm()).sqrt(),
+            // √(‖M_r‖/‖M_bb‖) (Frobenius norms), with two square roots rather than three.
+            authority_scale: (mass.m_r.norm_squared() / mass.m_bb.norm_squared())
+                .sqrt()
+                .sqrt(),
         }
     }
 
