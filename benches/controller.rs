@@ -59,6 +59,14 @@ fn controller(c: &mut Criterion) {
     c.bench_function("composite_fuzzy_relative_rate/table1", |b| {
         b.iter(|| rel.step(black_box(&s), black_box(&r)))
     });
+    let closed = SeedPaper::default().closed_form().unwrap();
+    let ctrl = CompositeController::new(&closed, &fuzzy, st);
+    c.bench_function("composite_fuzzy/appendix_a", |b| {
+        b.iter(|| ctrl.step(black_box(&s), black_box(&r)))
+    });
+    c.bench_function("literal_fuzzy/appendix_a", |b| {
+        b.iter(|| literal_step(&closed, &fuzzy, &st, black_box(&s), black_box(&r)))
+    });
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 

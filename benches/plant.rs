@@ -1,19 +1,20 @@
-//! The dynamics terms, forward dynamics and one RK4 plant step: the Table 1 plant, and
-//! sweeps over N (P = 1) and P (N = 6).
+//! The dynamics terms, forward dynamics and one RK4 plant step: the Table 1 plant (as the
+//! general chain and in the closed form of Appendix A), and sweeps over N (P = 1) and P
+//! (N = 6).
 
 mod support;
 
 use basedamp::integrate::{DrivenPlant, Rk4};
-use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper};
+use basedamp::model::{BaseManipulator, SeedPaper};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
 use support::{chain, state};
 
-fn bench_model<const N: usize, const P: usize>(
+fn bench_model<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     c: &mut Criterion,
     label: &str,
-    m: &PlanarArmOnBase<N, P>,
+    m: &M,
 ) {
     let s = state::<N, P>();
     let tau = SVector::<f64, N>::repeat(0.1);
@@ -49,6 +50,11 @@ macro_rules! sweep {
 
 fn plant(c: &mut Criterion) {
     bench_model(c, "table1", &SeedPaper::default().build().unwrap());
+    bench_model(
+        c,
+        "appendix_a",
+        &SeedPaper::default().closed_form().unwrap(),
+    );
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 

@@ -7,7 +7,7 @@
 use basedamp::control::{
     AddOnController, CompositeController, Controller, Pd, Reference, Stabilizer,
 };
-use basedamp::fuzzy::{FuzzyTracking, Tsk};
+use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
 use basedamp::integrate::{DrivenPlant, Rk4};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use nalgebra::{Vector1, Vector2};
@@ -54,13 +54,26 @@ fn hot_paths_allocate_nothing() {
         xbd: Vector1::new(0.1),
     };
     let r = Reference::hold(Vector2::new(0.5, 0.5));
+    // Joint 1 with genfis1's integer slopes, joint 2 with trained-like fractional ones (the
+    // table-driven powers).
+    let mut fractional = Tsk::<2, 5>::grid([[-1.0, 1.0], [-5.0, 5.0]]).unwrap();
+    for i in 0..2 {
+        for m in 0..5 {
+            let MembershipFn::Bell { a, c, .. } = fractional.inputs()[i].mfs[m] else {
+                unreachable!()
+            };
+            let bell = MembershipFn::bell(a, 2.37, c).unwrap();
+            fractional.set_membership(i, m, bell).unwrap();
+        }
+    }
     let fuzzy = FuzzyTracking {
         joints: [
             Tsk::<2, 5>::grid([[-1.0, 1.0], [-5.0, 5.0]]).unwrap(),
-            Tsk::<2, 5>::grid([[-1.0, 1.0], [-5.0, 5.0]]).unwrap(),
+            fractional,
         ],
         feedforward: true,
     };
+    let closed = SeedPaper::default().closed_form().unwrap();
     let stabilizers = [
         Stabilizer::damping(0.7),
         Stabilizer::pole_placement(20.0, 0.7),
@@ -77,13 +90,16 @@ fn hot_paths_allocate_nothing() {
             tracking: &fuzzy,
             stabilizer: st,
         };
+        let fz_closed = CompositeController::new(&closed, &fuzzy, st);
         // Warm up once (lazy statics in the standard library, if any), then count.
         let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.control(&s, &r));
+        let _ = fz_closed.step(&s, &r);
         let n = allocations_in(|| {
             for _ in 0..100 {
                 std::hint::black_box(pd.step(std::hint::black_box(&s), &r));
                 std::hint::black_box(fz.step(std::hint::black_box(&s), &r));
                 std::hint::black_box(addon.control(std::hint::black_box(&s), &r));
+                std::hint::black_box(fz_closed.step(std::hint::black_box(&s), &r));
             }
         });
         assert_eq!(
@@ -93,13 +109,16 @@ fn hot_paths_allocate_nothing() {
         );
     }
     let sys = DrivenPlant::unexcited(&plant, Vector2::new(0.1, 0.2));
+    let sys_closed = DrivenPlant::unexcited(&closed, Vector2::new(0.1, 0.2));
     let rk = Rk4::new(1e-4);
-    let mut x = s;
+    let (mut x, mut y) = (s, s);
     let n = allocations_in(|| {
         for _ in 0..100 {
             rk.step(&sys, 0.0, &mut x, 1e-4);
+            rk.step(&sys_closed, 0.0, &mut y, 1e-4);
             std::hint::black_box(plant.forward_dynamics(&x, &Vector2::zeros(), &Vector1::zeros()));
             std::hint::black_box(fuzzy.joints[0].eval(&[0.3, -0.2]));
+            std::hint::black_box(fuzzy.joints[1].eval(&[0.3, -0.2]));
         }
     });
     assert_eq!(n, 0, "RK4 steps allocated {n} times");

@@ -6,7 +6,7 @@
 
 mod common;
 
-use basedamp::model::{BaseManipulator, PlanarArmOnBase, State};
+use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics};
 use common::*;
 use nalgebra::{DMatrix, DVector, SVector, Vector2};
 use proptest::prelude::*;
@@ -52,14 +52,6 @@ fn kinetic_from_motion<const N: usize, const P: usize>(
 fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCaseError> {
     let m = mixed_model::<N, P>();
     let s: State<N, P> = state_from(raw);
-    let d = N + P;
-    let full = full_mass(&m, &s);
-
-    // M symmetric positive definite.
-    prop_assert!((&full - full.transpose()).amax() < 1e-12 * full.amax());
-    let eig = full.clone().symmetric_eigenvalues();
-    prop_assert!(eig.min() > 0.0, "eigenvalues {eig}");
-
     // Kinetic energy against the motion of the links.
     let t_model = m.kinetic_energy(&s);
     let t_fd = kinetic_from_motion(&m, &s);
@@ -67,11 +59,30 @@ fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCase
         (t_model - t_fd).abs() < 1e-6 * (1.0 + t_fd),
         "{t_model} vs {t_fd}"
     );
+    check_identities(&m, raw)
+}
+
+/// The checks that need only the [`BaseManipulator`] interface (and the tip).
+fn check_identities<M, const N: usize, const P: usize>(
+    m: &M,
+    raw: &[f64],
+) -> Result<(), TestCaseError>
+where
+    M: BaseManipulator<N, P> + TipKinematics<N, P>,
+{
+    let s: State<N, P> = state_from(raw);
+    let d = N + P;
+    let full = full_mass(m, &s);
+
+    // M symmetric positive definite.
+    prop_assert!((&full - full.transpose()).amax() < 1e-12 * full.amax());
+    let eig = full.clone().symmetric_eigenvalues();
+    prop_assert!(eig.min() > 0.0, "eigenvalues {eig}");
 
     // Euler–Lagrange velocity terms: c_k = Σ_j Ṁ_kj Ẋ_j − ½ Ẋᵀ ∂M/∂X_k Ẋ.
     let (x, v) = flat(&s);
     let vv = DVector::from_column_slice(&v);
-    let mdot = (full_mass(&m, &at::<N, P>(&x, &v, FD)) - full_mass(&m, &at::<N, P>(&x, &v, -FD)))
+    let mdot = (full_mass(m, &at::<N, P>(&x, &v, FD)) - full_mass(m, &at::<N, P>(&x, &v, -FD)))
         / (2.0 * FD);
     let mut c_fd = &mdot * &vv;
     let mut grad_v = DVector::zeros(d);
@@ -92,13 +103,13 @@ fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCase
                 .collect::<Vec<_>>(),
             &v,
         );
-        let dm = (full_mass(&m, &plus) - full_mass(&m, &minus)) / (2.0 * FD);
+        let dm = (full_mass(m, &plus) - full_mass(m, &minus)) / (2.0 * FD);
         c_fd[k] -= 0.5 * vv.dot(&(&dm * &vv));
         grad_v[k] = (m.potential_energy(&plus.q, &plus.xb)
             - m.potential_energy(&minus.q, &minus.xb))
             / (2.0 * FD);
     }
-    let c_model = DVector::from_vec(velocity_terms(&m, &s));
+    let c_model = DVector::from_vec(velocity_terms(m, &s));
     let scale = 1.0 + c_fd.amax();
     prop_assert!(
         (&c_model - &c_fd).amax() < 1e-5 * scale,
@@ -125,8 +136,8 @@ fn check_all<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCase
         let mut minus: Vec<f64> = v.iter().map(|a| -a).collect();
         plus[j] += 1.0;
         minus[j] += 1.0;
-        let cp = velocity_terms(&m, &unflat::<N, P>(&x, &plus));
-        let cm = velocity_terms(&m, &unflat::<N, P>(&x, &minus));
+        let cp = velocity_terms(m, &unflat::<N, P>(&x, &plus));
+        let cm = velocity_terms(m, &unflat::<N, P>(&x, &minus));
         for k in 0..d {
             c_mat[(k, j)] = 0.25 * (cp[k] - cm[k]);
         }
@@ -163,4 +174,80 @@ proptest! {
     fn terms_3_2(raw in states(10)) { check_all::<3, 2>(&raw)?; }
     #[test]
     fn terms_6_3(raw in states(18)) { check_all::<6, 3>(&raw)?; }
+    #[test]
+    fn appendix_a_identities(raw in states(6)) {
+        let paper = SeedPaper { static_equilibrium_origin: false, ..SeedPaper::default() };
+        check_identities(&paper.closed_form().unwrap(), &raw)?;
+        check_identities(&SeedPaper::default().closed_form().unwrap(), &raw)?;
+    }
+    #[test]
+    fn appendix_a_equals_the_general_chain(raw in states(6), tau in states(3)) {
+        for origin in [false, true] {
+            let paper = SeedPaper { static_equilibrium_origin: origin, ..SeedPaper::default() };
+            appendix_matches_general(&paper, &raw, &tau)?;
+        }
+    }
+}
+
+/// The closed form against the composite-rigid-body chain, term by term: two independent
+/// derivations of the same Lagrangian.
+fn appendix_matches_general(
+    paper: &SeedPaper,
+    raw: &[f64],
+    inputs: &[f64],
+) -> Result<(), TestCaseError> {
+    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
+    let s: State<2, 1> = state_from(raw);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+    let all = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| close(*x, *y));
+    let (mc, mg) = (
+        closed.mass_blocks(&s.q, &s.xb),
+        general.mass_blocks(&s.q, &s.xb),
+    );
+    prop_assert!(all(mc.m_r.as_slice(), mg.m_r.as_slice()));
+    prop_assert!(all(mc.m_rb.as_slice(), mg.m_rb.as_slice()));
+    prop_assert!(all(mc.m_bb.as_slice(), mg.m_bb.as_slice()));
+    let (bc, bg) = (closed.bias(&s), general.bias(&s));
+    for (a, b) in [
+        (bc.arm.coriolis, bg.arm.coriolis),
+        (bc.arm.coupling, bg.arm.coupling),
+        (bc.arm.gravity, bg.arm.gravity),
+        (bc.arm.friction, bg.arm.friction),
+    ] {
+        prop_assert!(all(a.as_slice(), b.as_slice()), "{a} vs {b}");
+    }
+    for (a, b) in [
+        (bc.base.coupling, bg.base.coupling),
+        (bc.base.damping, bg.base.damping),
+        (bc.base.stiffness, bg.base.stiffness),
+        (bc.base.gravity, bg.base.gravity),
+    ] {
+        prop_assert!(all(a.as_slice(), b.as_slice()), "{a} vs {b}");
+    }
+    let (tc, tg) = (closed.terms(&s), general.terms(&s));
+    prop_assert!(all(tc.arm.as_slice(), tg.arm.as_slice()));
+    prop_assert!(close(
+        closed.potential_energy(&s.q, &s.xb),
+        general.potential_energy(&s.q, &s.xb)
+    ));
+    let (pc, pg) = (closed.tip(&s), general.tip(&s));
+    prop_assert!(all(pc.position.as_slice(), pg.position.as_slice()));
+    prop_assert!(all(pc.velocity.as_slice(), pg.velocity.as_slice()));
+    let tau = Vector2::new(inputs[0], inputs[1]);
+    let f_d = nalgebra::Vector1::new(5.0 * inputs[2]);
+    let (ac, ag) = (
+        closed.forward_dynamics(&s, &tau, &f_d),
+        general.forward_dynamics(&s, &tau, &f_d),
+    );
+    let scale = 1.0 + ag.qdd.amax() + ag.xbdd.amax();
+    prop_assert!(
+        (ac.qdd - ag.qdd).amax() < 1e-10 * scale,
+        "{} vs {}",
+        ac.qdd,
+        ag.qdd
+    );
+    prop_assert!((ac.xbdd - ag.xbdd).amax() < 1e-10 * scale);
+    prop_assert_eq!(closed.base_compliance(), general.base_compliance());
+    prop_assert!(closed.base_translational() && general.base_translational());
+    Ok(())
 }

@@ -7,8 +7,8 @@ use basedamp::integrate::{DrivenPlant, Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State};
 use nalgebra::{SVector, Vector1, Vector2};
 
-fn drift<const N: usize, const P: usize>(
-    m: &PlanarArmOnBase<N, P>,
+fn drift<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
+    m: &M,
     s0: State<N, P>,
     h: f64,
 ) -> f64 {
@@ -52,6 +52,19 @@ fn undamped_seed_plant_conserves_energy_to_fourth_order() {
     let d: Vec<f64> = hs.iter().map(|&h| drift(&plant, s0, h)).collect();
     let order = common::log_log_slope(&hs, &d);
     println!("energy drift {d:?}, fitted order {order:.3}");
+    // The closed form of Appendix A conserves the same energy along the same motion.
+    let closed = SeedPaper {
+        damping_ratio: 0.0,
+        ..SeedPaper::default()
+    }
+    .closed_form()
+    .unwrap();
+    let dc: Vec<f64> = hs.iter().map(|&h| drift(&closed, s0, h)).collect();
+    println!("closed form: energy drift {dc:?}");
+    assert_fourth_order(common::log_log_slope(&hs, &dc));
+    for (a, b) in d.iter().zip(&dc) {
+        assert!((a - b).abs() <= 0.01 * a, "drifts {a} and {b} differ");
+    }
     assert_fourth_order(order);
     // A tolerance tied to h⁴: |ΔE| ≤ K h⁴ with K = 1e5 J/s⁴, about the constant the coarsest
     // step shows (8e4); the finer steps must then sit well inside it.

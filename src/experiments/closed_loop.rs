@@ -7,7 +7,7 @@ use super::trajectory::Trajectory;
 use crate::control::Controller;
 use crate::error::SimulationError;
 use crate::integrate::{DrivenPlant, OdeState, Rk4};
-use crate::model::{PlanarArmOnBase, State};
+use crate::model::{BaseManipulator, State, TipKinematics};
 use nalgebra::{SVector, Vector2};
 
 /// How the loop is run and measured.
@@ -77,14 +77,15 @@ impl<const N: usize, const P: usize> Sample<N, P> {
 /// Errors: [`SimulationError::BadStep`] for a non-positive sample rate, step or duration;
 /// [`SimulationError::Diverged`] naming the time and state when the state stops being
 /// finite.
-pub fn simulate<C, T, const N: usize, const P: usize>(
-    plant: &PlanarArmOnBase<N, P>,
+pub fn simulate<M, C, T, const N: usize, const P: usize>(
+    plant: &M,
     controller: &C,
     trajectory: &T,
     x0: State<N, P>,
     options: &LoopOptions,
 ) -> Result<Vec<Sample<N, P>>, SimulationError>
 where
+    M: BaseManipulator<N, P> + TipKinematics<N, P>,
     C: Controller<N, P>,
     T: Trajectory<N>,
 {

@@ -11,7 +11,7 @@ use super::trajectory::{JointSweep, StepPulse, Trajectory};
 use crate::control::{AddOnController, CompositeController, Controller, Stabilizer};
 use crate::fuzzy::FuzzyTracking;
 use crate::fuzzy::anfis::AnfisOptions;
-use crate::model::{PlanarArmOnBase, SeedPaper, State};
+use crate::model::{AppendixA, SeedPaper, State};
 use nalgebra::{SVector, Vector2};
 
 /// Which controller structure to run.
@@ -123,18 +123,19 @@ impl Report {
 }
 
 impl PaperExperiment {
-    /// The plant being simulated.
-    pub fn build_plant(&self) -> Result<PlanarArmOnBase<2, 1>, ExperimentError> {
-        Ok(self.plant.build()?)
+    /// The plant being simulated, in the closed form of Appendix A (the same dynamics as
+    /// [`SeedPaper::build`]'s general chain, about three times cheaper to evaluate).
+    pub fn build_plant(&self) -> Result<AppendixA, ExperimentError> {
+        Ok(self.plant.closed_form()?)
     }
 
-    /// The controller's model of the plant (with the payload mismatch).
-    pub fn build_model(&self) -> Result<PlanarArmOnBase<2, 1>, ExperimentError> {
+    /// The controller's model of the plant (with the payload mismatch), in closed form too.
+    pub fn build_model(&self) -> Result<AppendixA, ExperimentError> {
         Ok(SeedPaper {
             m2: self.plant.m2 * (1.0 + self.payload),
             ..self.plant
         }
-        .build()?)
+        .closed_form()?)
     }
 
     /// The two fuzzy tracking controllers (FLC₁, FLC₂, 25 rules each), trained by ANFIS on

@@ -11,13 +11,16 @@
 //! with `M_bb = M_b + M_b/r`. The [`BaseManipulator`] trait is the interface the rest of the
 //! crate (inverse dynamics, singular perturbation, controllers) uses: it knows nothing about
 //! planar kinematics, so a spatial chain can provide the same terms.
-//! [`PlanarArmOnBase`] is the planar implementation and [`SeedPaper`] builds the paper's plant.
+//! [`PlanarArmOnBase`] is the planar implementation and [`SeedPaper`] builds the paper's plant,
+//! as a general chain or in the closed form of Appendix A ([`AppendixA`]).
 
+mod appendix;
 mod mass;
 mod paper;
 mod planar;
 mod validate;
 
+pub use appendix::AppendixA;
 pub use mass::{Ldlt, MassBlocks, MassFactor, ldlt};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
@@ -131,6 +134,12 @@ pub struct Accelerations<const N: usize, const P: usize> {
     pub qdd: SVector<f64, N>,
     /// Base accelerations.
     pub xbdd: SVector<f64, P>,
+}
+
+/// Position and velocity of the arm's tip, which the experiments' task-space metrics read.
+pub trait TipKinematics<const N: usize, const P: usize> {
+    /// The tip's world position and velocity at `state` (base motion included).
+    fn tip(&self, state: &State<N, P>) -> TipMotion;
 }
 
 /// The dynamics terms of an arm of `N` joints on a base of `P` spring–damper DOF (eq. 4).

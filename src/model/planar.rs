@@ -7,7 +7,9 @@
 //! `[1, a_y, −a_x]`, a prismatic axis along unit `e` has `[0, e_x, e_y]`.
 
 use super::validate::{finite, non_negative, positive, symmetric_definite};
-use super::{ArmBias, BaseBias, BaseManipulator, Bias, Ldlt, MassBlocks, State, Terms, ldlt};
+use super::{
+    ArmBias, BaseBias, BaseManipulator, Bias, Ldlt, MassBlocks, State, Terms, TipKinematics, ldlt,
+};
 use crate::error::ModelError;
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
@@ -637,5 +639,11 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
             .sum();
         let stretch = xb - self.spring_rest;
         gravity + self.base.own_weight.dot(xb) + 0.5 * stretch.dot(&(self.base.stiffness * stretch))
+    }
+}
+
+impl<const N: usize, const P: usize> TipKinematics<N, P> for PlanarArmOnBase<N, P> {
+    fn tip(&self, state: &State<N, P>) -> TipMotion {
+        PlanarArmOnBase::tip(self, state)
     }
 }
