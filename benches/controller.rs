@@ -1,5 +1,6 @@
 //! One composite controller step (eq. 19 through eq. 9) against the literal baseline: the
-//! Table 1 model with PD and with two 25-rule fuzzy slow parts, and sweeps over N and P.
+//! Table 1 model with PD and with two 25-rule fuzzy slow parts (the literal step with the
+//! library's fuzzy evaluation, and with the straightforward one), and sweeps over N and P.
 
 mod support;
 
@@ -8,7 +9,7 @@ use basedamp::model::{BaseManipulator, SeedPaper};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
-use support::{chain, fuzzy_pair, literal_step, state};
+use support::{NaiveFuzzy, chain, fuzzy_pair, literal_step, state};
 
 fn bench_pd<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     c: &mut Criterion,
@@ -47,6 +48,11 @@ fn controller(c: &mut Criterion) {
     });
     c.bench_function("literal_fuzzy/table1", |b| {
         b.iter(|| literal_step(&plant, &fuzzy, &st, black_box(&s), black_box(&r)))
+    });
+    // The fully straightforward step: literal eqs. (5)–(9) and one powf per bell.
+    let naive = NaiveFuzzy(&fuzzy);
+    c.bench_function("literal_naive_fuzzy/table1", |b| {
+        b.iter(|| literal_step(&plant, &naive, &st, black_box(&s), black_box(&r)))
     });
     let rel = CompositeController::new(
         &plant,

@@ -105,6 +105,28 @@ pub fn naive_eval(sys: &Tsk<2, 5>, x: &[f64; 2]) -> f64 {
     swf / sw
 }
 
+/// The fuzzy tracking law evaluated the straightforward way ([`naive_eval`] per joint): the
+/// slow part of the fully straightforward controller step.
+pub struct NaiveFuzzy<'a>(pub &'a FuzzyTracking<2, 5>);
+
+impl TrackingController<2> for NaiveFuzzy<'_> {
+    fn slow_control(
+        &self,
+        e: &SVector<f64, 2>,
+        e_dot: &SVector<f64, 2>,
+        reference: &Reference<2>,
+    ) -> SVector<f64, 2> {
+        SVector::from_fn(|i, _| {
+            let u = naive_eval(&self.0.joints[i], &[e[i], e_dot[i]]);
+            if self.0.feedforward {
+                u + reference.qdd[i]
+            } else {
+                u
+            }
+        })
+    }
+}
+
 fn full<const N: usize, const P: usize>(m: &basedamp::model::MassBlocks<N, P>) -> DMatrix<f64> {
     let mut f = DMatrix::zeros(N + P, N + P);
     f.view_mut((0, 0), (N, N)).copy_from(&m.m_r);

@@ -302,34 +302,33 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// slope is not a small integer, the powers are computed together ([`pow_abs_grid`]).
     #[inline]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        let mut t = [[0.0; M]; I];
-        let mut two_b = [[0.0; M]; I];
-        let (mut all_bells, mut fractional) = (true, false);
-        for i in 0..I {
-            for m in 0..M {
-                if let MembershipFn::Bell { a, b, c } = self.inputs[i].mfs[m] {
-                    t[i][m] = (x[i] - c) / a;
-                    two_b[i][m] = 2.0 * b;
-                    fractional |= !small_integer(b);
-                } else {
-                    all_bells = false;
-                }
+        match self.fractional_bells(x) {
+            Some((t, two_b)) => bell_grades(&pow_abs_grid(&t, &two_b)),
+            // Integer slopes are exact (and cheaper) by `powi`, one function at a time.
+            None => {
+                std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i])))
             }
         }
-        if !all_bells {
-            return std::array::from_fn(|i| {
-                std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
-            });
+    }
+
+    /// When every function is a bell and some slope is not a small integer: the arguments
+    /// `(x − c)/a` and exponents `2b` of all the bells' powers, for computing them in one
+    /// batch.
+    #[inline]
+    fn fractional_bells(&self, x: &[f64; I]) -> Option<BellPowers<I, M>> {
+        let mut t = [[0.0; M]; I];
+        let mut two_b = [[0.0; M]; I];
+        let mut fractional = false;
+        for i in 0..I {
+            for m in 0..M {
+                let MembershipFn::Bell { a, b, c } = self.inputs[i].mfs[m] else {
+                    return None;
+                };
+                fractional |= !small_integer(b);
+                (t[i][m], two_b[i][m]) = ((x[i] - c) / a, 2.0 * b);
+            }
         }
-        let p = if fractional {
-            pow_abs_grid(&t, &two_b)
-        } else {
-            // Every slope a small integer: exact repeated multiplication.
-            std::array::from_fn(|i| {
-                std::array::from_fn(|m| (t[i][m] * t[i][m]).powi((two_b[i][m] * 0.5) as i32))
-            })
-        };
-        std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
+        fractional.then_some((t, two_b))
     }
 
     /// The firing strength of rule `r` from precomputed memberships.
@@ -347,11 +346,16 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// The system output at `x`.
     #[inline]
     pub fn eval(&self, x: &[f64; I]) -> f64 {
-        let mu = self.memberships(x);
+        self.eval_from(x, &self.memberships(x))
+    }
+
+    /// The output at `x` from its membership degrees.
+    #[inline]
+    fn eval_from(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> f64 {
         let (sw, swf) = if self.grid2 {
-            self.grid_sums(x, &mu)
+            self.grid_sums(x, mu)
         } else {
-            self.rule_sums(x, &mu)
+            self.rule_sums(x, mu)
         };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
@@ -410,4 +414,13 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             None => 0.5 * (self.output_range[0] + self.output_range[1]),
         }
     }
+}
+
+/// The bases `(x − c)/a` and exponents `2b` of a system's bell powers.
+type BellPowers<const I: usize, const M: usize> = ([[f64; M]; I], [[f64; M]; I]);
+
+/// `μ = 1/(1 + p)` from the bells' powers `p = |(x − c)/a|^(2b)`.
+#[inline]
+fn bell_grades<const I: usize, const M: usize>(p: &[[f64; M]; I]) -> [[f64; M]; I] {
+    std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
 }
