@@ -4,8 +4,9 @@
 //! # Where the crate differs from the printed Appendix A
 //!
 //! The general model ([`PlanarArmOnBase`]) is derived independently; its terms for this
-//! plant agree with Appendix A except at these misprints (checked in
-//! `tests/seed_appendix.rs` against a hand-derived closed form):
+//! plant agree with Appendix A except at these misprints. The corrected closed form is
+//! [`AppendixA`](super::AppendixA) ([`SeedPaper::closed_form`]), held term by term to the
+//! general model in `tests/dynamics.rs`:
 //!
 //! 1. `K₂` prints `2a₁a₂(θ̇₁ + θ̇₁θ̇₂)cos θ₂`; the correct term is `2a₁a₂(θ̇₁² + θ̇₁θ̇₂)cos θ₂`
 //!    (`M_r` as printed is consistent with the correct form).
