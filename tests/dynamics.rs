@@ -208,21 +208,46 @@ fn appendix_matches_general(
     prop_assert!(all(mc.m_rb.as_slice(), mg.m_rb.as_slice()));
     prop_assert!(all(mc.m_bb.as_slice(), mg.m_bb.as_slice()));
     let (bc, bg) = (closed.bias(&s), general.bias(&s));
-    for (a, b) in [
-        (bc.arm.coriolis, bg.arm.coriolis),
-        (bc.arm.coupling, bg.arm.coupling),
-        (bc.arm.gravity, bg.arm.gravity),
-        (bc.arm.friction, bg.arm.friction),
-    ] {
-        prop_assert!(all(a.as_slice(), b.as_slice()), "{a} vs {b}");
-    }
-    for (a, b) in [
-        (bc.base.coupling, bg.base.coupling),
-        (bc.base.damping, bg.base.damping),
-        (bc.base.stiffness, bg.base.stiffness),
-        (bc.base.gravity, bg.base.gravity),
-    ] {
-        prop_assert!(all(a.as_slice(), b.as_slice()), "{a} vs {b}");
+    let parts: [(&str, &[f64], &[f64]); 8] = [
+        ("V", bc.arm.coriolis.as_slice(), bg.arm.coriolis.as_slice()),
+        (
+            "C_b/r",
+            bc.arm.coupling.as_slice(),
+            bg.arm.coupling.as_slice(),
+        ),
+        (
+            "arm gravity",
+            bc.arm.gravity.as_slice(),
+            bg.arm.gravity.as_slice(),
+        ),
+        (
+            "friction",
+            bc.arm.friction.as_slice(),
+            bg.arm.friction.as_slice(),
+        ),
+        (
+            "C_br",
+            bc.base.coupling.as_slice(),
+            bg.base.coupling.as_slice(),
+        ),
+        (
+            "damping",
+            bc.base.damping.as_slice(),
+            bg.base.damping.as_slice(),
+        ),
+        (
+            "spring",
+            bc.base.stiffness.as_slice(),
+            bg.base.stiffness.as_slice(),
+        ),
+        (
+            "base weight",
+            bc.base.gravity.as_slice(),
+            bg.base.gravity.as_slice(),
+        ),
+    ];
+    for (name, a, b) in parts {
+        prop_assert!(all(a, b), "{name}: {a:?} vs {b:?}");
     }
     let (tc, tg) = (closed.terms(&s), general.terms(&s));
     prop_assert!(all(tc.arm.as_slice(), tg.arm.as_slice()));

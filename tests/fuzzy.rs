@@ -1,6 +1,10 @@
 //! Membership functions, TSK inference against fuzzylite's reference outputs, `.fis`
 //! interchange, and ANFIS training against MATLAB's reference behaviour.
 
+/// The benches' baselines; `naive_eval` (one `powf` per bell) is the reference here.
+#[path = "../benches/support/mod.rs"]
+mod support;
+
 use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
     sum_squared_error, train,
@@ -560,30 +564,13 @@ fn trained_bells_evaluate_within_1e_12_of_the_powf_evaluation() {
             constant: k as f64 * 0.1 - 1.0,
         };
     }
-    let reference = |x: &[f64; 2]| {
-        let mu: [[f64; 5]; 2] = std::array::from_fn(|i| {
-            std::array::from_fn(|m| match fis.inputs()[i].mfs[m] {
-                MembershipFn::Bell { a, b, c } => {
-                    1.0 / (1.0 + ((x[i] - c) / a).abs().powf(2.0 * b))
-                }
-                _ => unreachable!(),
-            })
-        });
-        let (mut sw, mut swf) = (0.0, 0.0);
-        for rule in fis.rules() {
-            let w = fis.firing(rule, &mu);
-            sw += w;
-            swf += w * fis.consequents()[rule.consequent].eval(x);
-        }
-        swf / sw
-    };
     let mut worst = 0.0f64;
     for _ in 0..20_000 {
         let x = [
             (uniform(&mut seed) - 0.5) * 3.0,
             (uniform(&mut seed) - 0.5) * 6.0,
         ];
-        let want = reference(&x);
+        let want = support::naive_eval(&fis, &x);
         worst = worst.max((fis.eval(&x) - want).abs() / want.abs().max(1.0));
     }
     assert!(worst < 1e-12, "worst relative difference {worst:e}");
