@@ -38,6 +38,34 @@ fn hanging_arm_rests_at_the_named_equilibrium() {
     let sag = -(p.mb + p.m1 + p.m2) * p.g / p.kb;
     assert!((plant.static_deflection(&hanging)[0] - sag).abs() < 1e-15);
     settles_at(&plant, State::at_rest(hanging, Vector1::new(sag)));
+    // The closed form rests at the same places.
+    settles_at(
+        &p.closed_form().unwrap(),
+        State::at_rest(hanging, Vector1::new(0.0)),
+    );
+    let closed = SeedPaper {
+        static_equilibrium_origin: false,
+        ..p
+    }
+    .closed_form()
+    .unwrap();
+    settles_at(&closed, State::at_rest(hanging, Vector1::new(sag)));
+}
+
+#[test]
+fn closed_form_validates_like_the_general_model() {
+    let p = SeedPaper::default();
+    for bad in [
+        SeedPaper { m1: -0.1, ..p },
+        SeedPaper { a2: 0.0, ..p },
+        SeedPaper { kb: f64::NAN, ..p },
+        SeedPaper {
+            mb: f64::INFINITY,
+            ..p
+        },
+    ] {
+        assert_eq!(bad.closed_form().unwrap_err(), bad.build().unwrap_err());
+    }
 }
 
 fn base1(inertia: f64, stiffness: f64, damping: f64, dir: Vector2<f64>) -> PlanarBase<1> {
@@ -171,6 +199,9 @@ fn non_finite_state_gives_nan_not_panic() {
     let s = State::at_rest(Vector2::new(f64::NAN, 0.0), Vector1::new(0.0));
     let acc = plant.forward_dynamics(&s, &SVector::zeros(), &SVector::zeros());
     assert!(acc.qdd.iter().any(|v| v.is_nan()));
+    let closed = SeedPaper::default().closed_form().unwrap();
+    let acc = closed.forward_dynamics(&s, &SVector::zeros(), &SVector::zeros());
+    assert!(acc.qdd.iter().chain(acc.xbdd.iter()).all(|v| v.is_nan()));
 }
 
 #[test]

@@ -1,6 +1,9 @@
 //! The fuzzy tracking controller of section 4.1: first-order TSK systems with bell
 //! membership functions (eq. 27), ANFIS hybrid learning, MATLAB `.fis` interchange, and
 //! the decomposed parallel controller (one system per joint from `(eᵢ, ėᵢ)` to `ūᵢ`).
+//!
+//! The bells' powers `|(x − c)/a|^(2b)` take [`pow_abs_grid`], a table-driven power with a
+//! tested relative error below `2e-15 + 6e-16 |2b ln|t||` (integer slopes take exact `powi`).
 
 pub mod anfis;
 mod controller;
