@@ -302,20 +302,22 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// slope is not a small integer, the powers are computed together ([`pow_abs_grid`]).
     #[inline]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        match self.fractional_bells(x) {
-            Some((t, two_b)) => bell_grades(&pow_abs_grid(&t, &two_b)),
-            // Integer slopes are exact (and cheaper) by `powi`, one function at a time.
+        match self.bell_powers(x) {
+            Some((t, two_b, true)) => bell_grades(&pow_abs_grid(&t, &two_b)),
+            // Every slope a small integer: exact repeated multiplication.
+            Some((t, two_b, false)) => bell_grades(&std::array::from_fn(|i| {
+                std::array::from_fn(|m| (t[i][m] * t[i][m]).powi((two_b[i][m] * 0.5) as i32))
+            })),
             None => {
                 std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i])))
             }
         }
     }
 
-    /// When every function is a bell and some slope is not a small integer: the arguments
-    /// `(x − c)/a` and exponents `2b` of all the bells' powers, for computing them in one
-    /// batch.
+    /// When every function is a bell: the arguments `(x − c)/a` and exponents `2b` of their
+    /// powers, for computing them in one batch, and whether some slope is fractional.
     #[inline]
-    fn fractional_bells(&self, x: &[f64; I]) -> Option<BellPowers<I, M>> {
+    fn bell_powers(&self, x: &[f64; I]) -> Option<BellPowers<I, M>> {
         let mut t = [[0.0; M]; I];
         let mut two_b = [[0.0; M]; I];
         let mut fractional = false;
@@ -328,7 +330,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 (t[i][m], two_b[i][m]) = ((x[i] - c) / a, 2.0 * b);
             }
         }
-        fractional.then_some((t, two_b))
+        Some((t, two_b, fractional))
     }
 
     /// The firing strength of rule `r` from precomputed memberships.
@@ -416,8 +418,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 }
 
-/// The bases `(x − c)/a` and exponents `2b` of a system's bell powers.
-type BellPowers<const I: usize, const M: usize> = ([[f64; M]; I], [[f64; M]; I]);
+/// The bases `(x − c)/a` and exponents `2b` of a system's bell powers, and whether some
+/// slope is fractional.
+type BellPowers<const I: usize, const M: usize> = ([[f64; M]; I], [[f64; M]; I], bool);
 
 /// `μ = 1/(1 + p)` from the bells' powers `p = |(x − c)/a|^(2b)`.
 #[inline]
