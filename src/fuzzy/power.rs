@@ -105,7 +105,7 @@ pub fn pow_abs(x: f64, y: f64) -> f64 {
 
 /// [`pow_abs`] elementwise over an `I × M` array (the bells of a grid partition), written
 /// stage by stage over all the elements so that the compiler pairs them into packed
-/// instructions: for the paper's 2 × 5 bells about 1.5× faster than one at a time. Elements
+/// instructions: for the paper's 2 × 5 bells about 1.4× faster than one at a time. Elements
 /// outside the fast path are redone by the platform `pow` after the packed stages.
 #[inline(always)]
 pub fn pow_abs_grid<const I: usize, const M: usize>(
