@@ -273,21 +273,9 @@ fn far_outside_inputs_give_the_dominant_rule_not_nan() {
     assert_eq!(sys.eval(&[-50.0, 40.0]), 4.0);
 }
 
-fn reference_data() -> Dataset<2> {
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    for i in 0..21 {
-        for j in 0..21 {
-            let (e, ed) = (-1.0 + 0.1 * i as f64, -1.0 + 0.1 * j as f64);
-            xs.push([e, ed]);
-            ys.push(1.5 * (2.0 * e).tanh() + 0.8 * ed.tanh());
-        }
-    }
-    Dataset::new(xs, ys).unwrap()
-}
-
 #[test]
 fn premise_gradient_matches_finite_differences() {
-    let data = reference_data();
+    let data = support::reference_surface();
     let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
     // Move off the symmetric start so that every derivative is exercised.
     let n = premise_vector(&sys).len();
@@ -331,7 +319,7 @@ fn premise_gradient_matches_finite_differences() {
 
 #[test]
 fn anfis_matches_matlab_on_the_reference_surface() {
-    let data = reference_data();
+    let data = support::reference_surface();
     let initial = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
     let t0 = std::time::Instant::now();
     let result = train(
@@ -366,7 +354,7 @@ fn anfis_matches_matlab_on_the_reference_surface() {
 
 #[test]
 fn observer_can_stop_and_checking_data_selects() {
-    let data = reference_data();
+    let data = support::reference_surface();
     let check = Dataset::new(
         vec![[0.05, -0.05], [0.5, 0.33]],
         vec![

@@ -42,7 +42,13 @@ where
             ..*state
         };
         // With ẋ_b = 0 the arm-row bias is V + G + F exactly (the coupling C_b/r vanishes).
-        let arm = self.model.terms(&rigid).arm;
+        // A translational base leaves the bias independent of x_b and ẋ_b altogether, so the
+        // terms at the state serve.
+        let arm = if self.model.base_translational() {
+            p.terms.arm
+        } else {
+            self.model.terms(&rigid).arm
+        };
         let tau_track = p.terms.mass.m_r * p.u_bar + arm;
         Some(ControlOutput {
             tau: tau_track + p.linearization.schur_mul(&p.u_f),

@@ -276,10 +276,16 @@ impl MembershipFn {
 #[inline]
 fn bell_power(t: f64, b: f64) -> f64 {
     if small_integer(b) {
-        (t * t).powi(b as i32)
+        integer_bell_power(t, b)
     } else {
         pow_abs(t, 2.0 * b)
     }
+}
+
+/// `|t|^(2b)` for a slope `b` with [`small_integer`]: exact repeated multiplication.
+#[inline]
+pub(crate) fn integer_bell_power(t: f64, b: f64) -> f64 {
+    (t * t).powi(b as i32)
 }
 
 /// `b ∈ {1, …, 16}`, by the 2⁵² rounding trick: plain additions, which pair into packed

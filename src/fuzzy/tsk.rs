@@ -1,7 +1,7 @@
 //! First-order Takagi–Sugeno–Kang systems over `I` inputs with `M` membership functions per
 //! input: product t-norm, weighted-average defuzzification, linear consequents.
 
-use super::membership::small_integer;
+use super::membership::{integer_bell_power, small_integer};
 use super::power::pow_abs_grid;
 use super::{FuzzyError, MembershipFn};
 
@@ -306,7 +306,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             Some((t, two_b, true)) => bell_grades(&pow_abs_grid(&t, &two_b)),
             // Every slope a small integer: exact repeated multiplication.
             Some((t, two_b, false)) => bell_grades(&std::array::from_fn(|i| {
-                std::array::from_fn(|m| (t[i][m] * t[i][m]).powi((two_b[i][m] * 0.5) as i32))
+                std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * two_b[i][m]))
             })),
             None => {
                 std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i])))

@@ -166,7 +166,7 @@ pub struct PlanarArmOnBase<const N: usize, const P: usize> {
     base: PlanarBase<P>,
     gravity: Vec2,
     spring_rest: SVector<f64, P>,
-    stiffness_chol: Ldlt<P>,
+    stiffness_ldl: Ldlt<P>,
     compliance: SMatrix<f64, P, P>,
 }
 
@@ -346,7 +346,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         finite("arm mount", 1, base.mount.y)?;
         finite("gravity", 0, gravity.x)?;
         finite("gravity", 1, gravity.y)?;
-        let stiffness_chol = ldlt(&base.stiffness).ok_or(ModelError::NotPositiveDefinite {
+        let stiffness_ldl = ldlt(&base.stiffness).ok_or(ModelError::NotPositiveDefinite {
             what: "base stiffness K_b",
             min_eigenvalue: 0.0,
         })?;
@@ -355,8 +355,8 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
             base,
             gravity,
             spring_rest: SVector::zeros(),
-            compliance: stiffness_chol.inverse(),
-            stiffness_chol,
+            compliance: stiffness_ldl.inverse(),
+            stiffness_ldl,
         })
     }
 
@@ -369,7 +369,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
                     finite("equilibrium posture", i, *v)?;
                 }
                 let g_b = self.gravity_terms(&q, &SVector::zeros()).1;
-                self.stiffness_chol.solve(&g_b)
+                self.stiffness_ldl.solve(&g_b)
             }
         };
         Ok(self)
@@ -400,7 +400,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
     /// Exact for translational bases, where gravity on the base does not depend on `x_b`.
     pub fn static_deflection(&self, q: &SVector<f64, N>) -> SVector<f64, P> {
         let g_b = self.gravity_terms(q, &SVector::zeros()).1;
-        self.spring_rest - self.stiffness_chol.solve(&g_b)
+        self.spring_rest - self.stiffness_ldl.solve(&g_b)
     }
 
     /// Tip position and velocity in the world frame (base motion included).

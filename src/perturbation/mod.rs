@@ -99,7 +99,14 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         let t = model.terms(&slow);
         // At x_b = ẋ_b = 0 the base-row bias is exactly C̄_br (velocity coupling, gravity,
         // and the spring preload of the chosen origin).
-        Self::from_terms(&t.mass, &t.base.total(), model.base_stiffness(), u_bar)
+        let c_br = t.base.total();
+        Self::from_mass(
+            &t.mass,
+            &c_br,
+            model.base_stiffness(),
+            &model.base_compliance(),
+            u_bar,
+        )
     }
 
     /// The decomposition at `state`'s slow variables. When the model's base is
@@ -140,8 +147,18 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         k_b: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
     ) -> Option<Self> {
+        Self::from_mass(mass, c_br, k_b, &ldlt(k_b)?.inverse(), u_bar)
+    }
+
+    /// [`from_terms`](Self::from_terms) with the compliance `K_b⁻¹` already known.
+    fn from_mass(
+        mass: &MassBlocks<N, P>,
+        c_br: &SVector<f64, P>,
+        k_b: &SMatrix<f64, P, P>,
+        compliance: &SMatrix<f64, P, P>,
+        u_bar: &SVector<f64, N>,
+    ) -> Option<Self> {
         let ldl_bb = ldlt(&mass.m_bb)?;
-        let compliance = ldlt(k_b)?.inverse();
         let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
         Some(Self::from_factored(
             mass,
@@ -149,12 +166,12 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             &bb_inv_rbt,
             c_br,
             k_b,
-            &compliance,
+            compliance,
             u_bar,
         ))
     }
 
-    /// The decomposition from factored terms: `M̄_bb = LLᵀ`, `M̄_bb⁻¹ M̄_rbᵀ`, and the
+    /// The decomposition from factored terms: `M̄_bb = LDLᵀ`, `M̄_bb⁻¹ M̄_rbᵀ`, and the
     /// compliance `K_b⁻¹`.
     fn from_factored(
         mass: &MassBlocks<N, P>,
