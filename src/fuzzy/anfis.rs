@@ -410,16 +410,13 @@ pub fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f6
 /// function valid.
 pub fn apply_premise_step<const I: usize, const M: usize>(sys: &mut Tsk<I, M>, delta: &[f64]) {
     let mut k = 0;
-    for i in 0..I {
-        for m in 0..M {
-            let mf = sys.membership_mut(i, m);
-            let n = mf.trainable();
-            if k + n <= delta.len() {
-                mf.nudge(&delta[k..k + n]);
-            }
-            k += n;
+    sys.update_memberships(|_, _, mf| {
+        let n = mf.trainable();
+        if k + n <= delta.len() {
+            mf.nudge(&delta[k..k + n]);
         }
-    }
+        k += n;
+    });
 }
 
 /// The gradient of `Σ (y − ŷ)²` with respect to the premise parameters (layout of

@@ -88,6 +88,41 @@ pub struct Tsk<const I: usize, const M: usize> {
     /// The rules are the canonical full grid of two inputs (rule `i·M + j` has antecedent
     /// `(i, j)`, consequent `i·M + j`, weight 1), so the weighted sums separate.
     grid2: bool,
+    /// The bells' parameters laid out for the batched evaluation, when every function is a
+    /// bell (kept in step with `inputs` by every method that changes them).
+    bells: Option<BellGrid<I, M>>,
+}
+
+/// Every bell's `c`, `a` and `2b`, input by input, and whether some slope is not a small
+/// integer (then the powers go through [`pow_abs_grid`]).
+#[derive(Debug, Clone, PartialEq)]
+struct BellGrid<const I: usize, const M: usize> {
+    c: [[f64; M]; I],
+    a: [[f64; M]; I],
+    two_b: [[f64; M]; I],
+    fractional: bool,
+}
+
+impl<const I: usize, const M: usize> BellGrid<I, M> {
+    /// `None` unless every function is a bell.
+    fn of(inputs: &[Input<M>; I]) -> Option<Self> {
+        let mut g = Self {
+            c: [[0.0; M]; I],
+            a: [[0.0; M]; I],
+            two_b: [[0.0; M]; I],
+            fractional: false,
+        };
+        for (i, input) in inputs.iter().enumerate() {
+            for (m, mf) in input.mfs.iter().enumerate() {
+                let MembershipFn::Bell { a, b, c } = *mf else {
+                    return None;
+                };
+                (g.c[i][m], g.a[i][m], g.two_b[i][m]) = (c, a, 2.0 * b);
+                g.fractional |= !small_integer(b);
+            }
+        }
+        Some(g)
+    }
 }
 
 /// The five labels of the paper (section 4.1), used for `M = 5`.
@@ -165,6 +200,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             });
         Ok(Self {
             grid2,
+            bells: BellGrid::of(&inputs),
             name: name.into(),
             inputs,
             output_name: output_name.into(),
@@ -291,46 +327,43 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         f: MembershipFn,
     ) -> Result<(), FuzzyError> {
         self.inputs[input].mfs[mf] = f.validated()?;
+        self.bells = BellGrid::of(&self.inputs);
         Ok(())
     }
 
-    pub(crate) fn membership_mut(&mut self, input: usize, mf: usize) -> &mut MembershipFn {
-        &mut self.inputs[input].mfs[mf]
+    /// Change every membership function in place through `f(input, index, function)`
+    /// (the caller keeps them valid).
+    pub(crate) fn update_memberships(
+        &mut self,
+        mut f: impl FnMut(usize, usize, &mut MembershipFn),
+    ) {
+        for (i, input) in self.inputs.iter_mut().enumerate() {
+            for (m, mf) in input.mfs.iter_mut().enumerate() {
+                f(i, m, mf);
+            }
+        }
+        self.bells = BellGrid::of(&self.inputs);
     }
 
     /// Membership degrees of every function at `x`. When every function is a bell and some
     /// slope is not a small integer, the powers are computed together ([`pow_abs_grid`]).
     #[inline]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        match self.bell_powers(x) {
-            Some((t, two_b, true)) => bell_grades(&pow_abs_grid(&t, &two_b)),
+        let Some(g) = &self.bells else {
+            return std::array::from_fn(|i| {
+                std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
+            });
+        };
+        let t: [[f64; M]; I] =
+            std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - g.c[i][m]) / g.a[i][m]));
+        if g.fractional {
+            fractional_grades(&t, &g.two_b)
+        } else {
             // Every slope a small integer: exact repeated multiplication.
-            Some((t, two_b, false)) => bell_grades(&std::array::from_fn(|i| {
-                std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * two_b[i][m]))
-            })),
-            None => {
-                std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i])))
-            }
+            bell_grades(&std::array::from_fn(|i| {
+                std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * g.two_b[i][m]))
+            }))
         }
-    }
-
-    /// When every function is a bell: the arguments `(x − c)/a` and exponents `2b` of their
-    /// powers, for computing them in one batch, and whether some slope is fractional.
-    #[inline]
-    fn bell_powers(&self, x: &[f64; I]) -> Option<BellPowers<I, M>> {
-        let mut t = [[0.0; M]; I];
-        let mut two_b = [[0.0; M]; I];
-        let mut fractional = false;
-        for i in 0..I {
-            for m in 0..M {
-                let MembershipFn::Bell { a, b, c } = self.inputs[i].mfs[m] else {
-                    return None;
-                };
-                fractional |= !small_integer(b);
-                (t[i][m], two_b[i][m]) = ((x[i] - c) / a, 2.0 * b);
-            }
-        }
-        Some((t, two_b, fractional))
     }
 
     /// The firing strength of rule `r` from precomputed memberships.
@@ -418,9 +451,15 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 }
 
-/// The bases `(x − c)/a` and exponents `2b` of a system's bell powers, and whether some
-/// slope is fractional.
-type BellPowers<const I: usize, const M: usize> = ([[f64; M]; I], [[f64; M]; I], bool);
+/// `μ` for fractional slopes. Kept out of line: inlined into `memberships`, the batched
+/// powers' code came out slower (90 against 77 ns for the paper's 25-rule evaluation).
+#[inline(never)]
+fn fractional_grades<const I: usize, const M: usize>(
+    t: &[[f64; M]; I],
+    two_b: &[[f64; M]; I],
+) -> [[f64; M]; I] {
+    bell_grades(&pow_abs_grid(t, two_b))
+}
 
 /// `μ = 1/(1 + p)` from the bells' powers `p = |(x − c)/a|^(2b)`.
 #[inline]
