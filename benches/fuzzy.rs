@@ -21,6 +21,9 @@ fn fuzzy(c: &mut Criterion) {
     g.bench_function("eval_25_rules_naive_powf", |b| {
         b.iter(|| naive_eval(&trained, black_box(&x)))
     });
+    g.bench_function("eval_25_rules_with_gradient", |b| {
+        b.iter(|| trained.eval_with_gradient(black_box(&x)))
+    });
     g.bench_function("eval_25_rules_integer_slopes", |b| {
         b.iter(|| initial.eval(black_box(&x)))
     });

@@ -5,12 +5,14 @@
 #[path = "../benches/support/mod.rs"]
 mod support;
 
+use basedamp::control::{Pd, Reference, TrackingController};
 use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
     sum_squared_error, train,
 };
 use basedamp::fuzzy::{FuzzyError, Linear, MembershipFn, Tsk, fis};
 use basedamp::integrate::Flow;
+use nalgebra::Vector2;
 use proptest::prelude::*;
 use std::path::PathBuf;
 
@@ -583,6 +585,209 @@ fn pow_abs_grid_redoes_only_the_lanes_outside_the_fast_path() {
                 p[i][k]
             );
             assert_eq!(p[i][k], pow_abs(x[i][k], y[i][k]));
+        }
+    }
+}
+
+/// `∂y/∂x` against central differences at `n` points of `[lo, hi]²` (skipping points
+/// within `1e-4` of a piecewise-linear function's corner, where the difference straddles
+/// a kink), and the values against `eval`.
+fn check_gradient<const M: usize>(sys: &Tsk<2, M>, lo: [f64; 2], hi: [f64; 2], corners: &[f64]) {
+    let mut seed = 0x5eed_u64;
+    let mut checked = 0;
+    for _ in 0..2000 {
+        let x = [0, 1].map(|i| lo[i] + (hi[i] - lo[i]) * uniform(&mut seed));
+        if x.iter()
+            .any(|v| corners.iter().any(|c| (v - c).abs() < 1e-4))
+        {
+            continue;
+        }
+        let (y, g) = sys.eval_with_gradient(&x);
+        assert_eq!(y, sys.eval(&x), "value at {x:?}");
+        let scale = y.abs().max(1.0);
+        for k in 0..2 {
+            let h = 1e-6 * x[k].abs().max(1.0);
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            let fd = (sys.eval(&xp) - sys.eval(&xm)) / (2.0 * h);
+            assert!(
+                (g[k] - fd).abs() <= 1e-6 * scale.max(g[k].abs()),
+                "∂y/∂x{k} at {x:?}: {} vs finite difference {fd}",
+                g[k]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 1500);
+}
+
+#[test]
+fn tsk_gradient_matches_finite_differences() {
+    // Trained (fractional) bells on the separated grid path.
+    check_gradient(&support::trained_fis(), [-1.2, -1.2], [1.2, 1.2], &[]);
+    // Integer slopes with non-trivial consequents.
+    let mut grid = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+    for (k, c) in grid.consequents_mut().iter_mut().enumerate() {
+        *c = Linear {
+            coeffs: [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()],
+            constant: k as f64 / 10.0 - 1.0,
+        };
+    }
+    check_gradient(&grid, [-1.5, -2.5], [1.5, 2.5], &[]);
+    // A real MATLAB file with its rules reversed: the rule-by-rule path, 7 bells an input.
+    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
+    let reversed = Tsk::<2, 7>::new(
+        "reversed",
+        sys.inputs().clone(),
+        "out",
+        sys.output().1,
+        sys.consequent_labels().to_vec(),
+        sys.consequents().to_vec(),
+        sys.rules().iter().rev().copied().collect(),
+    )
+    .unwrap();
+    check_gradient(&reversed, [-6.0, 0.0], [17.0, 17.0], &[]);
+    // Gaussians, triangles and trapezoids, a rule weight and a don't-care antecedent.
+    let mfs0 = [
+        MembershipFn::gaussian(0.4, -0.5).unwrap(),
+        MembershipFn::triangle(-1.0, 0.0, 1.0).unwrap(),
+        MembershipFn::trapezoid(0.0, 0.5, 0.8, 1.5).unwrap(),
+    ];
+    let mfs1 = [
+        MembershipFn::trapezoid(-2.0, -1.0, -0.5, 0.2).unwrap(),
+        MembershipFn::gaussian(0.7, 0.1).unwrap(),
+        MembershipFn::bell(0.6, 1.7, 0.9).unwrap(),
+    ];
+    let input = |name: &str, mfs: [MembershipFn; 3]| basedamp::fuzzy::Input {
+        name: name.into(),
+        range: [-2.0, 2.0],
+        labels: ["a".into(), "b".into(), "c".into()],
+        mfs,
+    };
+    let rules = vec![
+        basedamp::fuzzy::Rule {
+            antecedent: [Some(0), Some(1)],
+            consequent: 0,
+            weight: 1.0,
+        },
+        basedamp::fuzzy::Rule {
+            antecedent: [Some(1), None],
+            consequent: 1,
+            weight: 0.6,
+        },
+        basedamp::fuzzy::Rule {
+            antecedent: [Some(2), Some(0)],
+            consequent: 2,
+            weight: 1.0,
+        },
+        basedamp::fuzzy::Rule {
+            antecedent: [None, Some(2)],
+            consequent: 0,
+            weight: 0.9,
+        },
+    ];
+    let consequents = vec![
+        Linear {
+            coeffs: [1.0, -0.5],
+            constant: 0.2,
+        },
+        Linear {
+            coeffs: [-0.3, 0.8],
+            constant: -1.0,
+        },
+        Linear {
+            coeffs: [0.0, 2.0],
+            constant: 0.5,
+        },
+    ];
+    let mixed = Tsk::new(
+        "mixed",
+        [input("x1", mfs0), input("x2", mfs1)],
+        "y",
+        [-3.0, 3.0],
+        vec!["f1".into(), "f2".into(), "f3".into()],
+        consequents,
+        rules,
+    )
+    .unwrap();
+    let corners = [-1.0, 0.0, 1.0, 0.5, 0.8, 1.5, -2.0, -0.5, 0.2];
+    check_gradient(&mixed, [-1.8, -1.8], [1.8, 1.8], &corners);
+}
+
+#[test]
+fn memberships_and_slopes_agree_with_the_per_function_path() {
+    let sys = support::trained_fis();
+    for k in 0..200 {
+        let x = [-1.3 + 0.013 * k as f64, 1.1 - 0.011 * k as f64];
+        let (mu, dmu) = sys.memberships_and_slopes(&x);
+        assert_eq!(mu, sys.memberships(&x));
+        for i in 0..2 {
+            for m in 0..5 {
+                let (want_mu, want_d) = sys.inputs()[i].mfs[m].slope(x[i]);
+                assert!((mu[i][m] - want_mu).abs() <= 1e-14, "μ at {x:?}");
+                assert!(
+                    (dmu[i][m] - want_d).abs() <= 1e-12 * want_d.abs().max(1.0),
+                    "dμ at {x:?}"
+                );
+            }
+        }
+    }
+    // At a bell's centre the slope is its limit, 0.
+    let c = match sys.inputs()[0].mfs[2] {
+        MembershipFn::Bell { c, .. } => c,
+        _ => unreachable!(),
+    };
+    assert_eq!(sys.memberships_and_slopes(&[c, 0.3]).1[0][2], 0.0);
+}
+
+/// A tracking controller that only has `slow_control`, so it takes the trait's default
+/// (differenced) rate.
+struct Differenced<T>(T);
+
+impl<T: TrackingController<2>> TrackingController<2> for Differenced<T> {
+    fn slow_control(
+        &self,
+        e: &Vector2<f64>,
+        e_dot: &Vector2<f64>,
+        r: &Reference<2>,
+    ) -> Vector2<f64> {
+        self.0.slow_control(e, e_dot, r)
+    }
+}
+
+#[test]
+fn exact_slow_control_rates_match_the_differenced_default() {
+    let fuzzy = support::fuzzy_pair();
+    let pd = Pd {
+        kp: Vector2::new(9.0, 16.0),
+        kd: Vector2::new(6.0, 8.0),
+    };
+    let mut seed = 0xbeef_u64;
+    for _ in 0..500 {
+        let mut v = || 2.0 * uniform(&mut seed) - 1.0;
+        let (e, e_dot) = (Vector2::new(v(), v()), Vector2::new(v(), v()));
+        let r = Reference {
+            q: Vector2::new(v(), v()),
+            qd: Vector2::new(v(), v()),
+            qdd: Vector2::new(3.0 * v(), 3.0 * v()),
+        };
+        let exact = [
+            fuzzy.slow_control_with_rate(&e, &e_dot, &r),
+            pd.slow_control_with_rate(&e, &e_dot, &r),
+        ];
+        let differenced = [
+            Differenced(&fuzzy).slow_control_with_rate(&e, &e_dot, &r),
+            Differenced(&pd).slow_control_with_rate(&e, &e_dot, &r),
+        ];
+        for ((u, rate), (u_fd, rate_fd)) in exact.iter().zip(&differenced) {
+            assert_eq!(u, u_fd);
+            // The forward difference is first order in δ = 1e-4 s.
+            let tol = 1e-3 * rate.amax().max(1.0);
+            assert!(
+                (rate - rate_fd).amax() <= tol,
+                "{rate} vs {rate_fd} at e = {e}, ė = {e_dot}"
+            );
         }
     }
 }

@@ -104,14 +104,21 @@ where
 {
     let e = reference.q - state.q;
     let e_dot = reference.qd - state.qd;
-    let u_bar = tracking.slow_control(&e, &e_dot, reference);
+    let relative = stabilizer.relative_rate && !matches!(stabilizer.gain, super::FastGain::Off);
+    let (u_bar, u_rate) = if relative {
+        let (u, rate) = tracking.slow_control_with_rate(&e, &e_dot, reference);
+        (u, Some(rate))
+    } else {
+        (tracking.slow_control(&e, &e_dot, reference), None)
+    };
     let terms = model.terms(state);
     let linearization = FeedbackLinearization::from_terms(&terms)?;
     let slow_fast = SlowFast::at(model, state, &terms, &linearization, &u_bar)?;
     let eta = state.xb - slow_fast.slow_manifold;
-    let eta_dot = fast_rate(
-        model, tracking, stabilizer, state, reference, &u_bar, &slow_fast,
-    )?;
+    let eta_dot = match u_rate {
+        Some(rate) => state.xbd - manifold_rate(model, state, &u_bar, &rate, &slow_fast)?,
+        None => state.xbd,
+    };
     let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
     Some(TwoTimeScaleParts {
         terms,
@@ -137,34 +144,22 @@ where
     }
 }
 
-/// The fast rate the stabilizer feeds back: `ẋ_b`, or `ẋ_b − dx̄_b/dt` with
-/// [`Stabilizer::relative_rate`], the slow manifold's rate taken by a forward difference
-/// along the predicted slow motion `q̈ = ū` over `δ = 1e-4 s`.
-pub(crate) fn fast_rate<M, T, const N: usize, const P: usize>(
+/// The slow manifold's rate `dx̄_b/dt` for [`Stabilizer::relative_rate`]: a forward
+/// difference over `δ = 1e-4 s` along the predicted slow motion (`q̈ = ū`, and `ū` moving
+/// at `dū/dt` from [`TrackingController::slow_control_with_rate`]).
+fn manifold_rate<M, const N: usize, const P: usize>(
     model: &M,
-    tracking: &T,
-    stabilizer: &Stabilizer<N, P>,
     state: &State<N, P>,
-    reference: &Reference<N>,
     u_bar: &SVector<f64, N>,
+    u_rate: &SVector<f64, N>,
     sf: &SlowFast<N, P>,
 ) -> Option<SVector<f64, P>>
 where
     M: BaseManipulator<N, P>,
-    T: TrackingController<N>,
 {
-    if !stabilizer.relative_rate || matches!(stabilizer.gain, super::FastGain::Off) {
-        return Some(state.xbd);
-    }
     const DELTA: f64 = 1e-4;
     let q = state.q + state.qd * DELTA + u_bar * (0.5 * DELTA * DELTA);
     let qd = state.qd + u_bar * DELTA;
-    let r = Reference {
-        q: reference.q + reference.qd * DELTA,
-        qd: reference.qd + reference.qdd * DELTA,
-        qdd: reference.qdd,
-    };
-    let u_next = tracking.slow_control(&(r.q - q), &(r.qd - qd), &r);
-    let next = SlowFast::new(model, &q, &qd, &u_next)?;
-    Some(state.xbd - (next.slow_manifold - sf.slow_manifold) / DELTA)
+    let next = SlowFast::new(model, &q, &qd, &(u_bar + u_rate * DELTA))?;
+    Some((next.slow_manifold - sf.slow_manifold) / DELTA)
 }

@@ -60,6 +60,36 @@ pub trait TrackingController<const N: usize> {
         e_dot: &SVector<f64, N>,
         reference: &Reference<N>,
     ) -> SVector<f64, N>;
+
+    /// `ū` and its rate `dū/dt` along the slow subsystem's own motion: the joints follow
+    /// `q̈ = ū` (so `ë = q̈_d − ū`) and the reference moves with constant `q̈_d`. The
+    /// stabilizer's relative rate ([`Stabilizer::relative_rate`]) needs it for the slow
+    /// manifold's rate.
+    ///
+    /// The default differences [`slow_control`](Self::slow_control) forward along that
+    /// motion over `δ = 1e-4 s` (one more evaluation); the crate's controllers override it
+    /// with the exact rate.
+    fn slow_control_with_rate(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> (SVector<f64, N>, SVector<f64, N>) {
+        const DELTA: f64 = 1e-4;
+        let u = self.slow_control(e, e_dot, reference);
+        let e_ddot = reference.qdd - u;
+        let ahead = Reference {
+            q: reference.q + reference.qd * DELTA + reference.qdd * (0.5 * DELTA * DELTA),
+            qd: reference.qd + reference.qdd * DELTA,
+            qdd: reference.qdd,
+        };
+        let u_ahead = self.slow_control(
+            &(e + e_dot * DELTA + e_ddot * (0.5 * DELTA * DELTA)),
+            &(e_dot + e_ddot * DELTA),
+            &ahead,
+        );
+        (u, (u_ahead - u) / DELTA)
+    }
 }
 
 impl<const N: usize, T: TrackingController<N> + ?Sized> TrackingController<N> for &T {
@@ -70,5 +100,14 @@ impl<const N: usize, T: TrackingController<N> + ?Sized> TrackingController<N> fo
         reference: &Reference<N>,
     ) -> SVector<f64, N> {
         (**self).slow_control(e, e_dot, reference)
+    }
+
+    fn slow_control_with_rate(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> (SVector<f64, N>, SVector<f64, N>) {
+        (**self).slow_control_with_rate(e, e_dot, reference)
     }
 }

@@ -33,4 +33,16 @@ impl<const N: usize> TrackingController<N> for Pd<N> {
     ) -> SVector<f64, N> {
         reference.qdd + self.kp.component_mul(e) + self.kd.component_mul(e_dot)
     }
+
+    /// Exact: `dū/dt = K_p ė + K_d ë` with `ë = q̈_d − ū`.
+    fn slow_control_with_rate(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> (SVector<f64, N>, SVector<f64, N>) {
+        let u = self.slow_control(e, e_dot, reference);
+        let rate = self.kp.component_mul(e_dot) + self.kd.component_mul(&(reference.qdd - u));
+        (u, rate)
+    }
 }

@@ -77,4 +77,27 @@ impl<const N: usize, const M: usize> TrackingController<N> for FuzzyTracking<N, 
             }
         })
     }
+
+    /// Exact, from each joint system's input gradient ([`Tsk::eval_with_gradient`]):
+    /// `dūᵢ/dt = ∂fᵢ/∂e ėᵢ + ∂fᵢ/∂ė ëᵢ` with `ëᵢ = q̈_dᵢ − ūᵢ` (the feedforward `q̈_d` is
+    /// constant along the motion).
+    fn slow_control_with_rate(
+        &self,
+        e: &SVector<f64, N>,
+        e_dot: &SVector<f64, N>,
+        reference: &Reference<N>,
+    ) -> (SVector<f64, N>, SVector<f64, N>) {
+        let mut u = SVector::zeros();
+        let mut rate = SVector::zeros();
+        for i in 0..N {
+            let (f, [df_de, df_de_dot]) = self.joints[i].eval_with_gradient(&[e[i], e_dot[i]]);
+            u[i] = if self.feedforward {
+                f + reference.qdd[i]
+            } else {
+                f
+            };
+            rate[i] = df_de * e_dot[i] + df_de_dot * (reference.qdd[i] - u[i]);
+        }
+        (u, rate)
+    }
 }

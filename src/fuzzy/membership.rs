@@ -248,6 +248,47 @@ impl MembershipFn {
         }
     }
 
+    /// `μ(x)` and its derivative `dμ/dx`. For the bell `dμ/dx = −2b z μ²/(x − c)` with
+    /// `z = |t|^(2b)`, taken as 0 at `x = c` (its limit for `b > 1/2`; a bell with
+    /// `b ≤ 1/2` has a cusp there). The piecewise-linear functions take the slope of the
+    /// piece [`eval`](Self::eval) uses at `x`, and 0 where they are constant.
+    #[inline]
+    pub fn slope(&self, x: f64) -> (f64, f64) {
+        match *self {
+            Self::Bell { .. } => {
+                let (mu, [_, _, dc], _) = self.gradient(x);
+                (mu, -dc)
+            }
+            Self::Gaussian { sigma, c } => {
+                let t = (x - c) / sigma;
+                let mu = (-0.5 * t * t).exp();
+                (mu, -mu * t / sigma)
+            }
+            Self::Triangle { a, b, c } => {
+                let mu = self.eval(x);
+                let d = if x <= a || x >= c {
+                    0.0
+                } else if x <= b {
+                    1.0 / (b - a)
+                } else {
+                    -1.0 / (c - b)
+                };
+                (mu, d)
+            }
+            Self::Trapezoid { a, b, c, d } => {
+                let mu = self.eval(x);
+                let dm = if (x >= b && x <= c) || x <= a || x >= d {
+                    0.0
+                } else if x < b {
+                    1.0 / (b - a)
+                } else {
+                    -1.0 / (d - c)
+                };
+                (mu, dm)
+            }
+        }
+    }
+
     /// Add `step[k]` to the `k`-th trainable parameter, keeping the function valid: a
     /// bell's slope stays at least `1e-6`, a width never reaches zero.
     pub(crate) fn nudge(&mut self, step: &[f64]) {

@@ -104,6 +104,20 @@ struct BellGrid<const I: usize, const M: usize> {
 }
 
 impl<const I: usize, const M: usize> BellGrid<I, M> {
+    /// The bells' arguments `(x − c)/a`.
+    #[inline]
+    fn arguments(&self, x: &[f64; I]) -> [[f64; M]; I] {
+        std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - self.c[i][m]) / self.a[i][m]))
+    }
+
+    /// `|t|^(2b)` when every slope is a small integer: exact repeated multiplication.
+    #[inline]
+    fn integer_powers(&self, t: &[[f64; M]; I]) -> [[f64; M]; I] {
+        std::array::from_fn(|i| {
+            std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * self.two_b[i][m]))
+        })
+    }
+
     /// `None` unless every function is a bell.
     fn of(inputs: &[Input<M>; I]) -> Option<Self> {
         let mut g = Self {
@@ -354,16 +368,46 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
             });
         };
-        let t: [[f64; M]; I] =
-            std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - g.c[i][m]) / g.a[i][m]));
+        let t = g.arguments(x);
         if g.fractional {
             fractional_grades(&t, &g.two_b)
         } else {
-            // Every slope a small integer: exact repeated multiplication.
-            bell_grades(&std::array::from_fn(|i| {
-                std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * g.two_b[i][m]))
-            }))
+            bell_grades(&g.integer_powers(&t))
         }
+    }
+
+    /// The membership degrees at `x` and their derivatives `dμ/dx`
+    /// ([`MembershipFn::slope`]); bells are computed in one batch as in
+    /// [`memberships`](Self::memberships).
+    #[inline]
+    pub fn memberships_and_slopes(&self, x: &[f64; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
+        let Some(g) = &self.bells else {
+            let both: [[(f64, f64); M]; I] =
+                std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].slope(x[i])));
+            return (
+                both.map(|row| row.map(|v| v.0)),
+                both.map(|row| row.map(|v| v.1)),
+            );
+        };
+        let t = g.arguments(x);
+        let p = if g.fractional {
+            fractional_powers(&t, &g.two_b)
+        } else {
+            g.integer_powers(&t)
+        };
+        // dμ/dx = −2b μ² p / (x − c), 0 at the centre and where p overflowed (μ = 0).
+        let (mut mu, mut slope) = ([[0.0; M]; I], [[0.0; M]; I]);
+        for i in 0..I {
+            for m in 0..M {
+                let (t, p) = (t[i][m], p[i][m]);
+                let u = 1.0 / (1.0 + p);
+                mu[i][m] = u;
+                if t != 0.0 && p.is_finite() {
+                    slope[i][m] = -g.two_b[i][m] * u * u * p / (t * g.a[i][m]);
+                }
+            }
+        }
+        (mu, slope)
     }
 
     /// The firing strength of rule `r` from precomputed memberships.
@@ -382,6 +426,113 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval(&self, x: &[f64; I]) -> f64 {
         self.eval_from(x, &self.memberships(x))
+    }
+
+    /// The output at `x` and its gradient `∂y/∂x`, from
+    /// [`memberships_and_slopes`](Self::memberships_and_slopes); where every firing
+    /// strength is zero, the gradient of the fallback consequent. Allocates nothing.
+    ///
+    /// ```
+    /// use basedamp::fuzzy::Tsk;
+    /// let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
+    /// for (k, c) in fis.consequents_mut().iter_mut().enumerate() {
+    ///     c.coeffs = [0.5, -0.2];
+    ///     c.constant = k as f64 / 25.0;
+    /// }
+    /// let (x, h) = ([0.3, -0.4], 1e-6);
+    /// let (y, g) = fis.eval_with_gradient(&x);
+    /// let fd = (fis.eval(&[x[0] + h, x[1]]) - fis.eval(&[x[0] - h, x[1]])) / (2.0 * h);
+    /// assert!((y - fis.eval(&x)).abs() < 1e-15 && (g[0] - fd).abs() < 1e-7);
+    /// ```
+    #[inline]
+    pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
+        let (mu, dmu) = self.memberships_and_slopes(x);
+        let sums = if self.grid2 {
+            self.grid_sums_with_gradient(x, &mu, &dmu)
+        } else {
+            self.rule_sums_with_gradient(x, &mu, &dmu)
+        };
+        let Sums { sw, swf, dsw, dswf } = sums;
+        if sw > 0.0 && swf.is_finite() {
+            let y = swf / sw;
+            (y, std::array::from_fn(|k| (dswf[k] - y * dsw[k]) / sw))
+        } else {
+            match self.dominant_rule(x) {
+                Some(k) => (self.consequents[k].eval(x), self.consequents[k].coeffs),
+                None => (self.dominant_rule_output(x), [0.0; I]),
+            }
+        }
+    }
+
+    /// [`Sums`] rule by rule: `∂w/∂xₖ` is the rule's product with `μₖ` replaced by its slope.
+    #[inline]
+    fn rule_sums_with_gradient(
+        &self,
+        x: &[f64; I],
+        mu: &[[f64; M]; I],
+        dmu: &[[f64; M]; I],
+    ) -> Sums<I> {
+        let mut s = Sums::default();
+        for rule in &self.rules {
+            let w = self.firing(rule, mu);
+            let c = &self.consequents[rule.consequent];
+            let f = c.eval(x);
+            s.sw += w;
+            s.swf += w * f;
+            for k in 0..I {
+                let Some(mk) = rule.antecedent[k] else {
+                    s.dswf[k] += w * c.coeffs[k];
+                    continue;
+                };
+                let mut dw = rule.weight * dmu[k][mk];
+                for i in (0..I).filter(|&i| i != k) {
+                    if let Some(m) = rule.antecedent[i] {
+                        dw *= mu[i][m];
+                    }
+                }
+                s.dsw[k] += dw;
+                s.dswf[k] += dw * f + w * c.coeffs[k];
+            }
+        }
+        s
+    }
+
+    /// [`Sums`] on the canonical two-input grid, separated as in
+    /// [`grid_sums`](Self::grid_sums).
+    #[inline]
+    fn grid_sums_with_gradient(
+        &self,
+        x: &[f64; I],
+        mu: &[[f64; M]; I],
+        dmu: &[[f64; M]; I],
+    ) -> Sums<I> {
+        let mut s = Sums::default();
+        let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
+        for j in 0..M {
+            s2 += mu[1][j];
+            ds2 += dmu[1][j];
+        }
+        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
+            // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
+            let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
+            for (j, c) in row.iter().enumerate() {
+                let f = c.eval(x);
+                a += mu[1][j] * f;
+                b += dmu[1][j] * f;
+                for k in 0..I {
+                    p[k] += mu[1][j] * c.coeffs[k];
+                }
+            }
+            s1 += mu[0][i];
+            ds1 += dmu[0][i];
+            s.swf += mu[0][i] * a;
+            s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
+            s.dswf[1] += mu[0][i] * (b + p[1]);
+        }
+        s.sw = s1 * s2;
+        s.dsw[0] = ds1 * s2;
+        s.dsw[1] = s1 * ds2;
+        s
     }
 
     /// The output at `x` from its membership degrees.
@@ -432,6 +583,15 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
 
     /// The zero-firing fallback documented on [`Tsk`].
     fn dominant_rule_output(&self, x: &[f64; I]) -> f64 {
+        match self.dominant_rule(x) {
+            Some(k) => self.consequents[k].eval(x),
+            None => 0.5 * (self.output_range[0] + self.output_range[1]),
+        }
+    }
+
+    /// The consequent of the rule whose firing strength is largest in log terms, `None`
+    /// where every rule's is `−∞`.
+    fn dominant_rule(&self, x: &[f64; I]) -> Option<usize> {
         let mut best = (f64::NEG_INFINITY, None);
         for rule in &self.rules {
             let mut lw = rule.weight.ln();
@@ -444,10 +604,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 best = (lw, Some(rule.consequent));
             }
         }
-        match best.1 {
-            Some(k) => self.consequents[k].eval(x),
-            None => 0.5 * (self.output_range[0] + self.output_range[1]),
-        }
+        best.1
     }
 }
 
@@ -459,6 +616,36 @@ fn fractional_grades<const I: usize, const M: usize>(
     two_b: &[[f64; M]; I],
 ) -> [[f64; M]; I] {
     bell_grades(&pow_abs_grid(t, two_b))
+}
+
+/// The powers for fractional slopes, out of line for the same reason.
+#[inline(never)]
+fn fractional_powers<const I: usize, const M: usize>(
+    t: &[[f64; M]; I],
+    two_b: &[[f64; M]; I],
+) -> [[f64; M]; I] {
+    pow_abs_grid(t, two_b)
+}
+
+/// The weighted sums of a TSK output and their gradients: `Σ w`, `Σ w f`, `∂(Σ w)/∂x`,
+/// `∂(Σ w f)/∂x`.
+#[derive(Debug, Clone, Copy)]
+struct Sums<const I: usize> {
+    sw: f64,
+    swf: f64,
+    dsw: [f64; I],
+    dswf: [f64; I],
+}
+
+impl<const I: usize> Default for Sums<I> {
+    fn default() -> Self {
+        Self {
+            sw: 0.0,
+            swf: 0.0,
+            dsw: [0.0; I],
+            dswf: [0.0; I],
+        }
+    }
 }
 
 /// `μ = 1/(1 + p)` from the bells' powers `p = |(x − c)/a|^(2b)`.
