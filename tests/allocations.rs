@@ -111,11 +111,12 @@ fn hot_paths_allocate_nothing() {
     let sys = DrivenPlant::unexcited(&plant, Vector2::new(0.1, 0.2));
     let sys_closed = DrivenPlant::unexcited(&closed, Vector2::new(0.1, 0.2));
     let rk = Rk4::new(1e-4);
-    let (mut x, mut y) = (s, s);
+    let (mut x, mut y, mut z) = (s, s, s);
     let n = allocations_in(|| {
         for _ in 0..100 {
             rk.step(&sys, 0.0, &mut x, 1e-4);
             rk.step(&sys_closed, 0.0, &mut y, 1e-4);
+            closed.rk4_step(&mut z, &Vector2::new(0.1, 0.2), &Vector1::zeros(), 1e-4);
             std::hint::black_box(plant.forward_dynamics(&x, &Vector2::zeros(), &Vector1::zeros()));
             std::hint::black_box(fuzzy.joints[0].eval(&[0.3, -0.2]));
             std::hint::black_box(fuzzy.joints[1].eval(&[0.3, -0.2]));

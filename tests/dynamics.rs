@@ -6,7 +6,10 @@
 
 mod common;
 
-use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics};
+use basedamp::integrate::{DrivenPlant, OdeState, Rk4};
+use basedamp::model::{
+    AppendixA, BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics,
+};
 use common::*;
 use nalgebra::{DMatrix, DVector, SVector, Vector2};
 use proptest::prelude::*;
@@ -181,12 +184,62 @@ proptest! {
         check_identities(&SeedPaper::default().closed_form().unwrap(), &raw)?;
     }
     #[test]
+    fn appendix_a_rk4_step_equals_the_generic_step(
+        raw in states(6),
+        tau in states(3),
+        speed in 0.01f64..40.0,
+        h in prop::sample::select(vec![1e-5, 1e-4, 1e-3]),
+    ) {
+        rk4_steps_agree(&raw, &tau, speed, h)?;
+    }
+    #[test]
     fn appendix_a_equals_the_general_chain(raw in states(6), tau in states(3)) {
         for origin in [false, true] {
             let paper = SeedPaper { static_equilibrium_origin: origin, ..SeedPaper::default() };
             appendix_matches_general(&paper, &raw, &tau)?;
         }
     }
+}
+
+/// `AppendixA::rk4_step` (trigonometric functions shifted between stages) against
+/// `Rk4::step` on the same plant, with joint rates scaled by `speed` so that the stages'
+/// moves `h q̇` fall on both sides of the shift's limit; the default `rk4_step` of the
+/// general chain is `Rk4::step` exactly, and both go through references unchanged.
+fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<(), TestCaseError> {
+    let paper = SeedPaper::default();
+    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
+    let mut x0: State<2, 1> = state_from(raw);
+    x0.qd *= speed;
+    let tau = Vector2::new(inputs[0], inputs[1]);
+    let f_d = SVector::<f64, 1>::new(inputs[2]);
+    let generic = |m: &dyn BaseManipulator<2, 1>| {
+        let plant = DrivenPlant {
+            plant: m,
+            tau,
+            excitation: |_t: f64| f_d,
+        };
+        let mut x = x0;
+        Rk4::new(h).step(&plant, 0.0, &mut x, h);
+        x
+    };
+    let want = generic(&closed);
+    let mut got = x0;
+    closed.rk4_step(&mut got, &tau, &f_d, h);
+    let (a, b) = (got.to_vec(), want.to_vec());
+    for (u, v) in a.iter().zip(&b) {
+        prop_assert!((u - v).abs() <= 1e-13 * (1.0 + v.abs()), "{a:?} vs {b:?}");
+    }
+    let mut by_ref = x0;
+    <&AppendixA as BaseManipulator<2, 1>>::rk4_step(&&closed, &mut by_ref, &tau, &f_d, h);
+    prop_assert_eq!(by_ref, got);
+    let mut chain = x0;
+    general.rk4_step(&mut chain, &tau, &f_d, h);
+    prop_assert_eq!(chain, generic(&general));
+    prop_assert_eq!(
+        <&AppendixA as BaseManipulator<2, 1>>::forward_dynamics(&&closed, &x0, &tau, &f_d),
+        closed.forward_dynamics(&x0, &tau, &f_d)
+    );
+    Ok(())
 }
 
 /// The closed form against the composite-rigid-body chain, term by term: two independent

@@ -6,7 +6,7 @@ use super::noise::Gaussian;
 use super::trajectory::Trajectory;
 use crate::control::Controller;
 use crate::error::SimulationError;
-use crate::integrate::{DrivenPlant, OdeState, Rk4};
+use crate::integrate::OdeState;
 use crate::model::{BaseManipulator, State, TipKinematics};
 use nalgebra::{SVector, Vector2};
 
@@ -108,7 +108,6 @@ where
         });
     }
     let n_samples = n_samples as usize;
-    let rk = Rk4::new(h);
     let mut noise = Gaussian::new(options.noise_seed);
     let mut samples = Vec::with_capacity(n_samples + 1);
     let mut x = x0;
@@ -137,10 +136,9 @@ where
         if k == n_samples {
             break;
         }
-        let sys = DrivenPlant::unexcited(plant, tau);
         for j in 0..substeps {
             let prev = x;
-            rk.step(&sys, t + j as f64 * h, &mut x, h);
+            plant.rk4_step(&mut x, &tau, &SVector::zeros(), h);
             if !x.is_finite() {
                 return Err(diverged(t + (j + 1) as f64 * h, &prev, &x));
             }

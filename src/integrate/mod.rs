@@ -5,7 +5,7 @@ mod plant;
 mod rk4;
 
 pub use plant::{ClosedLoop, DrivenPlant};
-pub use rk4::{Rk4, integrate};
+pub use rk4::{Rk4, StageRate, classical_step, integrate};
 
 use crate::model::State;
 use nalgebra::SVector;

@@ -9,7 +9,7 @@ use nalgebra::SVector;
 ///
 /// The derivative of `(q, x_b, q̇, ẋ_b)` is written as `(q̇, ẋ_b, q̈, ẍ_b)` in a [`State`].
 #[derive(Debug, Clone, Copy)]
-pub struct DrivenPlant<'a, M, F, const N: usize, const P: usize> {
+pub struct DrivenPlant<'a, M: ?Sized, F, const N: usize, const P: usize> {
     /// The plant.
     pub plant: &'a M,
     /// Joint torques, held constant by the integrator.
@@ -23,7 +23,9 @@ pub fn no_excitation<const P: usize>(_t: f64) -> SVector<f64, P> {
     SVector::zeros()
 }
 
-impl<'a, M, const N: usize, const P: usize> DrivenPlant<'a, M, fn(f64) -> SVector<f64, P>, N, P> {
+impl<'a, M: ?Sized, const N: usize, const P: usize>
+    DrivenPlant<'a, M, fn(f64) -> SVector<f64, P>, N, P>
+{
     /// The plant with torques `tau` and no base excitation.
     pub fn unexcited(plant: &'a M, tau: SVector<f64, N>) -> Self {
         Self {
@@ -36,7 +38,7 @@ impl<'a, M, const N: usize, const P: usize> DrivenPlant<'a, M, fn(f64) -> SVecto
 
 impl<M, F, const N: usize, const P: usize> System<State<N, P>> for DrivenPlant<'_, M, F, N, P>
 where
-    M: BaseManipulator<N, P>,
+    M: BaseManipulator<N, P> + ?Sized,
     F: Fn(f64) -> SVector<f64, P>,
 {
     fn derivative(&self, t: f64, x: &State<N, P>, dx: &mut State<N, P>) {

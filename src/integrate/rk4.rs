@@ -19,26 +19,48 @@ impl Rk4 {
 
     /// Advance `x` from `t` by one step of size `h` (pass a shorter `h` for a last partial step).
     pub fn step<S: OdeState, F: System<S> + ?Sized>(&self, f: &F, t: f64, x: &mut S, h: f64) {
-        let x0 = *x;
-        let mut k1 = x0;
-        f.derivative(t, &x0, &mut k1);
-        let mut y = x0;
-        y.axpy(0.5 * h, &k1);
-        let mut k2 = x0;
-        f.derivative(t + 0.5 * h, &y, &mut k2);
-        y = x0;
-        y.axpy(0.5 * h, &k2);
-        let mut k3 = x0;
-        f.derivative(t + 0.5 * h, &y, &mut k3);
-        y = x0;
-        y.axpy(h, &k3);
-        let mut k4 = x0;
-        f.derivative(t + h, &y, &mut k4);
-        x.axpy(h / 6.0, &k1);
-        x.axpy(h / 3.0, &k2);
-        x.axpy(h / 3.0, &k3);
-        x.axpy(h / 6.0, &k4);
+        classical_step(x, h, &mut |c, y: &S, _: &S| {
+            let mut dy = *y;
+            f.derivative(t + c * h, y, &mut dy);
+            dy
+        });
     }
+}
+
+/// A right-hand side that sees the stages of one RK4 step, so it can share work between
+/// them (see [`classical_step`]). Closures `FnMut(c, y, k) -> slope` implement it.
+pub trait StageRate<S> {
+    /// The slope at the stage node `t + c h` (`c` = 0, ½, ½, 1) and `y = x + c h k`, with
+    /// `k` the previous stage's slope (`x` itself for the first stage, where `c = 0`).
+    fn rate(&mut self, c: f64, y: &S, k: &S) -> S;
+}
+
+impl<S, F: FnMut(f64, &S, &S) -> S> StageRate<S> for F {
+    #[inline(always)]
+    fn rate(&mut self, c: f64, y: &S, k: &S) -> S {
+        self(c, y, k)
+    }
+}
+
+/// The classical RK4 tableau over a [`StageRate`]; [`Rk4::step`] is this with the
+/// system's derivative as the rate.
+#[inline(always)]
+pub fn classical_step<S: OdeState>(x: &mut S, h: f64, f: &mut impl StageRate<S>) {
+    let x0 = *x;
+    let k1 = f.rate(0.0, &x0, &x0);
+    let mut y = x0;
+    y.axpy(0.5 * h, &k1);
+    let k2 = f.rate(0.5, &y, &k1);
+    y = x0;
+    y.axpy(0.5 * h, &k2);
+    let k3 = f.rate(0.5, &y, &k2);
+    y = x0;
+    y.axpy(h, &k3);
+    let k4 = f.rate(1.0, &y, &k3);
+    x.axpy(h / 6.0, &k1);
+    x.axpy(h / 3.0, &k2);
+    x.axpy(h / 3.0, &k3);
+    x.axpy(h / 6.0, &k4);
 }
 
 /// Integrate `f` from `(t0, x0)` to `t_end` with fixed step `h` (the last step is shortened

@@ -11,6 +11,7 @@ use super::{
     TipKinematics, TipMotion,
 };
 use crate::error::ModelError;
+use crate::integrate::{StageRate, classical_step};
 use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
 
 /// The Table 1 plant (two point-mass links on a vertical spring–damper base) as closed-form
@@ -50,6 +51,7 @@ pub struct AppendixA {
 }
 
 /// The trigonometric functions of one posture.
+#[derive(Clone, Copy)]
 struct Trig {
     c1: f64,
     s1: f64,
@@ -64,6 +66,43 @@ impl Trig {
     fn new(q: &Vector2<f64>) -> Self {
         let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();
+        Self {
+            c1,
+            s1,
+            c2,
+            s2,
+            c12: c1 * c2 - s1 * s2,
+            s12: s1 * c2 + c1 * s2,
+        }
+    }
+}
+
+/// `|δ|` up to which [`Trig::shifted`] takes the angle-addition formulas: `2⁻⁹`, an RK4
+/// stage's move `h q̇` at 19.5 rad/s for `h = 1e-4 s`. There the truncated series below
+/// err by under `δ⁶/720 < 1e-19` (relative `δ⁶/5040` for `sin δ`).
+const SMALL_SHIFT: f64 = 1.0 / 512.0;
+
+impl Trig {
+    /// The functions at `q + δ` (`q_new`, as rounded), from these at `q`: by the
+    /// angle-addition formulas with `sin δ` and `cos δ − 1` from their Taylor series when
+    /// both `|δᵢ| ≤ SMALL_SHIFT` (an RK4 stage moves the joints by `h q̇/2` or `h q̇`),
+    /// else afresh.
+    #[inline]
+    fn shifted(&self, delta: [f64; 2], q_new: &Vector2<f64>) -> Self {
+        if !(delta[0].abs() <= SMALL_SHIFT && delta[1].abs() <= SMALL_SHIFT) {
+            return Self::new(q_new);
+        }
+        let rotate = |s: f64, c: f64, d: f64| {
+            let d2 = d * d;
+            let sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
+            let cos_d_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0));
+            (
+                s + (s * cos_d_m1 + c * sin_d),
+                c + (c * cos_d_m1 - s * sin_d),
+            )
+        };
+        let (s1, c1) = rotate(self.s1, self.c1, delta[0]);
+        let (s2, c2) = rotate(self.s2, self.c2, delta[1]);
         Self {
             c1,
             s1,
@@ -195,20 +234,79 @@ impl BaseManipulator<2, 1> for AppendixA {
             + 0.5 * self.paper.kb * stretch * stretch
     }
 
-    /// Eliminates the base row (`M_bb` is a constant scalar) and solves the 2×2 Schur
-    /// complement by its adjugate: one division.
+    /// See `accelerations` (one `sin_cos` per joint, one division).
     fn forward_dynamics(
         &self,
         s: &State<2, 1>,
         tau: &SVector<f64, 2>,
         f_d: &SVector<f64, 1>,
     ) -> Accelerations<2, 1> {
-        let t = self.terms(s);
-        let (a, b) = (&t.mass.m_r, &t.mass.m_rb);
+        self.accelerations(&Trig::new(&s.q), s, tau, f_d)
+    }
+
+    /// The same arithmetic as the default, stage for stage, except that the three later
+    /// stages take their trigonometric functions from the first stage's by the
+    /// angle-addition formulas (`Trig::shifted`): one `sin_cos` pair a step instead of
+    /// four. The result agrees with the default to rounding (tested in `tests/dynamics.rs`).
+    fn rk4_step(&self, x: &mut State<2, 1>, tau: &SVector<f64, 2>, f_d: &SVector<f64, 1>, h: f64) {
+        let mut stages = Stages {
+            model: self,
+            first: None,
+            h,
+            tau,
+            f_d,
+        };
+        classical_step(x, h, &mut stages);
+    }
+}
+
+/// The stages of [`AppendixA`]'s RK4 step: the first computes and keeps the
+/// trigonometric functions, the later ones shift them by `c h k.q`.
+struct Stages<'a> {
+    model: &'a AppendixA,
+    first: Option<Trig>,
+    h: f64,
+    tau: &'a SVector<f64, 2>,
+    f_d: &'a SVector<f64, 1>,
+}
+
+impl StageRate<State<2, 1>> for Stages<'_> {
+    #[inline(always)]
+    fn rate(&mut self, c: f64, y: &State<2, 1>, k: &State<2, 1>) -> State<2, 1> {
+        let ch = c * self.h;
+        let trig = match &self.first {
+            Some(t) => t.shifted([ch * k.q[0], ch * k.q[1]], &y.q),
+            None => *self.first.insert(Trig::new(&y.q)),
+        };
+        let a = self.model.accelerations(&trig, y, self.tau, self.f_d);
+        State {
+            q: y.qd,
+            xb: y.xbd,
+            qd: a.qdd,
+            xbd: a.xbdd,
+        }
+    }
+}
+
+impl AppendixA {
+    /// Forward dynamics with the posture's trigonometric functions given: eliminates the
+    /// base row (`M_bb` is a constant scalar) and solves the 2×2 Schur complement by its
+    /// adjugate, one division.
+    #[inline]
+    fn accelerations(
+        &self,
+        trig: &Trig,
+        s: &State<2, 1>,
+        tau: &SVector<f64, 2>,
+        f_d: &SVector<f64, 1>,
+    ) -> Accelerations<2, 1> {
+        let (coriolis, gravity) = self.arm_terms(trig, &s.qd);
+        let (mass, arm) = (self.mass(trig), coriolis + gravity);
+        let (a, b) = (&mass.m_r, &mass.m_rb);
         let ic = self.inv_m_bb;
-        let rb = f_d[0] - t.base.total()[0];
-        let r1 = tau[0] - t.arm[0] - b[0] * rb * ic;
-        let r2 = tau[1] - t.arm[1] - b[1] * rb * ic;
+        let rb = f_d[0] - self.base_terms(trig, s).total()[0];
+        let r1 = tau[0] - arm[0] - b[0] * rb * ic;
+        let r2 = tau[1] - arm[1] - b[1] * rb * ic;
         let s11 = a[(0, 0)] - b[0] * b[0] * ic;
         let s12 = a[(0, 1)] - b[0] * b[1] * ic;
         let s22 = a[(1, 1)] - b[1] * b[1] * ic;

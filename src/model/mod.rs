@@ -229,6 +229,24 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
             },
         }
     }
+
+    /// One classical RK4 step of length `h` of the plant under joint torques `tau` and a
+    /// base force `f_d`, both held over the step (what [`Rk4::step`](crate::integrate::Rk4::step)
+    /// does to a [`DrivenPlant`](crate::integrate::DrivenPlant) with constant `f_d`).
+    ///
+    /// The default evaluates [`forward_dynamics`](Self::forward_dynamics) at the four
+    /// stages. Models override it to share work between the stages, and must then give the
+    /// same step to rounding ([`AppendixA`] reuses the first stage's trigonometric
+    /// functions). [`experiments::simulate`](crate::experiments::simulate) steps the plant
+    /// with it.
+    fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
+        let plant = crate::integrate::DrivenPlant {
+            plant: self,
+            tau: *tau,
+            excitation: |_t: f64| *f_d,
+        };
+        crate::integrate::Rk4::new(h).step(&plant, 0.0, x, h);
+    }
 }
 
 impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseManipulator<N, P>
@@ -257,5 +275,16 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
     }
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
         (**self).potential_energy(q, xb)
+    }
+    fn forward_dynamics(
+        &self,
+        state: &State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+    ) -> Accelerations<N, P> {
+        (**self).forward_dynamics(state, tau, f_d)
+    }
+    fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
+        (**self).rk4_step(x, tau, f_d, h)
     }
 }
