@@ -3,8 +3,8 @@
 
 mod support;
 
-use basedamp::fuzzy::Tsk;
 use basedamp::fuzzy::anfis::{AnfisOptions, train};
+use basedamp::fuzzy::{Tsk, pow_abs_grid};
 use basedamp::integrate::Flow;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -23,6 +23,22 @@ fn fuzzy(c: &mut Criterion) {
     });
     g.bench_function("eval_25_rules_with_gradient", |b| {
         b.iter(|| trained.eval_with_gradient(black_box(&x)))
+    });
+    // The ten bell powers alone, batched and one `powf` each.
+    let (bases, exps) = (
+        [[0.31, 0.8, 1.7, 2.9, 0.05], [0.47, 1.2, 0.33, 3.1, 0.9]],
+        [[4.1, 3.7, 4.4, 3.9, 4.2], [4.3, 3.8, 4.0, 4.6, 3.5]],
+    );
+    g.bench_function("pow_abs_grid_10", |b| {
+        b.iter(|| pow_abs_grid(black_box(&bases), black_box(&exps)))
+    });
+    g.bench_function("powf_10", |b| {
+        b.iter(|| {
+            let (x, y) = (black_box(&bases), black_box(&exps));
+            std::array::from_fn::<[f64; 5], 2, _>(|i| {
+                std::array::from_fn(|m| x[i][m].powf(y[i][m]))
+            })
+        })
     });
     g.bench_function("eval_25_rules_integer_slopes", |b| {
         b.iter(|| initial.eval(black_box(&x)))

@@ -40,6 +40,35 @@ fn bench_model<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
             x
         })
     });
+    // The model's own step (`BaseManipulator::rk4_step`: the same as above unless the
+    // model overrides it), as `experiments::simulate` takes it.
+    c.bench_with_input(BenchmarkId::new("model_rk4_step", label), &s, |b, s| {
+        b.iter(|| {
+            let mut x = black_box(*s);
+            m.rk4_step(&mut x, &tau, &fd, 1e-4);
+            x
+        })
+    });
+}
+
+/// 1000 chained steps of the model's own RK4 step: the latency a simulation sees (each
+/// step waits for the last), where the single-step rows let independent steps overlap.
+fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M) {
+    let s = state::<2, 1>();
+    let (tau, fd) = (SVector::<f64, 2>::repeat(0.1), SVector::<f64, 1>::zeros());
+    c.bench_with_input(
+        BenchmarkId::new("model_rk4_1000_chained", label),
+        &s,
+        |b, s| {
+            b.iter(|| {
+                let mut x = black_box(*s);
+                for _ in 0..1000 {
+                    m.rk4_step(&mut x, &tau, &fd, 1e-4);
+                }
+                x
+            })
+        },
+    );
 }
 
 macro_rules! sweep {
@@ -49,12 +78,14 @@ macro_rules! sweep {
 }
 
 fn plant(c: &mut Criterion) {
-    bench_model(c, "table1", &SeedPaper::default().build().unwrap());
-    bench_model(
-        c,
-        "appendix_a",
-        &SeedPaper::default().closed_form().unwrap(),
+    let (general, closed) = (
+        SeedPaper::default().build().unwrap(),
+        SeedPaper::default().closed_form().unwrap(),
     );
+    bench_model(c, "table1", &general);
+    bench_model(c, "appendix_a", &closed);
+    bench_chained(c, "table1", &general);
+    bench_chained(c, "appendix_a", &closed);
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 

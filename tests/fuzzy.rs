@@ -437,9 +437,9 @@ fn integer_slope_shortcut_matches_powf() {
     assert!(worst <= 1e-12, "worst relative error {worst:e}");
 }
 
-#[test]
-fn separated_grid_sums_equal_the_rule_by_rule_sums() {
-    // The same system with its rules listed in reverse order takes the general path.
+/// MATLAB's invkine1 (a 7 × 7 grid, the separated path) and the same system with its rules
+/// listed in reverse order (the rule-by-rule path).
+fn invkine1_and_reversed() -> (Tsk<2, 7>, Tsk<2, 7>) {
     let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
     let reversed = Tsk::<2, 7>::new(
         "reversed",
@@ -451,6 +451,13 @@ fn separated_grid_sums_equal_the_rule_by_rule_sums() {
         sys.rules().iter().rev().copied().collect(),
     )
     .unwrap();
+    (sys, reversed)
+}
+
+#[test]
+fn separated_grid_sums_equal_the_rule_by_rule_sums() {
+    // The same system with its rules listed in reverse order takes the general path.
+    let (sys, reversed) = invkine1_and_reversed();
     for k in 0..400 {
         let x = [
             -6.0 + 0.059 * k as f64,
@@ -635,18 +642,10 @@ fn tsk_gradient_matches_finite_differences() {
         };
     }
     check_gradient(&grid, [-1.5, -2.5], [1.5, 2.5], &[]);
-    // A real MATLAB file with its rules reversed: the rule-by-rule path, 7 bells an input.
-    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
-    let reversed = Tsk::<2, 7>::new(
-        "reversed",
-        sys.inputs().clone(),
-        "out",
-        sys.output().1,
-        sys.consequent_labels().to_vec(),
-        sys.consequents().to_vec(),
-        sys.rules().iter().rev().copied().collect(),
-    )
-    .unwrap();
+    // A real MATLAB file, 7 bells an input, as given (separated) and with its rules reversed
+    // (rule by rule).
+    let (sys, reversed) = invkine1_and_reversed();
+    check_gradient(&sys, [-6.0, 0.0], [17.0, 17.0], &[]);
     check_gradient(&reversed, [-6.0, 0.0], [17.0, 17.0], &[]);
     // Gaussians, triangles and trapezoids, a rule weight and a don't-care antecedent.
     let mfs0 = [

@@ -58,8 +58,10 @@ pub struct Stabilizer<const N: usize, const P: usize> {
     /// instead of the paper's `ζ₂ = ε ξ̇` (which neglects `dξ̄/dt`, exact only as `ε → 0`).
     /// With it the stabilizer stops reacting to the quasi-static deflection that the slow
     /// control itself causes, which otherwise closes a loop through the joints whose gain is
-    /// about `2ζ ω_slow / ω_fast`. `dx̄_b/dt` is a finite difference along the predicted slow
-    /// motion (`q̈ = ū`), costing one more slow-manifold evaluation per step.
+    /// about `2ζ ω_slow / ω_fast`. `dx̄_b/dt` is a forward difference of the slow manifold
+    /// along the predicted slow motion (`q̈ = ū`, with `ū` moving at the rate
+    /// [`TrackingController::slow_control_with_rate`](super::TrackingController::slow_control_with_rate)
+    /// gives), costing one more evaluation of the model's terms per step.
     pub relative_rate: bool,
 }
 

@@ -64,8 +64,12 @@ struct Trig {
 impl Trig {
     #[inline]
     fn new(q: &Vector2<f64>) -> Self {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
+        Self::of_joints(q[0].sin_cos(), q[1].sin_cos())
+    }
+
+    /// From each joint's `(sin, cos)`; the absolute angle `θ₁ + θ₂` by the addition formulas.
+    #[inline]
+    fn of_joints((s1, c1): (f64, f64), (s2, c2): (f64, f64)) -> Self {
         Self {
             c1,
             s1,
@@ -101,16 +105,10 @@ impl Trig {
                 c + (c * cos_d_m1 - s * sin_d),
             )
         };
-        let (s1, c1) = rotate(self.s1, self.c1, delta[0]);
-        let (s2, c2) = rotate(self.s2, self.c2, delta[1]);
-        Self {
-            c1,
-            s1,
-            c2,
-            s2,
-            c12: c1 * c2 - s1 * s2,
-            s12: s1 * c2 + c1 * s2,
-        }
+        Self::of_joints(
+            rotate(self.s1, self.c1, delta[0]),
+            rotate(self.s2, self.c2, delta[1]),
+        )
     }
 }
 
