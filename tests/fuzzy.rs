@@ -257,6 +257,8 @@ fn far_outside_inputs_give_the_dominant_rule_not_nan() {
     for x in [[1e80, -1e80], [f64::MAX, f64::MAX], [-f64::MAX, 3e200]] {
         let y = sys.eval(&x);
         assert!(y.is_finite() && (0.0..=24.0).contains(&y), "{x:?} -> {y}");
+        // The gradient is the fallback consequent's (constant here): zero, not NaN.
+        assert_eq!(sys.eval_with_gradient(&x), (y, [0.0, 0.0]), "{x:?}");
     }
     // Narrow gaussians underflow already at x = 50; the dominant rule is the one with the
     // nearest centres: LP for input 1 (rule index 4·5) and LN for input 2 (+ 0).
@@ -273,6 +275,12 @@ fn far_outside_inputs_give_the_dominant_rule_not_nan() {
     assert!((sys.eval(&[0.0, 0.0]) - 12.0).abs() < 1e-12);
     assert_eq!(sys.eval(&[50.0, -50.0]), 20.0);
     assert_eq!(sys.eval(&[-50.0, 40.0]), 4.0);
+    // With a linear fallback consequent the gradient is its coefficients.
+    sys.consequents_mut()[20].coeffs = [0.5, -2.0];
+    assert_eq!(
+        sys.eval_with_gradient(&[50.0, -50.0]),
+        (20.0 + 25.0 + 100.0, [0.5, -2.0])
+    );
 }
 
 #[test]
