@@ -50,12 +50,6 @@ where
             self.model.terms(&rigid).arm
         };
         let tau_track = p.terms.mass.m_r * p.u_bar + arm;
-        Some(ControlOutput {
-            tau: tau_track + p.linearization.schur_mul(&p.u_f),
-            u_bar: p.u_bar,
-            u_f: p.u_f,
-            slow_manifold: p.slow_fast.slow_manifold,
-            eta: p.eta,
-        })
+        Some(p.output(tau_track + p.linearization.schur_mul(&p.u_f)))
     }
 }

@@ -63,13 +63,7 @@ where
             state,
             reference,
         )?;
-        Some(ControlOutput {
-            tau: p.linearization.torque(&(p.u_bar + p.u_f)),
-            u_bar: p.u_bar,
-            u_f: p.u_f,
-            slow_manifold: p.slow_fast.slow_manifold,
-            eta: p.eta,
-        })
+        Some(p.output(p.linearization.torque(&(p.u_bar + p.u_f))))
     }
 }
 
@@ -87,6 +81,19 @@ pub(crate) struct TwoTimeScaleParts<const N: usize, const P: usize> {
     pub eta: SVector<f64, P>,
     /// The fast control `u_f`.
     pub u_f: SVector<f64, N>,
+}
+
+impl<const N: usize, const P: usize> TwoTimeScaleParts<N, P> {
+    /// The step's output with torque `tau`.
+    pub fn output(&self, tau: SVector<f64, N>) -> ControlOutput<N, P> {
+        ControlOutput {
+            tau,
+            u_bar: self.u_bar,
+            u_f: self.u_f,
+            slow_manifold: self.slow_fast.slow_manifold,
+            eta: self.eta,
+        }
+    }
 }
 
 /// `ū` from the joint error, the terms and linearization at the state, the slow manifold

@@ -25,6 +25,16 @@ pub trait Controller<const N: usize, const P: usize> {
     -> Option<ControlOutput<N, P>>;
 }
 
+impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &C {
+    fn control(
+        &self,
+        state: &State<N, P>,
+        reference: &Reference<N>,
+    ) -> Option<ControlOutput<N, P>> {
+        (**self).control(state, reference)
+    }
+}
+
 /// A desired joint trajectory sample: `q_d`, `q̇_d`, `q̈_d`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference<const N: usize> {

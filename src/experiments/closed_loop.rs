@@ -86,7 +86,7 @@ pub fn simulate<M, C, T, const N: usize, const P: usize>(
 ) -> Result<Vec<Sample<N, P>>, SimulationError>
 where
     M: BaseManipulator<N, P> + TipKinematics<N, P>,
-    C: Controller<N, P>,
+    C: Controller<N, P> + ?Sized,
     T: Trajectory<N>,
 {
     let period = 1.0 / options.sample_rate;

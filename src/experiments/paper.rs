@@ -171,7 +171,7 @@ impl PaperExperiment {
             duration,
             ..self.loop_options
         };
-        let run = |c: &dyn Controller<2, 1>| simulate(&plant, &Dyn(c), trajectory, x0, &options);
+        let run = |c: &dyn Controller<2, 1>| simulate(&plant, c, trajectory, x0, &options);
         Ok(match self.structure {
             Structure::Composite => run(&CompositeController::new(&model, tracking, stabilizer))?,
             Structure::AddOn => run(&AddOnController {
@@ -243,18 +243,5 @@ impl PaperExperiment {
             with,
             rows,
         })
-    }
-}
-
-/// A `&dyn Controller` as a sized controller.
-struct Dyn<'a>(&'a dyn Controller<2, 1>);
-
-impl Controller<2, 1> for Dyn<'_> {
-    fn control(
-        &self,
-        s: &State<2, 1>,
-        r: &crate::control::Reference<2>,
-    ) -> Option<crate::control::ControlOutput<2, 1>> {
-        self.0.control(s, r)
     }
 }

@@ -59,6 +59,12 @@ impl<const N: usize, const M: usize> FuzzyTracking<N, M> {
             records,
         ))
     }
+
+    /// A joint's `ūᵢ` from its fuzzy output `f`, with the reference's `q̈_dᵢ` added when
+    /// [`feedforward`](Self::feedforward) is on.
+    fn with_feedforward(&self, f: f64, qdd: f64) -> f64 {
+        if self.feedforward { f + qdd } else { f }
+    }
 }
 
 impl<const N: usize, const M: usize> TrackingController<N> for FuzzyTracking<N, M> {
@@ -69,12 +75,7 @@ impl<const N: usize, const M: usize> TrackingController<N> for FuzzyTracking<N, 
         reference: &Reference<N>,
     ) -> SVector<f64, N> {
         SVector::from_fn(|i, _| {
-            let u = self.joints[i].eval(&[e[i], e_dot[i]]);
-            if self.feedforward {
-                u + reference.qdd[i]
-            } else {
-                u
-            }
+            self.with_feedforward(self.joints[i].eval(&[e[i], e_dot[i]]), reference.qdd[i])
         })
     }
 
@@ -91,11 +92,7 @@ impl<const N: usize, const M: usize> TrackingController<N> for FuzzyTracking<N, 
         let mut rate = SVector::zeros();
         for i in 0..N {
             let (f, [df_de, df_de_dot]) = self.joints[i].eval_with_gradient(&[e[i], e_dot[i]]);
-            u[i] = if self.feedforward {
-                f + reference.qdd[i]
-            } else {
-                f
-            };
+            u[i] = self.with_feedforward(f, reference.qdd[i]);
             rate[i] = df_de * e_dot[i] + df_de_dot * (reference.qdd[i] - u[i]);
         }
         (u, rate)

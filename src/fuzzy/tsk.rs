@@ -370,7 +370,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         };
         let t = g.arguments(x);
         if g.fractional {
-            fractional_grades(&t, &g.two_b)
+            bell_grades(&fractional_powers(&t, &g.two_b))
         } else {
             bell_grades(&g.integer_powers(&t))
         }
@@ -459,7 +459,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         } else {
             match self.dominant_rule(x) {
                 Some(k) => (self.consequents[k].eval(x), self.consequents[k].coeffs),
-                None => (self.dominant_rule_output(x), [0.0; I]),
+                None => (self.output_midpoint(), [0.0; I]),
             }
         }
     }
@@ -585,8 +585,13 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     fn dominant_rule_output(&self, x: &[f64; I]) -> f64 {
         match self.dominant_rule(x) {
             Some(k) => self.consequents[k].eval(x),
-            None => 0.5 * (self.output_range[0] + self.output_range[1]),
+            None => self.output_midpoint(),
         }
+    }
+
+    /// The midpoint of the output range: the output where no rule fires even in log terms.
+    fn output_midpoint(&self) -> f64 {
+        0.5 * (self.output_range[0] + self.output_range[1])
     }
 
     /// The consequent of the rule whose firing strength is largest in log terms, `None`
@@ -608,17 +613,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 }
 
-/// `μ` for fractional slopes. Kept out of line: inlined into `memberships`, the batched
-/// powers' code came out slower (90 against 77 ns for the paper's 25-rule evaluation).
-#[inline(never)]
-fn fractional_grades<const I: usize, const M: usize>(
-    t: &[[f64; M]; I],
-    two_b: &[[f64; M]; I],
-) -> [[f64; M]; I] {
-    bell_grades(&pow_abs_grid(t, two_b))
-}
-
-/// The powers for fractional slopes, out of line for the same reason.
+/// The bells' powers for fractional slopes. Kept out of line: inlined into
+/// `memberships`, the batched powers' code came out slower (90 against 77 ns for the
+/// paper's 25-rule evaluation).
 #[inline(never)]
 fn fractional_powers<const I: usize, const M: usize>(
     t: &[[f64; M]; I],

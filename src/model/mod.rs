@@ -178,9 +178,7 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
     /// The base compliance `K_b⁻¹`. The default factors `K_b` on every call (NaN where it
     /// is not positive definite); implementations that validated `K_b` return a stored one.
     fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        self.base_stiffness()
-            .cholesky()
-            .map_or(SMatrix::repeat(f64::NAN), |c| c.inverse())
+        ldlt(self.base_stiffness()).map_or(SMatrix::repeat(f64::NAN), |f| f.inverse())
     }
 
     /// Whether every base DOF is a translation, so that the mass matrix and all the
