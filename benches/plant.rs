@@ -52,7 +52,8 @@ fn bench_model<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
 }
 
 /// 1000 chained steps of the model's own RK4 step: the latency a simulation sees (each
-/// step waits for the last), where the single-step rows let independent steps overlap.
+/// step waits for the last), where the single-step rows let independent steps overlap;
+/// and the same 1000 steps in one `rk4_steps` call, which may carry work between steps.
 fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M) {
     let s = state::<2, 1>();
     let (tau, fd) = (SVector::<f64, 2>::repeat(0.1), SVector::<f64, 1>::zeros());
@@ -65,6 +66,17 @@ fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M
                 for _ in 0..1000 {
                     m.rk4_step(&mut x, &tau, &fd, 1e-4);
                 }
+                x
+            })
+        },
+    );
+    c.bench_with_input(
+        BenchmarkId::new("model_rk4_steps_1000", label),
+        &s,
+        |b, s| {
+            b.iter(|| {
+                let mut x = black_box(*s);
+                m.rk4_steps(&mut x, &tau, &fd, 1e-4, 1000).unwrap();
                 x
             })
         },

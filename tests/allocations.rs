@@ -117,6 +117,9 @@ fn hot_paths_allocate_nothing() {
             rk.step(&sys, 0.0, &mut x, 1e-4);
             rk.step(&sys_closed, 0.0, &mut y, 1e-4);
             closed.rk4_step(&mut z, &Vector2::new(0.1, 0.2), &Vector1::zeros(), 1e-4);
+            let held = (Vector2::new(0.1, 0.2), Vector1::zeros());
+            std::hint::black_box(closed.rk4_steps(&mut z, &held.0, &held.1, 1e-4, 10).is_ok());
+            std::hint::black_box(plant.rk4_steps(&mut x, &held.0, &held.1, 1e-4, 2).is_ok());
             std::hint::black_box(plant.forward_dynamics(&x, &Vector2::zeros(), &Vector1::zeros()));
             std::hint::black_box(fuzzy.joints[0].eval(&[0.3, -0.2]));
             std::hint::black_box(fuzzy.joints[1].eval(&[0.3, -0.2]));

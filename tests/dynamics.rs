@@ -193,6 +193,16 @@ proptest! {
         rk4_steps_agree(&raw, &tau, speed, h)?;
     }
     #[test]
+    fn appendix_a_rk4_steps_equal_repeated_generic_steps(
+        raw in states(6),
+        tau in states(3),
+        speed in 0.01f64..40.0,
+        h in prop::sample::select(vec![1e-5, 1e-4, 1e-3]),
+        n in 1usize..40,
+    ) {
+        repeated_steps_agree(&raw, &tau, speed, h, n)?;
+    }
+    #[test]
     fn appendix_a_equals_the_general_chain(raw in states(6), tau in states(3)) {
         for origin in [false, true] {
             let paper = SeedPaper { static_equilibrium_origin: origin, ..SeedPaper::default() };
@@ -240,6 +250,80 @@ fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<()
         closed.forward_dynamics(&x0, &tau, &f_d)
     );
     Ok(())
+}
+
+/// `AppendixA::rk4_steps` (trigonometric functions carried from step to step, re-anchored
+/// every 16) against `n` generic `Rk4::step`s; the general chain's default `rk4_steps` is
+/// `n` of its `rk4_step`s exactly; references forward both.
+fn repeated_steps_agree(
+    raw: &[f64],
+    inputs: &[f64],
+    speed: f64,
+    h: f64,
+    n: usize,
+) -> Result<(), TestCaseError> {
+    let paper = SeedPaper::default();
+    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
+    let mut x0: State<2, 1> = state_from(raw);
+    x0.qd *= speed;
+    let tau = Vector2::new(inputs[0], inputs[1]);
+    let f_d = SVector::<f64, 1>::new(inputs[2]);
+    let plant = DrivenPlant {
+        plant: &closed,
+        tau,
+        excitation: |_t: f64| f_d,
+    };
+    let mut want = x0;
+    for _ in 0..n {
+        Rk4::new(h).step(&plant, 0.0, &mut want, h);
+    }
+    let mut got = x0;
+    closed.rk4_steps(&mut got, &tau, &f_d, h, n).unwrap();
+    let worst = got
+        .to_vec()
+        .iter()
+        .zip(want.to_vec())
+        .map(|(u, v)| (u - v).abs() / (1.0 + v.abs()))
+        .fold(0.0, f64::max);
+    prop_assert!(worst <= 1e-13, "{n} steps: {got:?} vs {want:?}");
+    let mut by_ref = x0;
+    <&AppendixA as BaseManipulator<2, 1>>::rk4_steps(&&closed, &mut by_ref, &tau, &f_d, h, n)
+        .unwrap();
+    prop_assert_eq!(by_ref, got);
+    let (mut chain, mut one_by_one) = (x0, x0);
+    general.rk4_steps(&mut chain, &tau, &f_d, h, n).unwrap();
+    for _ in 0..n {
+        general.rk4_step(&mut one_by_one, &tau, &f_d, h);
+    }
+    prop_assert_eq!(chain, one_by_one);
+    Ok(())
+}
+
+/// `rk4_steps` stops at the first step that leaves the finite states, with that step's
+/// index and the state it started from, for the closed form and the default alike.
+#[test]
+fn rk4_steps_report_the_first_non_finite_step() {
+    let paper = SeedPaper::default();
+    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
+    let x0 = State::at_rest(Vector2::new(0.3, -0.2), SVector::<f64, 1>::zeros());
+    let models: [&dyn BaseManipulator<2, 1>; 2] = [&closed, &general];
+    for m in models {
+        // A torque that overflows the accelerations after a few steps' growth.
+        let (tau, f_d) = (Vector2::new(1e307, 0.0), SVector::<f64, 1>::zeros());
+        let mut x = x0;
+        let stop = m.rk4_steps(&mut x, &tau, &f_d, 1e-4, 50).unwrap_err();
+        assert!(!x.is_finite() && stop.last_finite.is_finite());
+        let mut replay = x0;
+        m.rk4_steps(&mut replay, &tau, &f_d, 1e-4, stop.step)
+            .unwrap();
+        assert_eq!(replay, stop.last_finite);
+        // A NaN torque: the first step.
+        let mut x = x0;
+        let stop = m
+            .rk4_steps(&mut x, &Vector2::new(f64::NAN, 0.0), &f_d, 1e-4, 5)
+            .unwrap_err();
+        assert_eq!((stop.step, stop.last_finite), (0, x0));
+    }
 }
 
 /// The closed form against the composite-rigid-body chain, term by term: two independent

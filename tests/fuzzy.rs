@@ -250,9 +250,8 @@ proptest! {
 #[test]
 fn far_outside_inputs_give_the_dominant_rule_not_nan() {
     let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
-    for (k, c) in sys.consequents_mut().iter_mut().enumerate() {
-        c.constant = k as f64;
-    }
+    sys.update_consequents(|k, c| c.constant = k as f64)
+        .unwrap();
     // Bells: the firing strengths underflow to zero, the result stays a consequent value.
     for x in [[1e80, -1e80], [f64::MAX, f64::MAX], [-f64::MAX, 3e200]] {
         let y = sys.eval(&x);
@@ -276,7 +275,12 @@ fn far_outside_inputs_give_the_dominant_rule_not_nan() {
     assert_eq!(sys.eval(&[50.0, -50.0]), 20.0);
     assert_eq!(sys.eval(&[-50.0, 40.0]), 4.0);
     // With a linear fallback consequent the gradient is its coefficients.
-    sys.consequents_mut()[20].coeffs = [0.5, -2.0];
+    sys.update_consequents(|k, c| {
+        if k == 20 {
+            c.coeffs = [0.5, -2.0]
+        }
+    })
+    .unwrap();
     assert_eq!(
         sys.eval_with_gradient(&[50.0, -50.0]),
         (20.0 + 25.0 + 100.0, [0.5, -2.0])
@@ -304,10 +308,11 @@ fn premise_gradient_matches_finite_differences() {
         |_: &_| Flow::Continue,
     )
     .unwrap();
-    for (k, c) in sys.consequents_mut().iter_mut().enumerate() {
+    sys.update_consequents(|k, c| {
         c.coeffs = [0.1 * (k % 3) as f64, -0.2];
         c.constant = 0.05 * k as f64;
-    }
+    })
+    .unwrap();
     let g = premise_gradient(&sys, &data);
     let h = 1e-6;
     for k in 0..n {
@@ -563,12 +568,13 @@ fn trained_bells_evaluate_within_1e_12_of_the_powf_evaluation() {
             fis.set_membership(i, m, bell.unwrap()).unwrap();
         }
     }
-    for (k, c) in fis.consequents_mut().iter_mut().enumerate() {
+    fis.update_consequents(|k, c| {
         *c = Linear {
             coeffs: [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()],
             constant: k as f64 * 0.1 - 1.0,
-        };
-    }
+        }
+    })
+    .unwrap();
     let mut worst = 0.0f64;
     for _ in 0..20_000 {
         let x = [
@@ -643,12 +649,13 @@ fn tsk_gradient_matches_finite_differences() {
     check_gradient(&support::trained_fis(), [-1.2, -1.2], [1.2, 1.2], &[]);
     // Integer slopes with non-trivial consequents.
     let mut grid = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
-    for (k, c) in grid.consequents_mut().iter_mut().enumerate() {
+    grid.update_consequents(|k, c| {
         *c = Linear {
             coeffs: [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()],
             constant: k as f64 / 10.0 - 1.0,
-        };
-    }
+        }
+    })
+    .unwrap();
     check_gradient(&grid, [-1.5, -2.5], [1.5, 2.5], &[]);
     // A real MATLAB file, 7 bells an input, as given (separated) and with its rules reversed
     // (rule by rule).
@@ -797,4 +804,26 @@ fn exact_slow_control_rates_match_the_differenced_default() {
             );
         }
     }
+}
+
+/// A consequent update with a non-finite value is refused whole: the consequents and the
+/// evaluation (which reads them through its own layout) stay as they were.
+#[test]
+fn refused_consequent_update_changes_nothing() {
+    let mut fis = support::trained_fis();
+    let (before, x) = (fis.clone(), [0.2, -0.3]);
+    let err = fis
+        .update_consequents(|k, c| {
+            c.constant += 1.0;
+            if k == 7 {
+                c.coeffs[1] = f64::INFINITY;
+            }
+        })
+        .unwrap_err();
+    assert!(err.to_string().contains("consequent 8"), "{err}");
+    assert_eq!(fis, before);
+    assert_eq!(fis.eval(&x), before.eval(&x));
+    // An accepted update moves every constant, and the evaluation with them.
+    fis.update_consequents(|_, c| c.constant += 1.0).unwrap();
+    assert!((fis.eval(&x) - (before.eval(&x) + 1.0)).abs() < 1e-12);
 }

@@ -136,12 +136,9 @@ where
         if k == n_samples {
             break;
         }
-        for j in 0..substeps {
-            let prev = x;
-            plant.rk4_step(&mut x, &tau, &SVector::zeros(), h);
-            if !x.is_finite() {
-                return Err(diverged(t + (j + 1) as f64 * h, &prev, &x));
-            }
+        if let Err(stop) = plant.rk4_steps(&mut x, &tau, &SVector::zeros(), h, substeps) {
+            let at = t + (stop.step + 1) as f64 * h;
+            return Err(diverged(at, &stop.last_finite, &x));
         }
     }
     Ok(samples)

@@ -266,7 +266,7 @@ pub fn train<const I: usize, const M: usize>(
     let mut best: Option<(f64, usize, Tsk<I, M>)> = None;
     let mut termination = Termination::EpochLimit;
     for epoch in 0..o.epochs {
-        fit_consequents(&mut sys, data);
+        fit_consequents(&mut sys, data)?;
         let training_rmse = rmse(&sys, data);
         let checking_rmse = checking.map(|c| rmse(&sys, c));
         let score = checking_rmse.unwrap_or(training_rmse);
@@ -341,8 +341,12 @@ pub fn sum_squared_error<const I: usize, const M: usize>(
         .sum()
 }
 
-/// Least-squares consequents for the current premise.
-fn fit_consequents<const I: usize, const M: usize>(sys: &mut Tsk<I, M>, data: &Dataset<I>) {
+/// Least-squares consequents for the current premise (a non-finite solution component,
+/// which only a degenerate data set gives, is set to 0).
+fn fit_consequents<const I: usize, const M: usize>(
+    sys: &mut Tsk<I, M>,
+    data: &Dataset<I>,
+) -> Result<(), FuzzyError> {
     let n_cons = sys.consequents().len();
     let cols = n_cons * (I + 1);
     let mut a = DMatrix::<f64>::zeros(data.len(), cols);
@@ -363,7 +367,7 @@ fn fit_consequents<const I: usize, const M: usize>(sys: &mut Tsk<I, M>, data: &D
     }
     let y = DVector::from_column_slice(&data.targets);
     let theta = least_squares(a, &y);
-    for (c, cons) in sys.consequents_mut().iter_mut().enumerate() {
+    sys.update_consequents(|c, cons| {
         let base = c * (I + 1);
         let value = |j: usize| {
             if theta[base + j].is_finite() {
@@ -374,7 +378,7 @@ fn fit_consequents<const I: usize, const M: usize>(sys: &mut Tsk<I, M>, data: &D
         };
         cons.coeffs = std::array::from_fn(value);
         cons.constant = value(I);
-    }
+    })
 }
 
 /// `argmin ‖A θ − y‖` by Householder QR, or a truncated SVD (minimum-norm solution) when

@@ -71,7 +71,7 @@ pub struct Input<const M: usize> {
 /// use basedamp::fuzzy::Tsk;
 /// // The paper's layout: 2 inputs, 5 bells each (LN SN ZE SP LP), 25 rules.
 /// let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
-/// fis.consequents_mut()[12].constant = 3.0; // the ZE-ZE rule
+/// fis.update_consequents(|k, c| if k == 12 { c.constant = 3.0 }).unwrap(); // the ZE-ZE rule
 /// let y = fis.eval(&[0.0, 0.0]);
 /// assert!(y > 0.0 && y < 3.0);
 /// ```
@@ -85,9 +85,11 @@ pub struct Tsk<const I: usize, const M: usize> {
     consequent_labels: Vec<String>,
     consequents: Vec<Linear<I>>,
     rules: Vec<Rule<I>>,
-    /// The rules are the canonical full grid of two inputs (rule `i·M + j` has antecedent
-    /// `(i, j)`, consequent `i·M + j`, weight 1), so the weighted sums separate.
-    grid2: bool,
+    /// When the rules are the canonical full grid of two inputs (rule `i·M + j` has
+    /// antecedent `(i, j)`, consequent `i·M + j`, weight 1), the weighted sums separate,
+    /// and the consequents are kept here laid out by rule position (in step with
+    /// `consequents` by every method that changes them).
+    grid2: Option<ConsequentGrid<I, M>>,
     /// The bells' parameters laid out for the batched evaluation, when every function is a
     /// bell (kept in step with `inputs` by every method that changes them).
     bells: Option<BellGrid<I, M>>,
@@ -99,15 +101,17 @@ pub struct Tsk<const I: usize, const M: usize> {
 struct BellGrid<const I: usize, const M: usize> {
     c: [[f64; M]; I],
     a: [[f64; M]; I],
+    /// `1/a`: the arguments are a product, not a division, per bell.
+    inv_a: [[f64; M]; I],
     two_b: [[f64; M]; I],
     fractional: bool,
 }
 
 impl<const I: usize, const M: usize> BellGrid<I, M> {
-    /// The bells' arguments `(x − c)/a`.
+    /// The bells' arguments `(x − c)/a`, as `(x − c)·(1/a)`.
     #[inline]
     fn arguments(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - self.c[i][m]) / self.a[i][m]))
+        std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - self.c[i][m]) * self.inv_a[i][m]))
     }
 
     /// `|t|^(2b)` when every slope is a small integer: exact repeated multiplication.
@@ -123,6 +127,7 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
         let mut g = Self {
             c: [[0.0; M]; I],
             a: [[0.0; M]; I],
+            inv_a: [[0.0; M]; I],
             two_b: [[0.0; M]; I],
             fractional: false,
         };
@@ -131,11 +136,58 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
                 let MembershipFn::Bell { a, b, c } = *mf else {
                     return None;
                 };
-                (g.c[i][m], g.a[i][m], g.two_b[i][m]) = (c, a, 2.0 * b);
+                (g.c[i][m], g.a[i][m], g.inv_a[i][m]) = (c, a, 1.0 / a);
+                g.two_b[i][m] = 2.0 * b;
                 g.fractional |= !small_integer(b);
             }
         }
         Some(g)
+    }
+}
+
+/// The consequents `fᵢⱼ(x) = Σₖ pₖᵢⱼ xₖ + rᵢⱼ` of a two-input grid, coefficient by
+/// coefficient, so that all `M²` consequent values form in packed instructions while the
+/// bells' powers are still being computed.
+#[derive(Debug, Clone, PartialEq)]
+struct ConsequentGrid<const I: usize, const M: usize> {
+    coeffs: [[[f64; M]; M]; I],
+    constant: [[f64; M]; M],
+}
+
+impl<const I: usize, const M: usize> ConsequentGrid<I, M> {
+    /// `Some` when the rules are the canonical two-input grid.
+    fn of(rules: &[Rule<I>], consequents: &[Linear<I>]) -> Option<Self> {
+        let canonical = I == 2
+            && rules.len() == M * M
+            && consequents.len() == M * M
+            && rules.iter().enumerate().all(|(r, rule)| {
+                rule.weight == 1.0
+                    && rule.consequent == r
+                    && rule.antecedent[0] == Some(r / M)
+                    && rule.antecedent[1] == Some(r % M)
+            });
+        canonical.then(|| Self {
+            coeffs: std::array::from_fn(|k| {
+                std::array::from_fn(|i| std::array::from_fn(|j| consequents[i * M + j].coeffs[k]))
+            }),
+            constant: std::array::from_fn(|i| {
+                std::array::from_fn(|j| consequents[i * M + j].constant)
+            }),
+        })
+    }
+
+    /// Every rule's consequent value at `x`.
+    #[inline]
+    fn values(&self, x: &[f64; I]) -> [[f64; M]; M] {
+        let mut f = self.constant;
+        for (k, p) in self.coeffs.iter().enumerate() {
+            for (row, p_row) in f.iter_mut().zip(p) {
+                for (v, p) in row.iter_mut().zip(p_row) {
+                    *v += p * x[k];
+                }
+            }
+        }
+        f
     }
 }
 
@@ -172,14 +224,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 consequents.len()
             )));
         }
-        for (k, c) in consequents.iter().enumerate() {
-            if !(c.constant.is_finite() && c.coeffs.iter().all(|v| v.is_finite())) {
-                return Err(FuzzyError::Structure(format!(
-                    "consequent {} is not finite",
-                    k + 1
-                )));
-            }
-        }
+        check_consequents(&consequents)?;
         for (r, rule) in rules.iter().enumerate() {
             if rule.antecedent.iter().flatten().any(|&m| m >= M) {
                 return Err(FuzzyError::Structure(format!(
@@ -203,17 +248,8 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 )));
             }
         }
-        let grid2 = I == 2
-            && rules.len() == M * M
-            && consequents.len() == M * M
-            && rules.iter().enumerate().all(|(r, rule)| {
-                rule.weight == 1.0
-                    && rule.consequent == r
-                    && rule.antecedent[0] == Some(r / M)
-                    && rule.antecedent[1] == Some(r % M)
-            });
         Ok(Self {
-            grid2,
+            grid2: ConsequentGrid::of(&rules, &consequents),
             bells: BellGrid::of(&inputs),
             name: name.into(),
             inputs,
@@ -312,10 +348,29 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         &self.consequents
     }
 
-    /// Mutable consequents (their values need no validation beyond finiteness, which
-    /// evaluation does not rely on).
-    pub fn consequents_mut(&mut self) -> &mut [Linear<I>] {
-        &mut self.consequents
+    /// Change the consequents through `f(index, consequent)`. Errors, leaving the system
+    /// as it was, if a changed consequent is not finite.
+    ///
+    /// ```
+    /// use basedamp::fuzzy::Tsk;
+    /// let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
+    /// fis.update_consequents(|k, c| c.constant = k as f64).unwrap();
+    /// assert_eq!(fis.consequents()[24].constant, 24.0);
+    /// assert!(fis.update_consequents(|_, c| c.coeffs[0] = f64::NAN).is_err());
+    /// assert_eq!(fis.consequents()[24].coeffs, [0.0, 0.0]);
+    /// ```
+    pub fn update_consequents(
+        &mut self,
+        mut f: impl FnMut(usize, &mut Linear<I>),
+    ) -> Result<(), FuzzyError> {
+        let mut next = self.consequents.clone();
+        for (k, c) in next.iter_mut().enumerate() {
+            f(k, c);
+        }
+        check_consequents(&next)?;
+        self.grid2 = ConsequentGrid::of(&self.rules, &next);
+        self.consequents = next;
+        Ok(())
     }
 
     /// The consequent labels.
@@ -396,17 +451,16 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             g.integer_powers(&t)
         };
         // dμ/dx = −2b μ² p / (x − c), 0 at the centre and where p overflowed (μ = 0).
-        let (mut mu, mut slope) = ([[0.0; M]; I], [[0.0; M]; I]);
-        for i in 0..I {
-            for m in 0..M {
-                let (t, p) = (t[i][m], p[i][m]);
-                let u = 1.0 / (1.0 + p);
-                mu[i][m] = u;
-                if t != 0.0 && p.is_finite() {
-                    slope[i][m] = -g.two_b[i][m] * u * u * p / (t * g.a[i][m]);
-                }
-            }
-        }
+        // Selected rather than branched on, so that the bells go through packed
+        // instructions together.
+        let mu = bell_grades(&p);
+        let slope = std::array::from_fn(|i| {
+            std::array::from_fn(|m| {
+                let (t, p, u) = (t[i][m], p[i][m], mu[i][m]);
+                let s = -g.two_b[i][m] * u * u * p / (t * g.a[i][m]);
+                if t != 0.0 && p.is_finite() { s } else { 0.0 }
+            })
+        });
         (mu, slope)
     }
 
@@ -435,10 +489,11 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// ```
     /// use basedamp::fuzzy::Tsk;
     /// let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
-    /// for (k, c) in fis.consequents_mut().iter_mut().enumerate() {
+    /// fis.update_consequents(|k, c| {
     ///     c.coeffs = [0.5, -0.2];
     ///     c.constant = k as f64 / 25.0;
-    /// }
+    /// })
+    /// .unwrap();
     /// let (x, h) = ([0.3, -0.4], 1e-6);
     /// let (y, g) = fis.eval_with_gradient(&x);
     /// let fd = (fis.eval(&[x[0] + h, x[1]]) - fis.eval(&[x[0] - h, x[1]])) / (2.0 * h);
@@ -447,15 +502,15 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
         let (mu, dmu) = self.memberships_and_slopes(x);
-        let sums = if self.grid2 {
-            self.grid_sums_with_gradient(x, &mu, &dmu)
-        } else {
-            self.rule_sums_with_gradient(x, &mu, &dmu)
+        let sums = match &self.grid2 {
+            Some(g) => grid_sums_with_gradient(g, x, &mu, &dmu),
+            None => self.rule_sums_with_gradient(x, &mu, &dmu),
         };
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {
             let y = swf / sw;
-            (y, std::array::from_fn(|k| (dswf[k] - y * dsw[k]) / sw))
+            let inv = 1.0 / sw;
+            (y, std::array::from_fn(|k| (dswf[k] - y * dsw[k]) * inv))
         } else {
             match self.dominant_rule(x) {
                 Some(k) => (self.consequents[k].eval(x), self.consequents[k].coeffs),
@@ -497,51 +552,12 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         s
     }
 
-    /// [`Sums`] on the canonical two-input grid, separated as in
-    /// [`grid_sums`](Self::grid_sums).
-    #[inline]
-    fn grid_sums_with_gradient(
-        &self,
-        x: &[f64; I],
-        mu: &[[f64; M]; I],
-        dmu: &[[f64; M]; I],
-    ) -> Sums<I> {
-        let mut s = Sums::default();
-        let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
-        for j in 0..M {
-            s2 += mu[1][j];
-            ds2 += dmu[1][j];
-        }
-        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
-            // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
-            let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
-            for (j, c) in row.iter().enumerate() {
-                let f = c.eval(x);
-                a += mu[1][j] * f;
-                b += dmu[1][j] * f;
-                for k in 0..I {
-                    p[k] += mu[1][j] * c.coeffs[k];
-                }
-            }
-            s1 += mu[0][i];
-            ds1 += dmu[0][i];
-            s.swf += mu[0][i] * a;
-            s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
-            s.dswf[1] += mu[0][i] * (b + p[1]);
-        }
-        s.sw = s1 * s2;
-        s.dsw[0] = ds1 * s2;
-        s.dsw[1] = s1 * ds2;
-        s
-    }
-
     /// The output at `x` from its membership degrees.
     #[inline]
     fn eval_from(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> f64 {
-        let (sw, swf) = if self.grid2 {
-            self.grid_sums(x, mu)
-        } else {
-            self.rule_sums(x, mu)
+        let (sw, swf) = match &self.grid2 {
+            Some(g) => grid_sums(g, x, mu),
+            None => self.rule_sums(x, mu),
         };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
@@ -560,25 +576,6 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             swf += w * self.consequents[rule.consequent].eval(x);
         }
         (sw, swf)
-    }
-
-    /// The same sums on the canonical two-input grid, separated:
-    /// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
-    #[inline]
-    fn grid_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
-        let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
-        for j in 0..M {
-            s2 += mu[1][j];
-        }
-        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
-            let mut acc = 0.0;
-            for (j, c) in row.iter().enumerate() {
-                acc += mu[1][j] * c.eval(x);
-            }
-            s1 += mu[0][i];
-            swf += mu[0][i] * acc;
-        }
-        (s1 * s2, swf)
     }
 
     /// The zero-firing fallback documented on [`Tsk`].
@@ -649,4 +646,79 @@ impl<const I: usize> Default for Sums<I> {
 #[inline]
 fn bell_grades<const I: usize, const M: usize>(p: &[[f64; M]; I]) -> [[f64; M]; I] {
     std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
+}
+
+/// A TSK system's consequents are finite.
+fn check_consequents<const I: usize>(consequents: &[Linear<I>]) -> Result<(), FuzzyError> {
+    match consequents
+        .iter()
+        .position(|c| !(c.constant.is_finite() && c.coeffs.iter().all(|v| v.is_finite())))
+    {
+        Some(k) => Err(FuzzyError::Structure(format!(
+            "consequent {} is not finite",
+            k + 1
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The weighted sums on the canonical two-input grid, separated:
+/// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
+#[inline]
+fn grid_sums<const I: usize, const M: usize>(
+    g: &ConsequentGrid<I, M>,
+    x: &[f64; I],
+    mu: &[[f64; M]; I],
+) -> (f64, f64) {
+    let f = g.values(x);
+    let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
+    for j in 0..M {
+        s2 += mu[1][j];
+    }
+    for (i, row) in f.iter().enumerate() {
+        let mut acc = 0.0;
+        for (j, f) in row.iter().enumerate() {
+            acc += mu[1][j] * f;
+        }
+        s1 += mu[0][i];
+        swf += mu[0][i] * acc;
+    }
+    (s1 * s2, swf)
+}
+
+/// [`Sums`] on the canonical two-input grid, separated as in [`grid_sums`].
+#[inline]
+fn grid_sums_with_gradient<const I: usize, const M: usize>(
+    g: &ConsequentGrid<I, M>,
+    x: &[f64; I],
+    mu: &[[f64; M]; I],
+    dmu: &[[f64; M]; I],
+) -> Sums<I> {
+    let f = g.values(x);
+    let mut s = Sums::default();
+    let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
+    for j in 0..M {
+        s2 += mu[1][j];
+        ds2 += dmu[1][j];
+    }
+    for (i, row) in f.iter().enumerate() {
+        // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
+        let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
+        for (j, f) in row.iter().enumerate() {
+            a += mu[1][j] * f;
+            b += dmu[1][j] * f;
+            for k in 0..I {
+                p[k] += mu[1][j] * g.coeffs[k][i][j];
+            }
+        }
+        s1 += mu[0][i];
+        ds1 += dmu[0][i];
+        s.swf += mu[0][i] * a;
+        s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
+        s.dswf[1] += mu[0][i] * (b + p[1]);
+    }
+    s.sw = s1 * s2;
+    s.dsw[0] = ds1 * s2;
+    s.dsw[1] = s1 * ds2;
+    s
 }

@@ -4,14 +4,16 @@
 //! It is the same dynamics as the [`PlanarArmOnBase`](super::PlanarArmOnBase) that
 //! [`SeedPaper::build`] gives, term by term (held to it to 1e-12 in `tests/dynamics.rs`),
 //! at a fraction of the cost: one `sin_cos` per joint, no kinematic recursion, and a 3×3
-//! solve with one division (`M_bb` is constant). The experiments simulate it.
+//! solve by the adjugate with one division (`M_bb` is constant). Its RK4 steps carry the
+//! trigonometric functions from stage to stage and step to step instead of calling
+//! `sin_cos` again. The experiments simulate it.
 
 use super::{
-    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, SeedPaper, State, Terms,
-    TipKinematics, TipMotion,
+    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, NonFiniteStep, SeedPaper,
+    State, Terms, TipKinematics, TipMotion,
 };
 use crate::error::ModelError;
-use crate::integrate::{StageRate, classical_step};
+use crate::integrate::{OdeState, StageRate, classical_step};
 use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
 
 /// The Table 1 plant (two point-mass links on a vertical spring–damper base) as closed-form
@@ -62,13 +64,13 @@ struct Trig {
 }
 
 impl Trig {
-    #[inline]
+    #[inline(always)]
     fn new(q: &Vector2<f64>) -> Self {
         Self::of_joints(q[0].sin_cos(), q[1].sin_cos())
     }
 
     /// From each joint's `(sin, cos)`; the absolute angle `θ₁ + θ₂` by the addition formulas.
-    #[inline]
+    #[inline(always)]
     fn of_joints((s1, c1): (f64, f64), (s2, c2): (f64, f64)) -> Self {
         Self {
             c1,
@@ -91,7 +93,7 @@ impl Trig {
     /// angle-addition formulas with `sin δ` and `cos δ − 1` from their Taylor series when
     /// both `|δᵢ| ≤ SMALL_SHIFT` (an RK4 stage moves the joints by `h q̇/2` or `h q̇`),
     /// else afresh.
-    #[inline]
+    #[inline(always)]
     fn shifted(&self, delta: [f64; 2], q_new: &Vector2<f64>) -> Self {
         if !(delta[0].abs() <= SMALL_SHIFT && delta[1].abs() <= SMALL_SHIFT) {
             return Self::new(q_new);
@@ -109,6 +111,24 @@ impl Trig {
             rotate(self.s1, self.c1, delta[0]),
             rotate(self.s2, self.c2, delta[1]),
         )
+    }
+}
+
+/// `|ε|` up to which [`Trig::nudged`] keeps only the first- and second-order terms of
+/// `sin ε` and `cos ε`: `2⁻¹⁸`, where the next ones are below `ε³/6 < 1e-17`.
+const TINY_SHIFT: f64 = 1.0 / 262_144.0;
+
+impl Trig {
+    /// As [`shifted`](Self::shifted), for the tiny moves `ε` of order `h² q̈`: three
+    /// operations deep instead of eight.
+    #[inline(always)]
+    fn nudged(&self, e: [f64; 2], q_new: &Vector2<f64>) -> Self {
+        if !(e[0].abs() <= TINY_SHIFT && e[1].abs() <= TINY_SHIFT) {
+            return self.shifted(e, q_new);
+        }
+        let turn =
+            |s: f64, c: f64, e: f64| ((s + c * e) - 0.5 * s * e * e, (c - s * e) - 0.5 * c * e * e);
+        Self::of_joints(turn(self.s1, self.c1, e[0]), turn(self.s2, self.c2, e[1]))
     }
 }
 
@@ -143,7 +163,7 @@ impl AppendixA {
         &self.paper
     }
 
-    #[inline]
+    #[inline(always)]
     fn mass(&self, t: &Trig) -> MassBlocks<2, 1> {
         let m12 = self.m22 + self.k12 * t.c2;
         MassBlocks {
@@ -153,12 +173,15 @@ impl AppendixA {
         }
     }
 
-    /// `V(q, q̇)` (corrected `K₁, K₂`) and the arm's gravity torques.
-    #[inline]
+    /// `V(q, q̇)` (corrected `K₁, K₂`) and the arm's gravity torques. The velocity
+    /// products are bracketed so that they wait on `q̇` through few operations (see
+    /// `accelerations`).
+    #[inline(always)]
     fn arm_terms(&self, t: &Trig, w: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
+        let k12_s2 = self.k12 * t.s2;
         let coriolis = Vector2::new(
-            -self.k12 * (2.0 * w[0] * w[1] + w[1] * w[1]) * t.s2,
-            self.k12 * w[0] * w[0] * t.s2,
+            (-2.0 * w[0] - w[1]) * (k12_s2 * w[1]),
+            k12_s2 * (w[0] * w[0]),
         );
         let g = self.paper.g;
         let gravity = Vector2::new(g * (self.k1 * t.c1 + self.k2 * t.c12), g * self.k2 * t.c12);
@@ -166,11 +189,11 @@ impl AppendixA {
     }
 
     /// The base row: `C_br`'s velocity part, damping, spring and weight.
-    #[inline]
+    #[inline(always)]
     fn base_terms(&self, t: &Trig, s: &State<2, 1>) -> BaseBias<1> {
         let (w1, w12) = (s.qd[0], s.qd[0] + s.qd[1]);
         BaseBias {
-            coupling: Vector1::new(-self.k1 * w1 * w1 * t.s1 - self.k2 * w12 * w12 * t.s12),
+            coupling: Vector1::new((-self.k1 * t.s1) * (w1 * w1) - (self.k2 * t.s12) * (w12 * w12)),
             damping: self.damping * s.xbd,
             stiffness: Vector1::new(self.paper.kb * (s.xb[0] - self.spring_rest)),
             gravity: Vector1::new(self.weight),
@@ -242,41 +265,107 @@ impl BaseManipulator<2, 1> for AppendixA {
         self.accelerations(&Trig::new(&s.q), s, tau, f_d)
     }
 
-    /// The same arithmetic as the default, stage for stage, except that the three later
-    /// stages take their trigonometric functions from the first stage's by the
-    /// angle-addition formulas (`Trig::shifted`): one `sin_cos` pair a step instead of
-    /// four. The result agrees with the default to rounding (tested in `tests/dynamics.rs`).
+    /// The same arithmetic as the default, stage for stage, except for where the stages'
+    /// trigonometric functions come from: see [`rk4_steps`](Self::rk4_steps). The result
+    /// agrees with the default to rounding (tested in `tests/dynamics.rs`).
     fn rk4_step(&self, x: &mut State<2, 1>, tau: &SVector<f64, 2>, f_d: &SVector<f64, 1>, h: f64) {
-        let mut stages = Stages {
-            model: self,
-            first: None,
-            h,
-            tau,
-            f_d,
-        };
-        classical_step(x, h, &mut stages);
+        self.carried_step(x, Trig::new(&x.q), tau, f_d, h);
+    }
+
+    /// Carries the trigonometric functions from stage to stage and from step to step by
+    /// the angle-addition formulas, so that a step needs no `sin_cos` (one every
+    /// `REANCHOR` steps, and at the start). The stages' postures are `q + h q̇/2` and
+    /// `q + h q̇` (shifted from `q`'s functions when the step is taken) plus the small
+    /// corrections `h² q̈₁/4`, `h² q̈₂/2` and, for the next step, `h²(q̈₁ + q̈₂ + q̈₃)/6`,
+    /// which each wait on one acceleration only. Agrees with `n` calls of the default to
+    /// rounding (tested in `tests/dynamics.rs`).
+    fn rk4_steps(
+        &self,
+        x: &mut State<2, 1>,
+        tau: &SVector<f64, 2>,
+        f_d: &SVector<f64, 1>,
+        h: f64,
+        n: usize,
+    ) -> Result<(), NonFiniteStep<2, 1>> {
+        let mut trig = Trig::new(&x.q);
+        for step in 0..n {
+            let last_finite = *x;
+            trig = self.carried_step(x, trig, tau, f_d, h);
+            if !x.is_finite() {
+                return Err(NonFiniteStep { step, last_finite });
+            }
+            if (step + 1) % REANCHOR == 0 {
+                trig = Trig::new(&x.q);
+            }
+        }
+        Ok(())
     }
 }
 
-/// The stages of [`AppendixA`]'s RK4 step: the first computes and keeps the
-/// trigonometric functions, the later ones shift them by `c h k.q`.
+/// Steps after which [`AppendixA::rk4_steps`] recomputes the trigonometric functions
+/// afresh: the carried ones move off the rounded angles by about an ulp a step.
+const REANCHOR: usize = 16;
+
+impl AppendixA {
+    /// One RK4 step from `trig`, the functions at `x.q`; returns those at the new `x.q`.
+    #[inline(always)]
+    fn carried_step(
+        &self,
+        x: &mut State<2, 1>,
+        trig: Trig,
+        tau: &SVector<f64, 2>,
+        f_d: &SVector<f64, 1>,
+        h: f64,
+    ) -> Trig {
+        let mut stages = Stages {
+            model: self,
+            h,
+            tau,
+            f_d,
+            stage: 0,
+            trig: [trig; 3],
+            qdd: [Vector2::zeros(); 3],
+        };
+        classical_step(x, h, &mut stages);
+        let [a1, a2, a3] = stages.qdd;
+        let end = (a1 + a2 + a3) * (h * h / 6.0);
+        stages.trig[2].nudged([end[0], end[1]], &x.q)
+    }
+}
+
+/// The stages of [`AppendixA`]'s RK4 step and what they share: the functions at `q`,
+/// `q + h q̇/2` and `q + h q̇`, and the first three stages' joint accelerations.
 struct Stages<'a> {
     model: &'a AppendixA,
-    first: Option<Trig>,
     h: f64,
     tau: &'a SVector<f64, 2>,
     f_d: &'a SVector<f64, 1>,
+    stage: usize,
+    trig: [Trig; 3],
+    qdd: [Vector2<f64>; 3],
 }
 
 impl StageRate<State<2, 1>> for Stages<'_> {
     #[inline(always)]
-    fn rate(&mut self, c: f64, y: &State<2, 1>, k: &State<2, 1>) -> State<2, 1> {
-        let ch = c * self.h;
-        let trig = match &self.first {
-            Some(t) => t.shifted([ch * k.q[0], ch * k.q[1]], &y.q),
-            None => *self.first.insert(Trig::new(&y.q)),
+    fn rate(&mut self, _c: f64, y: &State<2, 1>, _k: &State<2, 1>) -> State<2, 1> {
+        let (h, [a1, a2, _]) = (self.h, self.qdd);
+        // Stage by stage, y.q is q + h q̇/2, q + h q̇/2 + h² q̈₁/4 and q + h q̇ + h² q̈₂/2.
+        let trig = match self.stage {
+            0 => {
+                let (half, v) = (0.5 * h, y.qd);
+                self.trig[1] = self.trig[0].shifted([half * v[0], half * v[1]], &(y.q + v * half));
+                self.trig[2] = self.trig[0].shifted([h * v[0], h * v[1]], &(y.q + v * h));
+                self.trig[0]
+            }
+            1 => self.trig[1],
+            2 => self.trig[1].nudged([0.25 * h * h * a1[0], 0.25 * h * h * a1[1]], &y.q),
+            _ => self.trig[2].nudged([0.5 * h * h * a2[0], 0.5 * h * h * a2[1]], &y.q),
         };
         let a = self.model.accelerations(&trig, y, self.tau, self.f_d);
+        if let Some(slot) = self.qdd.get_mut(self.stage) {
+            *slot = a.qdd;
+        }
+        self.stage += 1;
         State {
             q: y.qd,
             xb: y.xbd,
@@ -287,10 +376,12 @@ impl StageRate<State<2, 1>> for Stages<'_> {
 }
 
 impl AppendixA {
-    /// Forward dynamics with the posture's trigonometric functions given: eliminates the
-    /// base row (`M_bb` is a constant scalar) and solves the 2×2 Schur complement by its
-    /// adjugate, one division.
-    #[inline]
+    /// Forward dynamics with the posture's trigonometric functions given, by the adjugate
+    /// of the 3×3 mass matrix: one division. Written for latency, because an RK4 step is a
+    /// chain of four of these: everything that depends on the posture alone (the
+    /// cofactors, `1/det M`, gravity and spring) is formed apart from the velocity terms,
+    /// which then pass through few operations (the bracketing below fixes the order).
+    #[inline(always)]
     fn accelerations(
         &self,
         trig: &Trig,
@@ -298,28 +389,51 @@ impl AppendixA {
         tau: &SVector<f64, 2>,
         f_d: &SVector<f64, 1>,
     ) -> Accelerations<2, 1> {
+        let p = self.posture(trig);
         let (coriolis, gravity) = self.arm_terms(trig, &s.qd);
-        let (mass, arm) = (self.mass(trig), coriolis + gravity);
-        let (a, b) = (&mass.m_r, &mass.m_rb);
-        let ic = self.inv_m_bb;
-        let rb = f_d[0] - self.base_terms(trig, s).total()[0];
-        let r1 = tau[0] - arm[0] - b[0] * rb * ic;
-        let r2 = tau[1] - arm[1] - b[1] * rb * ic;
-        let s11 = a[(0, 0)] - b[0] * b[0] * ic;
-        let s12 = a[(0, 1)] - b[0] * b[1] * ic;
-        let s22 = a[(1, 1)] - b[1] * b[1] * ic;
-        let det = s11 * s22 - s12 * s12;
-        // Positive for every finite state (M is positive definite); NaN propagates.
-        let inv_det = if det > 0.0 { 1.0 / det } else { f64::NAN };
-        let qdd = Vector2::new(
-            (s22 * r1 - s12 * r2) * inv_det,
-            (s11 * r2 - s12 * r1) * inv_det,
-        );
+        let base = self.base_terms(trig, s);
+        // The right-hand side τ − bias, posture part first.
+        let r1 = (tau[0] - gravity[0]) - coriolis[0];
+        let r2 = (tau[1] - gravity[1]) - coriolis[1];
+        let rb =
+            ((f_d[0] - base.gravity[0] - base.stiffness[0]) - base.damping[0]) - base.coupling[0];
+        let [[c11, c12, c1b], [_, c22, c2b], [_, _, cbb]] = p.cofactors;
         Accelerations {
-            qdd,
-            xbdd: Vector1::new((rb - b[0] * qdd[0] - b[1] * qdd[1]) * ic),
+            qdd: Vector2::new(
+                ((c11 * r1 + c12 * r2) + c1b * rb) * p.inv_det,
+                ((c12 * r1 + c22 * r2) + c2b * rb) * p.inv_det,
+            ),
+            xbdd: Vector1::new(((c1b * r1 + c2b * r2) + cbb * rb) * p.inv_det),
         }
     }
+
+    /// The posture-only part of [`accelerations`](Self::accelerations): the cofactors of
+    /// the mass matrix and `1/det M`.
+    #[inline(always)]
+    fn posture(&self, t: &Trig) -> Posture {
+        let m = self.mass(t);
+        let (a11, a12, m22, mb) = (m.m_r[(0, 0)], m.m_r[(0, 1)], m.m_r[(1, 1)], m.m_bb[(0, 0)]);
+        let (b1, b2) = (m.m_rb[0], m.m_rb[1]);
+        // Cofactors of M = [a11 a12 b1; a12 m22 b2; b1 b2 m_bb] (symmetric).
+        let c11 = m22 * mb - b2 * b2;
+        let c12 = b1 * b2 - a12 * mb;
+        let c1b = a12 * b2 - m22 * b1;
+        let c22 = a11 * mb - b1 * b1;
+        let c2b = a12 * b1 - a11 * b2;
+        let cbb = a11 * m22 - a12 * a12;
+        let det = (a11 * c11 + a12 * c12) + b1 * c1b;
+        Posture {
+            cofactors: [[c11, c12, c1b], [c12, c22, c2b], [c1b, c2b, cbb]],
+            // Positive for every finite state (M is positive definite); NaN propagates.
+            inv_det: if det > 0.0 { 1.0 / det } else { f64::NAN },
+        }
+    }
+}
+
+/// The mass matrix's cofactors and `1/det M` at one posture.
+struct Posture {
+    cofactors: [[f64; 3]; 3],
+    inv_det: f64,
 }
 
 impl TipKinematics<2, 1> for AppendixA {

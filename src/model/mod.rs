@@ -236,7 +236,7 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
     /// stages. Models override it to share work between the stages, and must then give the
     /// same step to rounding ([`AppendixA`] reuses the first stage's trigonometric
     /// functions). [`experiments::simulate`](crate::experiments::simulate) steps the plant
-    /// with it.
+    /// with [`rk4_steps`](Self::rk4_steps), which calls it.
     fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
         let plant = crate::integrate::DrivenPlant {
             plant: self,
@@ -245,6 +245,42 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
         };
         crate::integrate::Rk4::new(h).step(&plant, 0.0, x, h);
     }
+
+    /// `n` steps of [`rk4_step`](Self::rk4_step) under the same held `tau` and `f_d` (the
+    /// plant between two control samples), stopping at the first step whose result is not
+    /// finite: then [`NonFiniteStep`] says which step and the state before it, and `x` is
+    /// left where that step took it.
+    ///
+    /// The default calls `rk4_step` `n` times. Models override it to carry work from one
+    /// step to the next, and must then give the same steps to rounding ([`AppendixA`]
+    /// carries the trigonometric functions).
+    fn rk4_steps(
+        &self,
+        x: &mut State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+        h: f64,
+        n: usize,
+    ) -> Result<(), NonFiniteStep<N, P>> {
+        for step in 0..n {
+            let last_finite = *x;
+            self.rk4_step(x, tau, f_d, h);
+            if !crate::integrate::OdeState::is_finite(x) {
+                return Err(NonFiniteStep { step, last_finite });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where [`BaseManipulator::rk4_steps`] stopped: the first step whose result was not
+/// finite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonFiniteStep<const N: usize, const P: usize> {
+    /// Its index, from 0.
+    pub step: usize,
+    /// The state it started from.
+    pub last_finite: State<N, P>,
 }
 
 impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseManipulator<N, P>
@@ -284,5 +320,15 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
     }
     fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
         (**self).rk4_step(x, tau, f_d, h)
+    }
+    fn rk4_steps(
+        &self,
+        x: &mut State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+        h: f64,
+        n: usize,
+    ) -> Result<(), NonFiniteStep<N, P>> {
+        (**self).rk4_steps(x, tau, f_d, h, n)
     }
 }
