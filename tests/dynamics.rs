@@ -211,17 +211,43 @@ proptest! {
     }
 }
 
+/// One case of the RK4 step tests: both models of the paper's plant, a state from `raw`
+/// with its joint rates scaled by `speed`, and held inputs.
+struct StepCase {
+    closed: AppendixA,
+    general: PlanarArmOnBase<2, 1>,
+    x0: State<2, 1>,
+    tau: Vector2<f64>,
+    f_d: SVector<f64, 1>,
+}
+
+impl StepCase {
+    fn new(raw: &[f64], inputs: &[f64], speed: f64) -> Self {
+        let paper = SeedPaper::default();
+        let mut x0: State<2, 1> = state_from(raw);
+        x0.qd *= speed;
+        Self {
+            closed: paper.closed_form().unwrap(),
+            general: paper.build().unwrap(),
+            x0,
+            tau: Vector2::new(inputs[0], inputs[1]),
+            f_d: SVector::<f64, 1>::new(inputs[2]),
+        }
+    }
+}
+
 /// `AppendixA::rk4_step` (trigonometric functions shifted between stages) against
 /// `Rk4::step` on the same plant, with joint rates scaled by `speed` so that the stages'
 /// moves `h q̇` fall on both sides of the shift's limit; the default `rk4_step` of the
 /// general chain is `Rk4::step` exactly, and both go through references unchanged.
 fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<(), TestCaseError> {
-    let paper = SeedPaper::default();
-    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
-    let mut x0: State<2, 1> = state_from(raw);
-    x0.qd *= speed;
-    let tau = Vector2::new(inputs[0], inputs[1]);
-    let f_d = SVector::<f64, 1>::new(inputs[2]);
+    let StepCase {
+        closed,
+        general,
+        x0,
+        tau,
+        f_d,
+    } = StepCase::new(raw, inputs, speed);
     let generic = |m: &dyn BaseManipulator<2, 1>| {
         let plant = DrivenPlant {
             plant: m,
@@ -262,12 +288,13 @@ fn repeated_steps_agree(
     h: f64,
     n: usize,
 ) -> Result<(), TestCaseError> {
-    let paper = SeedPaper::default();
-    let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
-    let mut x0: State<2, 1> = state_from(raw);
-    x0.qd *= speed;
-    let tau = Vector2::new(inputs[0], inputs[1]);
-    let f_d = SVector::<f64, 1>::new(inputs[2]);
+    let StepCase {
+        closed,
+        general,
+        x0,
+        tau,
+        f_d,
+    } = StepCase::new(raw, inputs, speed);
     let plant = DrivenPlant {
         plant: &closed,
         tau,

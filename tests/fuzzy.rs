@@ -624,7 +624,13 @@ fn check_gradient<const M: usize>(sys: &Tsk<2, M>, lo: [f64; 2], hi: [f64; 2], c
             continue;
         }
         let (y, g) = sys.eval_with_gradient(&x);
-        assert_eq!(y, sys.eval(&x), "value at {x:?}");
+        // The value goes through |t|^(2b−1)·|t| rather than |t|^(2b): equal to rounding
+        // (the largest difference seen is 4.4e-15).
+        let y_eval = sys.eval(&x);
+        assert!(
+            (y - y_eval).abs() <= 1e-14 * y_eval.abs().max(1.0),
+            "value at {x:?}"
+        );
         let scale = y.abs().max(1.0);
         for k in 0..2 {
             let h = 1e-6 * x[k].abs().max(1.0);
@@ -735,7 +741,19 @@ fn memberships_and_slopes_agree_with_the_per_function_path() {
     for k in 0..200 {
         let x = [-1.3 + 0.013 * k as f64, 1.1 - 0.011 * k as f64];
         let (mu, dmu) = sys.memberships_and_slopes(&x);
-        assert_eq!(mu, sys.memberships(&x));
+        // μ from |t|^(2b−1)·|t| against μ from |t|^(2b): within both powers' bounds.
+        let plain = sys.memberships(&x);
+        for i in 0..2 {
+            for m in 0..5 {
+                let MembershipFn::Bell { a, b, c } = sys.inputs()[i].mfs[m] else {
+                    unreachable!()
+                };
+                let t = ((x[i] - c) / a).abs();
+                let tol = pow_bound(t, 2.0 * b) + pow_bound(t, 2.0 * b - 1.0) + 2.0 * f64::EPSILON;
+                let (u, v) = (mu[i][m], plain[i][m]);
+                assert!((u - v).abs() <= tol * v, "μ at {x:?}: {u} vs {v}");
+            }
+        }
         for i in 0..2 {
             for m in 0..5 {
                 let (want_mu, want_d) = sys.inputs()[i].mfs[m].slope(x[i]);
@@ -795,7 +813,11 @@ fn exact_slow_control_rates_match_the_differenced_default() {
             Differenced(&pd).slow_control_with_rate(&e, &e_dot, &r),
         ];
         for ((u, rate), (u_fd, rate_fd)) in exact.iter().zip(&differenced) {
-            assert_eq!(u, u_fd);
+            // ū from the gradient path against slow_control's, equal to rounding.
+            assert!(
+                (u - u_fd).amax() <= 1e-14 * u_fd.amax().max(1.0),
+                "{u} vs {u_fd}"
+            );
             // The forward difference is first order in δ = 1e-4 s.
             let tol = 1e-3 * rate.amax().max(1.0);
             assert!(
@@ -826,4 +848,49 @@ fn refused_consequent_update_changes_nothing() {
     // An accepted update moves every constant, and the evaluation with them.
     fis.update_consequents(|_, c| c.constant += 1.0).unwrap();
     assert!((fis.eval(&x) - (before.eval(&x) + 1.0)).abs() < 1e-12);
+}
+
+/// Bells with `b < 1/2` at and next to their centres, where `|t|^(2b−1)` (which the
+/// batched slopes are formed from) is infinite or huge: the degrees still match the
+/// per-function path, the slope is 0 at the centre and never NaN.
+#[test]
+fn flat_bells_at_their_centres_keep_their_degrees() {
+    let mut fis = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
+    for i in 0..2 {
+        for m in 0..5 {
+            let c = -1.0 + 0.5 * m as f64;
+            let b = [0.3, 0.05, 0.45, 0.02, 0.7][m];
+            fis.set_membership(i, m, MembershipFn::bell(0.25, b, c).unwrap())
+                .unwrap();
+        }
+    }
+    let tiny = f64::MIN_POSITIVE / 16.0; // a subnormal offset
+    for x in [
+        [0.0, 0.5],
+        [tiny, -tiny],
+        [-0.5 + tiny, 1e-300],
+        [0.3, -0.7],
+    ] {
+        let (mu, dmu) = fis.memberships_and_slopes(&x);
+        for i in 0..2 {
+            for m in 0..5 {
+                let mf = fis.inputs()[i].mfs[m];
+                let want = mf.eval(x[i]);
+                assert!(
+                    (mu[i][m] - want).abs() <= 1e-15 * want,
+                    "μ at {x:?}: {} vs {want}",
+                    mu[i][m]
+                );
+                assert!(!dmu[i][m].is_nan(), "dμ at {x:?}");
+                let MembershipFn::Bell { c, .. } = mf else {
+                    unreachable!()
+                };
+                if x[i] == c {
+                    assert_eq!(dmu[i][m], 0.0);
+                }
+            }
+        }
+        let (y, _) = fis.eval_with_gradient(&x);
+        assert!((y - fis.eval(&x)).abs() <= 1e-14 * y.abs().max(1.0));
+    }
 }

@@ -123,7 +123,7 @@ where
     let slow_fast = SlowFast::at(model, state, &terms, &linearization, &u_bar)?;
     let eta = state.xb - slow_fast.slow_manifold;
     let eta_dot = match u_rate {
-        Some(rate) => state.xbd - manifold_rate(model, state, &u_bar, &rate, &slow_fast)?,
+        Some(rate) => state.xbd - manifold_rate(model, state, &u_bar, &rate, &slow_fast),
         None => state.xbd,
     };
     let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
@@ -160,13 +160,13 @@ fn manifold_rate<M, const N: usize, const P: usize>(
     u_bar: &SVector<f64, N>,
     u_rate: &SVector<f64, N>,
     sf: &SlowFast<N, P>,
-) -> Option<SVector<f64, P>>
+) -> SVector<f64, P>
 where
     M: BaseManipulator<N, P>,
 {
     const DELTA: f64 = 1e-4;
     let q = state.q + state.qd * DELTA + u_bar * (0.5 * DELTA * DELTA);
     let qd = state.qd + u_bar * DELTA;
-    let next = SlowFast::new(model, &q, &qd, &(u_bar + u_rate * DELTA))?;
-    Some((next.slow_manifold - sf.slow_manifold) / DELTA)
+    let next = SlowFast::manifold(model, &q, &qd, &(u_bar + u_rate * DELTA));
+    (next - sf.slow_manifold) / DELTA
 }

@@ -7,10 +7,11 @@
 //! * `log₂ x = e + log₂ c + log₂(1 + r)` with `x = 2^e m`, `m ∈ [0.6875, 1.375)`, `c` the
 //!   centre of one of 256 bins of `m` (a table of `c`, `1/c` and `log₂ c`),
 //!   `r = (m − c)/c`, `|r| < 2⁻⁹`, and `ln(1 + r)` by its Taylor polynomial of degree 5
-//!   (truncation below `1e-17`).
+//!   (truncation below `1e-17`), `log₂ e` folded into its coefficients.
 //! * `2^w = 2^(k/256) e^(s ln 2)` with `k = round(256 w)`, `s = w − k/256` (exact),
 //!   `|s ln 2| ≤ ln 2 / 512`, `2^(j/256)` from a table and `e^σ` by its Taylor polynomial
-//!   of degree 4 (truncation below `4e-17`).
+//!   of degree 4 (truncation below `4e-17`), taken in `u = 256 s` (exact) with `ln 2/256`
+//!   folded into the coefficients.
 //!
 //! Working in base 2 keeps the exponent `e` and the table index `k/256` exact, so no
 //! two-part `ln 2` is needed. What is left is rounding: of `w = y log₂ x` itself, and of
@@ -20,7 +21,7 @@
 //! `μ ≥ 2e-6`) and `4.2e-13` at the largest `|y ln x| = 700` of the fast path. Outside
 //! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
 //!
-//! Speed: see BENCHMARKS.md. About 30 floating-point operations per power; the ten of a
+//! Speed: see BENCHMARKS.md. About 28 floating-point operations per power; the ten of a
 //! 25-rule evaluation go through [`pow_abs_grid`], which lets the compiler pair them.
 //!
 //! The tables are computed at compile time (`const fn`, below), not pasted as literals.
@@ -112,6 +113,16 @@ pub fn pow_abs_grid<const I: usize, const M: usize>(
     x: &[[f64; M]; I],
     y: &[[f64; M]; I],
 ) -> [[f64; M]; I] {
+    pow_abs_grid_flagged(x, y).0
+}
+
+/// [`pow_abs_grid`], and whether some element left the fast path (only those can be
+/// infinite, zero or subnormal).
+#[inline(always)]
+pub(crate) fn pow_abs_grid_flagged<const I: usize, const M: usize>(
+    x: &[[f64; M]; I],
+    y: &[[f64; M]; I],
+) -> ([[f64; M]; I], bool) {
     let mut bits = [[0u64; M]; I];
     let mut fast = [[true; M]; I];
     let mut z = [[0.0; M]; I];
@@ -146,7 +157,7 @@ pub fn pow_abs_grid<const I: usize, const M: usize>(
             }
         }
     }
-    out
+    (out, !all_fast)
 }
 
 /// `log₂ x` from the bits of a positive normal `x`.
@@ -162,22 +173,29 @@ fn log2_normal(bits: u64) -> f64 {
     // `m − c` is exact, so `r` carries no absolute error of order 1 ulp (as `m/c − 1`
     // would without a fused multiply-add).
     let r = (m - c) * invc;
-    // ln(1 + r) by Estrin's scheme (short dependency chains: ten of these run at once).
+    // log₂(1 + r) = log₂e (r − r²/2 + r³/3 − r⁴/4 + r⁵/5) by Estrin's scheme (short
+    // dependency chains: ten of these run at once), log₂e folded into the coefficients.
+    const L: f64 = std::f64::consts::LOG2_E;
     let r2 = r * r;
-    let ln1p = r + r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * (-0.25 + r * (1.0 / 5.0)));
-    (e + log2c) + ln1p * std::f64::consts::LOG2_E
+    let log2_1p = r * L + r2 * ((-0.5 * L + r * (L / 3.0)) + r2 * (-0.25 * L + r * (L / 5.0)));
+    (e + log2c) + log2_1p
 }
 
 /// `2^w` for `|w| ≤ MAX_LOG2`.
 #[inline(always)]
 fn exp2_reduced(w: f64) -> f64 {
     // Round 256 w to an integer by the 1.5·2⁵² shifter (no SSE4.1 `round` needed).
+    // Worked in units of 1/256 (`v = 256 w`, exact): `u = v − k` is exact too, and
+    // `e^(u ln 2/256)` is a polynomial in `u` with the scale folded into its coefficients.
     const SHIFTER: f64 = 6755399441055744.0;
-    let shifted = w * BINS as f64 + SHIFTER;
+    const S: f64 = std::f64::consts::LN_2 / BINS as f64;
+    let v = w * BINS as f64;
+    let shifted = v + SHIFTER;
     let k = shifted.to_bits().wrapping_sub(SHIFTER.to_bits());
-    let s = (w - (shifted - SHIFTER) * (1.0 / BINS as f64)) * std::f64::consts::LN_2;
-    let s2 = s * s;
-    let es = (1.0 + s) + s2 * ((0.5 + s * (1.0 / 6.0)) + s2 * (1.0 / 24.0));
+    let u = v - (shifted - SHIFTER);
+    let u2 = u * u;
+    let es =
+        (1.0 + u * S) + u2 * ((S * S / 2.0 + u * (S * S * S / 6.0)) + u2 * (S * S * S * S / 24.0));
     // 2^(k/256) = 2^⌊k/256⌋ · 2^((k mod 256)/256): add the octave to the exponent field
     // (`k << 44` with the mantissa bits cleared is `⌊k/256⌋ << 52`, also for negative k).
     let table = EXP_TABLE[(k as usize) & (BINS - 1)].to_bits();

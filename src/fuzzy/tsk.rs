@@ -2,7 +2,7 @@
 //! input: product t-norm, weighted-average defuzzification, linear consequents.
 
 use super::membership::{integer_bell_power, small_integer};
-use super::power::pow_abs_grid;
+use super::power::pow_abs_grid_flagged;
 use super::{FuzzyError, MembershipFn};
 
 /// A linear consequent `f(x) = Σ pᵢ xᵢ + r` (MATLAB `linear [p₁ … p_I r]`; a `constant`
@@ -95,15 +95,20 @@ pub struct Tsk<const I: usize, const M: usize> {
     bells: Option<BellGrid<I, M>>,
 }
 
-/// Every bell's `c`, `a` and `2b`, input by input, and whether some slope is not a small
-/// integer (then the powers go through [`pow_abs_grid`]).
+/// Every bell's parameters as the batched evaluation uses them, input by input, and
+/// whether some slope is not a small integer (then the powers go through
+/// [`pow_abs_grid`](super::pow_abs_grid)).
 #[derive(Debug, Clone, PartialEq)]
 struct BellGrid<const I: usize, const M: usize> {
     c: [[f64; M]; I],
-    a: [[f64; M]; I],
     /// `1/a`: the arguments are a product, not a division, per bell.
     inv_a: [[f64; M]; I],
     two_b: [[f64; M]; I],
+    /// `2b − 1`: the power computed, `|t|^(2b−1)`, gives both `|t|^(2b)` (one product
+    /// more) and the slope without a division.
+    two_b_m1: [[f64; M]; I],
+    /// `−2b/a`, the slope's factor.
+    slope_scale: [[f64; M]; I],
     fractional: bool,
 }
 
@@ -114,21 +119,77 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
         std::array::from_fn(|i| std::array::from_fn(|m| (x[i] - self.c[i][m]) * self.inv_a[i][m]))
     }
 
-    /// `|t|^(2b)` when every slope is a small integer: exact repeated multiplication.
-    #[inline]
-    fn integer_powers(&self, t: &[[f64; M]; I]) -> [[f64; M]; I] {
-        std::array::from_fn(|i| {
-            std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * self.two_b[i][m]))
-        })
+    /// `μ = 1/(1 + p)` at the arguments `t`, `p = |t|^(2b)` by
+    /// [`pow_abs_grid`](super::pow_abs_grid) for fractional slopes, by repeated
+    /// multiplication for small integers.
+    #[inline(always)]
+    fn grades(&self, t: &[[f64; M]; I]) -> [[f64; M]; I] {
+        let grade = |p: [[f64; M]; I]| -> [[f64; M]; I] {
+            std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
+        };
+        if self.fractional {
+            grade(fractional_powers(t, &self.two_b).0)
+        } else {
+            grade(std::array::from_fn(|i| {
+                std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * self.two_b[i][m]))
+            }))
+        }
+    }
+
+    /// `μ` and `dμ/dx` from `q = |t|^(2b−1)` (by [`pow_abs_grid`](super::pow_abs_grid)
+    /// for fractional slopes, by repeated multiplication for small integers), which gives
+    /// both `p = q |t|` and `dμ/dx = −(2b/a) μ² q sign t` without a division but `μ`'s;
+    /// `μ` agrees with [`grades`](Self::grades) to rounding.
+    #[inline(always)]
+    fn grades_and_slopes(&self, t: &[[f64; M]; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
+        let q = if self.fractional {
+            let (q, slow) = fractional_powers(t, &self.two_b_m1);
+            if slow {
+                // Only the powers' slow path can give an infinite `q` (a zero or
+                // subnormal `t` with `b < 1/2`), where `p` is tiny but `q |t|` is not.
+                return self.grades_and_slopes_from(t, &q, &fractional_powers(t, &self.two_b).0);
+            }
+            q
+        } else {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|m| t[i][m].abs().powi(self.two_b_m1[i][m] as i32))
+            })
+        };
+        let p = std::array::from_fn(|i| std::array::from_fn(|m| q[i][m] * t[i][m].abs()));
+        self.grades_and_slopes_from(t, &q, &p)
+    }
+
+    /// The pass of [`grades_and_slopes`](Self::grades_and_slopes) over the bells: the
+    /// slope is 0 at the centre and where `p` overflowed (`μ = 0`), selected rather than
+    /// branched on, so that the bells go through packed instructions together.
+    #[inline(always)]
+    fn grades_and_slopes_from(
+        &self,
+        t: &[[f64; M]; I],
+        q: &[[f64; M]; I],
+        p: &[[f64; M]; I],
+    ) -> ([[f64; M]; I], [[f64; M]; I]) {
+        let (mut mu, mut slope) = ([[0.0; M]; I], [[0.0; M]; I]);
+        for i in 0..I {
+            for m in 0..M {
+                let (t, p) = (t[i][m], p[i][m]);
+                let u = 1.0 / (1.0 + p);
+                mu[i][m] = u;
+                let s = self.slope_scale[i][m] * (u * u) * q[i][m].copysign(t);
+                slope[i][m] = if t != 0.0 && p.is_finite() { s } else { 0.0 };
+            }
+        }
+        (mu, slope)
     }
 
     /// `None` unless every function is a bell.
     fn of(inputs: &[Input<M>; I]) -> Option<Self> {
         let mut g = Self {
             c: [[0.0; M]; I],
-            a: [[0.0; M]; I],
             inv_a: [[0.0; M]; I],
             two_b: [[0.0; M]; I],
+            two_b_m1: [[0.0; M]; I],
+            slope_scale: [[0.0; M]; I],
             fractional: false,
         };
         for (i, input) in inputs.iter().enumerate() {
@@ -136,8 +197,8 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
                 let MembershipFn::Bell { a, b, c } = *mf else {
                     return None;
                 };
-                (g.c[i][m], g.a[i][m], g.inv_a[i][m]) = (c, a, 1.0 / a);
-                g.two_b[i][m] = 2.0 * b;
+                (g.c[i][m], g.inv_a[i][m], g.slope_scale[i][m]) = (c, 1.0 / a, -2.0 * b / a);
+                (g.two_b[i][m], g.two_b_m1[i][m]) = (2.0 * b, 2.0 * b - 1.0);
                 g.fractional |= !small_integer(b);
             }
         }
@@ -415,7 +476,8 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 
     /// Membership degrees of every function at `x`. When every function is a bell and some
-    /// slope is not a small integer, the powers are computed together ([`pow_abs_grid`]).
+    /// slope is not a small integer, the powers are computed together
+    /// ([`pow_abs_grid`](super::pow_abs_grid)).
     #[inline]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
         let Some(g) = &self.bells else {
@@ -423,17 +485,13 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
             });
         };
-        let t = g.arguments(x);
-        if g.fractional {
-            bell_grades(&fractional_powers(&t, &g.two_b))
-        } else {
-            bell_grades(&g.integer_powers(&t))
-        }
+        g.grades(&g.arguments(x))
     }
 
     /// The membership degrees at `x` and their derivatives `dμ/dx`
     /// ([`MembershipFn::slope`]); bells are computed in one batch as in
-    /// [`memberships`](Self::memberships).
+    /// [`memberships`](Self::memberships), through `|t|^(2b−1)`, which gives the slope
+    /// without a division (the degrees agree with `memberships` to rounding).
     #[inline]
     pub fn memberships_and_slopes(&self, x: &[f64; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
         let Some(g) = &self.bells else {
@@ -444,24 +502,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 both.map(|row| row.map(|v| v.1)),
             );
         };
-        let t = g.arguments(x);
-        let p = if g.fractional {
-            fractional_powers(&t, &g.two_b)
-        } else {
-            g.integer_powers(&t)
-        };
-        // dμ/dx = −2b μ² p / (x − c), 0 at the centre and where p overflowed (μ = 0).
-        // Selected rather than branched on, so that the bells go through packed
-        // instructions together.
-        let mu = bell_grades(&p);
-        let slope = std::array::from_fn(|i| {
-            std::array::from_fn(|m| {
-                let (t, p, u) = (t[i][m], p[i][m], mu[i][m]);
-                let s = -g.two_b[i][m] * u * u * p / (t * g.a[i][m]);
-                if t != 0.0 && p.is_finite() { s } else { 0.0 }
-            })
-        });
-        (mu, slope)
+        g.grades_and_slopes(&g.arguments(x))
     }
 
     /// The firing strength of rule `r` from precomputed memberships.
@@ -484,7 +525,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
 
     /// The output at `x` and its gradient `∂y/∂x`, from
     /// [`memberships_and_slopes`](Self::memberships_and_slopes); where every firing
-    /// strength is zero, the gradient of the fallback consequent. Allocates nothing.
+    /// strength is zero, the gradient of the fallback consequent. The output agrees with
+    /// [`eval`](Self::eval) to rounding (its bell powers are formed as `|t|^(2b−1)·|t|`).
+    /// Allocates nothing.
     ///
     /// ```
     /// use basedamp::fuzzy::Tsk;
@@ -502,9 +545,20 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
         let (mu, dmu) = self.memberships_and_slopes(x);
+        self.gradient_from(x, &mu, &dmu)
+    }
+
+    /// The output and gradient at `x` from the memberships and their slopes there.
+    #[inline]
+    fn gradient_from(
+        &self,
+        x: &[f64; I],
+        mu: &[[f64; M]; I],
+        dmu: &[[f64; M]; I],
+    ) -> (f64, [f64; I]) {
         let sums = match &self.grid2 {
-            Some(g) => grid_sums_with_gradient(g, x, &mu, &dmu),
-            None => self.rule_sums_with_gradient(x, &mu, &dmu),
+            Some(g) => grid_sums_with_gradient(g, x, mu, dmu),
+            None => self.rule_sums_with_gradient(x, mu, dmu),
         };
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {
@@ -616,9 +670,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
 #[inline(never)]
 fn fractional_powers<const I: usize, const M: usize>(
     t: &[[f64; M]; I],
-    two_b: &[[f64; M]; I],
-) -> [[f64; M]; I] {
-    pow_abs_grid(t, two_b)
+    exponent: &[[f64; M]; I],
+) -> ([[f64; M]; I], bool) {
+    pow_abs_grid_flagged(t, exponent)
 }
 
 /// The weighted sums of a TSK output and their gradients: `Σ w`, `Σ w f`, `∂(Σ w)/∂x`,
@@ -640,12 +694,6 @@ impl<const I: usize> Default for Sums<I> {
             dswf: [0.0; I],
         }
     }
-}
-
-/// `μ = 1/(1 + p)` from the bells' powers `p = |(x − c)/a|^(2b)`.
-#[inline]
-fn bell_grades<const I: usize, const M: usize>(p: &[[f64; M]; I]) -> [[f64; M]; I] {
-    std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
 }
 
 /// A TSK system's consequents are finite.

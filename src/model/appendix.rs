@@ -88,48 +88,81 @@ impl Trig {
 /// err by under `δ⁶/720 < 1e-19` (relative `δ⁶/5040` for `sin δ`).
 const SMALL_SHIFT: f64 = 1.0 / 512.0;
 
+/// `sin δ` and `cos δ − 1` of both joints' moves: what [`Trig::turned`] rotates by.
+#[derive(Clone, Copy)]
+struct Turn {
+    sin: [f64; 2],
+    cos_m1: [f64; 2],
+}
+
+impl Turn {
+    /// By the Taylor series to `δ⁵` and `δ⁴`, for `|δ| ≤ SMALL_SHIFT`.
+    #[inline(always)]
+    fn small(d: [f64; 2]) -> Self {
+        let d2 = d.map(|d| d * d);
+        Self {
+            sin: std::array::from_fn(|i| {
+                d[i] + d[i] * d2[i] * (-1.0 / 6.0 + d2[i] * (1.0 / 120.0))
+            }),
+            cos_m1: d2.map(|d2| d2 * (-0.5 + d2 * (1.0 / 24.0))),
+        }
+    }
+
+    /// To first and second order, for `|ε| ≤ TINY_SHIFT`.
+    #[inline(always)]
+    fn tiny(e: [f64; 2]) -> Self {
+        Self {
+            sin: e,
+            cos_m1: e.map(|e| (-0.5 * e) * e),
+        }
+    }
+}
+
+/// `|ε|` up to which [`Turn::tiny`] serves: `2⁻¹⁸`, where the terms it drops are below
+/// `ε³/6 < 1e-17`.
+const TINY_SHIFT: f64 = 1.0 / 262_144.0;
+
 impl Trig {
-    /// The functions at `q + δ` (`q_new`, as rounded), from these at `q`: by the
-    /// angle-addition formulas with `sin δ` and `cos δ − 1` from their Taylor series when
+    /// The functions at `q + δ` from these at `q`, by the angle-addition formulas.
+    #[inline(always)]
+    fn turned(&self, t: &Turn) -> Self {
+        let rotate = |s: f64, c: f64, i: usize| {
+            (
+                (s + c * t.sin[i]) + s * t.cos_m1[i],
+                (c - s * t.sin[i]) + c * t.cos_m1[i],
+            )
+        };
+        Self::of_joints(rotate(self.s1, self.c1, 0), rotate(self.s2, self.c2, 1))
+    }
+
+    /// The functions at `q + δ` (`q_new`, as rounded): turned by [`Turn::small`] when
     /// both `|δᵢ| ≤ SMALL_SHIFT` (an RK4 stage moves the joints by `h q̇/2` or `h q̇`),
     /// else afresh.
     #[inline(always)]
     fn shifted(&self, delta: [f64; 2], q_new: &Vector2<f64>) -> Self {
-        if !(delta[0].abs() <= SMALL_SHIFT && delta[1].abs() <= SMALL_SHIFT) {
-            return Self::new(q_new);
+        if small(delta, SMALL_SHIFT) {
+            self.turned(&Turn::small(delta))
+        } else {
+            Self::new(q_new)
         }
-        let rotate = |s: f64, c: f64, d: f64| {
-            let d2 = d * d;
-            let sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
-            let cos_d_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0));
-            (
-                s + (s * cos_d_m1 + c * sin_d),
-                c + (c * cos_d_m1 - s * sin_d),
-            )
-        };
-        Self::of_joints(
-            rotate(self.s1, self.c1, delta[0]),
-            rotate(self.s2, self.c2, delta[1]),
-        )
+    }
+
+    /// As [`shifted`](Self::shifted), by [`Turn::tiny`] for the moves `ε` of order
+    /// `h² q̈` that allows.
+    #[inline(always)]
+    fn nudged(&self, e: [f64; 2], q_new: &Vector2<f64>) -> Self {
+        if small(e, TINY_SHIFT) {
+            self.turned(&Turn::tiny(e))
+        } else {
+            self.shifted(e, q_new)
+        }
     }
 }
 
-/// `|ε|` up to which [`Trig::nudged`] keeps only the first- and second-order terms of
-/// `sin ε` and `cos ε`: `2⁻¹⁸`, where the next ones are below `ε³/6 < 1e-17`.
-const TINY_SHIFT: f64 = 1.0 / 262_144.0;
-
-impl Trig {
-    /// As [`shifted`](Self::shifted), for the tiny moves `ε` of order `h² q̈`: three
-    /// operations deep instead of eight.
-    #[inline(always)]
-    fn nudged(&self, e: [f64; 2], q_new: &Vector2<f64>) -> Self {
-        if !(e[0].abs() <= TINY_SHIFT && e[1].abs() <= TINY_SHIFT) {
-            return self.shifted(e, q_new);
-        }
-        let turn =
-            |s: f64, c: f64, e: f64| ((s + c * e) - 0.5 * s * e * e, (c - s * e) - 0.5 * c * e * e);
-        Self::of_joints(turn(self.s1, self.c1, e[0]), turn(self.s2, self.c2, e[1]))
-    }
+/// Both `|δᵢ| ≤ limit` (false for NaN).
+#[inline(always)]
+fn small(d: [f64; 2], limit: f64) -> bool {
+    d[0].abs() <= limit && d[1].abs() <= limit
 }
 
 impl SeedPaper {
@@ -188,12 +221,23 @@ impl AppendixA {
         (coriolis, gravity)
     }
 
+    /// The two links' centripetal forces along the base axis, `k₁ s₁ θ̇₁²` and
+    /// `k₂ s₁₂ (θ̇₁ + θ̇₂)²` (the base row's `C_br` is minus their sum).
+    #[inline(always)]
+    fn centripetal_lift(&self, t: &Trig, w: &Vector2<f64>) -> (f64, f64) {
+        let w12 = w[0] + w[1];
+        (
+            (self.k1 * t.s1) * (w[0] * w[0]),
+            (self.k2 * t.s12) * (w12 * w12),
+        )
+    }
+
     /// The base row: `C_br`'s velocity part, damping, spring and weight.
     #[inline(always)]
     fn base_terms(&self, t: &Trig, s: &State<2, 1>) -> BaseBias<1> {
-        let (w1, w12) = (s.qd[0], s.qd[0] + s.qd[1]);
+        let (link1, link2) = self.centripetal_lift(t, &s.qd);
         BaseBias {
-            coupling: Vector1::new((-self.k1 * t.s1) * (w1 * w1) - (self.k2 * t.s12) * (w12 * w12)),
+            coupling: Vector1::new(-link1 - link2),
             damping: self.damping * s.xbd,
             stiffness: Vector1::new(self.paper.kb * (s.xb[0] - self.spring_rest)),
             gravity: Vector1::new(self.weight),
@@ -352,10 +396,19 @@ impl StageRate<State<2, 1>> for Stages<'_> {
         // Stage by stage, y.q is q + h q̇/2, q + h q̇/2 + h² q̈₁/4 and q + h q̇ + h² q̈₂/2.
         let trig = match self.stage {
             0 => {
+                // The half step's turn, twice for the whole step.
                 let (half, v) = (0.5 * h, y.qd);
-                self.trig[1] = self.trig[0].shifted([half * v[0], half * v[1]], &(y.q + v * half));
-                self.trig[2] = self.trig[0].shifted([h * v[0], h * v[1]], &(y.q + v * h));
-                self.trig[0]
+                let d = [half * v[0], half * v[1]];
+                let start = self.trig[0];
+                if small(d, SMALL_SHIFT) {
+                    let turn = Turn::small(d);
+                    self.trig[1] = start.turned(&turn);
+                    self.trig[2] = self.trig[1].turned(&turn);
+                } else {
+                    self.trig[1] = Trig::new(&(y.q + v * half));
+                    self.trig[2] = Trig::new(&(y.q + v * h));
+                }
+                start
             }
             1 => self.trig[1],
             2 => self.trig[1].nudged([0.25 * h * h * a1[0], 0.25 * h * h * a1[1]], &y.q),
@@ -392,11 +445,13 @@ impl AppendixA {
         let p = self.posture(trig);
         let (coriolis, gravity) = self.arm_terms(trig, &s.qd);
         let base = self.base_terms(trig, s);
-        // The right-hand side τ − bias, posture part first.
+        let lift = self.centripetal_lift(trig, &s.qd);
+        // The right-hand side τ − bias, posture part first; the base row takes the two
+        // lift terms one at a time rather than their sum, one operation shorter.
         let r1 = (tau[0] - gravity[0]) - coriolis[0];
         let r2 = (tau[1] - gravity[1]) - coriolis[1];
         let rb =
-            ((f_d[0] - base.gravity[0] - base.stiffness[0]) - base.damping[0]) - base.coupling[0];
+            (((f_d[0] - base.gravity[0] - base.stiffness[0]) - base.damping[0]) + lift.0) + lift.1;
         let [[c11, c12, c1b], [_, c22, c2b], [_, _, cbb]] = p.cofactors;
         Accelerations {
             qdd: Vector2::new(

@@ -81,6 +81,35 @@ pub struct SlowFast<const N: usize, const P: usize> {
     pub authority_scale: f64,
 }
 
+/// The model's terms on the slow manifold's chart, `x_b = ẋ_b = 0`, and there the base-row
+/// bias, which is exactly `C̄_br` (velocity coupling, gravity, and the spring preload of the
+/// chosen origin).
+fn slow_terms<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
+    model: &M,
+    q: &SVector<f64, N>,
+    qd: &SVector<f64, N>,
+) -> (Terms<N, P>, SVector<f64, P>) {
+    let slow = State {
+        q: *q,
+        xb: SVector::zeros(),
+        qd: *qd,
+        xbd: SVector::zeros(),
+    };
+    let t = model.terms(&slow);
+    let c_br = t.base.total();
+    (t, c_br)
+}
+
+/// `x̄_b = −K_b⁻¹ (C̄_br + M̄_rbᵀ ū)` (eq. 22 in physical units).
+fn slow_manifold<const N: usize, const P: usize>(
+    mass: &MassBlocks<N, P>,
+    c_br: &SVector<f64, P>,
+    compliance: &SMatrix<f64, P, P>,
+    u_bar: &SVector<f64, N>,
+) -> SVector<f64, P> {
+    -(compliance * (c_br + mass.m_rb.transpose() * u_bar))
+}
+
 impl<const N: usize, const P: usize> SlowFast<N, P> {
     /// Evaluate at `(q, q̇)` with the fast states at zero, for slow control `ū`. `None` if a
     /// block is not positive definite (a non-finite state).
@@ -90,16 +119,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         qd: &SVector<f64, N>,
         u_bar: &SVector<f64, N>,
     ) -> Option<Self> {
-        let slow = State {
-            q: *q,
-            xb: SVector::zeros(),
-            qd: *qd,
-            xbd: SVector::zeros(),
-        };
-        let t = model.terms(&slow);
-        // At x_b = ẋ_b = 0 the base-row bias is exactly C̄_br (velocity coupling, gravity,
-        // and the spring preload of the chosen origin).
-        let c_br = t.base.total();
+        let (t, c_br) = slow_terms(model, q, qd);
         Self::from_mass(
             &t.mass,
             &c_br,
@@ -107,6 +127,18 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             &model.base_compliance(),
             u_bar,
         )
+    }
+
+    /// Only the slow manifold of [`new`](Self::new), without the rest of the
+    /// decomposition (what a difference of the manifold along the motion needs).
+    pub fn manifold<M: BaseManipulator<N, P>>(
+        model: &M,
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        u_bar: &SVector<f64, N>,
+    ) -> SVector<f64, P> {
+        let (t, c_br) = slow_terms(model, q, qd);
+        slow_manifold(&t.mass, &c_br, &model.base_compliance(), u_bar)
     }
 
     /// The decomposition at `state`'s slow variables. When the model's base is
@@ -185,7 +217,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         Self {
             k_cl: ldl_bb.solve(k_b),
             h_a: -bb_inv_rbt,
-            slow_manifold: -(compliance * (c_br + mass.m_rb.transpose() * u_bar)),
+            slow_manifold: slow_manifold(mass, c_br, compliance, u_bar),
             // √(‖M_r‖/‖M_bb‖) (Frobenius norms), with two square roots rather than three.
             authority_scale: (mass.m_r.norm_squared() / mass.m_bb.norm_squared())
                 .sqrt()
