@@ -85,11 +85,9 @@ pub struct Tsk<const I: usize, const M: usize> {
     consequent_labels: Vec<String>,
     consequents: Vec<Linear<I>>,
     rules: Vec<Rule<I>>,
-    /// When the rules are the canonical full grid of two inputs (rule `i·M + j` has
-    /// antecedent `(i, j)`, consequent `i·M + j`, weight 1), the weighted sums separate,
-    /// and the consequents are kept here laid out by rule position (in step with
-    /// `consequents` by every method that changes them).
-    grid2: Option<ConsequentGrid<I, M>>,
+    /// The rules are the canonical full grid of two inputs (rule `i·M + j` has antecedent
+    /// `(i, j)`, consequent `i·M + j`, weight 1), so the weighted sums separate.
+    grid2: bool,
     /// The bells' parameters laid out for the batched evaluation, when every function is a
     /// bell (kept in step with `inputs` by every method that changes them).
     bells: Option<BellGrid<I, M>>,
@@ -206,52 +204,6 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
     }
 }
 
-/// The consequents `fᵢⱼ(x) = Σₖ pₖᵢⱼ xₖ + rᵢⱼ` of a two-input grid, coefficient by
-/// coefficient, so that all `M²` consequent values form in packed instructions while the
-/// bells' powers are still being computed.
-#[derive(Debug, Clone, PartialEq)]
-struct ConsequentGrid<const I: usize, const M: usize> {
-    coeffs: [[[f64; M]; M]; I],
-    constant: [[f64; M]; M],
-}
-
-impl<const I: usize, const M: usize> ConsequentGrid<I, M> {
-    /// `Some` when the rules are the canonical two-input grid.
-    fn of(rules: &[Rule<I>], consequents: &[Linear<I>]) -> Option<Self> {
-        let canonical = I == 2
-            && rules.len() == M * M
-            && consequents.len() == M * M
-            && rules.iter().enumerate().all(|(r, rule)| {
-                rule.weight == 1.0
-                    && rule.consequent == r
-                    && rule.antecedent[0] == Some(r / M)
-                    && rule.antecedent[1] == Some(r % M)
-            });
-        canonical.then(|| Self {
-            coeffs: std::array::from_fn(|k| {
-                std::array::from_fn(|i| std::array::from_fn(|j| consequents[i * M + j].coeffs[k]))
-            }),
-            constant: std::array::from_fn(|i| {
-                std::array::from_fn(|j| consequents[i * M + j].constant)
-            }),
-        })
-    }
-
-    /// Every rule's consequent value at `x`.
-    #[inline]
-    fn values(&self, x: &[f64; I]) -> [[f64; M]; M] {
-        let mut f = self.constant;
-        for (k, p) in self.coeffs.iter().enumerate() {
-            for (row, p_row) in f.iter_mut().zip(p) {
-                for (v, p) in row.iter_mut().zip(p_row) {
-                    *v += p * x[k];
-                }
-            }
-        }
-        f
-    }
-}
-
 /// The five labels of the paper (section 4.1), used for `M = 5`.
 pub const PAPER_LABELS: [&str; 5] = ["LN", "SN", "ZE", "SP", "LP"];
 
@@ -309,8 +261,17 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 )));
             }
         }
+        let grid2 = I == 2
+            && rules.len() == M * M
+            && consequents.len() == M * M
+            && rules.iter().enumerate().all(|(r, rule)| {
+                rule.weight == 1.0
+                    && rule.consequent == r
+                    && rule.antecedent[0] == Some(r / M)
+                    && rule.antecedent[1] == Some(r % M)
+            });
         Ok(Self {
-            grid2: ConsequentGrid::of(&rules, &consequents),
+            grid2,
             bells: BellGrid::of(&inputs),
             name: name.into(),
             inputs,
@@ -429,7 +390,6 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             f(k, c);
         }
         check_consequents(&next)?;
-        self.grid2 = ConsequentGrid::of(&self.rules, &next);
         self.consequents = next;
         Ok(())
     }
@@ -556,9 +516,10 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         mu: &[[f64; M]; I],
         dmu: &[[f64; M]; I],
     ) -> (f64, [f64; I]) {
-        let sums = match &self.grid2 {
-            Some(g) => grid_sums_with_gradient(g, x, mu, dmu),
-            None => self.rule_sums_with_gradient(x, mu, dmu),
+        let sums = if self.grid2 {
+            self.grid_sums_with_gradient(x, mu, dmu)
+        } else {
+            self.rule_sums_with_gradient(x, mu, dmu)
         };
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {
@@ -606,12 +567,51 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         s
     }
 
+    /// [`Sums`] on the canonical two-input grid, separated as in
+    /// [`grid_sums`](Self::grid_sums).
+    #[inline]
+    fn grid_sums_with_gradient(
+        &self,
+        x: &[f64; I],
+        mu: &[[f64; M]; I],
+        dmu: &[[f64; M]; I],
+    ) -> Sums<I> {
+        let mut s = Sums::default();
+        let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
+        for j in 0..M {
+            s2 += mu[1][j];
+            ds2 += dmu[1][j];
+        }
+        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
+            // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
+            let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
+            for (j, c) in row.iter().enumerate() {
+                let f = c.eval(x);
+                a += mu[1][j] * f;
+                b += dmu[1][j] * f;
+                for k in 0..I {
+                    p[k] += mu[1][j] * c.coeffs[k];
+                }
+            }
+            s1 += mu[0][i];
+            ds1 += dmu[0][i];
+            s.swf += mu[0][i] * a;
+            s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
+            s.dswf[1] += mu[0][i] * (b + p[1]);
+        }
+        s.sw = s1 * s2;
+        s.dsw[0] = ds1 * s2;
+        s.dsw[1] = s1 * ds2;
+        s
+    }
+
     /// The output at `x` from its membership degrees.
     #[inline]
     fn eval_from(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> f64 {
-        let (sw, swf) = match &self.grid2 {
-            Some(g) => grid_sums(g, x, mu),
-            None => self.rule_sums(x, mu),
+        let (sw, swf) = if self.grid2 {
+            self.grid_sums(x, mu)
+        } else {
+            self.rule_sums(x, mu)
         };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
@@ -630,6 +630,25 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             swf += w * self.consequents[rule.consequent].eval(x);
         }
         (sw, swf)
+    }
+
+    /// The same sums on the canonical two-input grid, separated:
+    /// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
+    #[inline]
+    fn grid_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
+        let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
+        for j in 0..M {
+            s2 += mu[1][j];
+        }
+        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
+            let mut acc = 0.0;
+            for (j, c) in row.iter().enumerate() {
+                acc += mu[1][j] * c.eval(x);
+            }
+            s1 += mu[0][i];
+            swf += mu[0][i] * acc;
+        }
+        (s1 * s2, swf)
     }
 
     /// The zero-firing fallback documented on [`Tsk`].
@@ -708,65 +727,4 @@ fn check_consequents<const I: usize>(consequents: &[Linear<I>]) -> Result<(), Fu
         ))),
         None => Ok(()),
     }
-}
-
-/// The weighted sums on the canonical two-input grid, separated:
-/// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
-#[inline]
-fn grid_sums<const I: usize, const M: usize>(
-    g: &ConsequentGrid<I, M>,
-    x: &[f64; I],
-    mu: &[[f64; M]; I],
-) -> (f64, f64) {
-    let f = g.values(x);
-    let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
-    for j in 0..M {
-        s2 += mu[1][j];
-    }
-    for (i, row) in f.iter().enumerate() {
-        let mut acc = 0.0;
-        for (j, f) in row.iter().enumerate() {
-            acc += mu[1][j] * f;
-        }
-        s1 += mu[0][i];
-        swf += mu[0][i] * acc;
-    }
-    (s1 * s2, swf)
-}
-
-/// [`Sums`] on the canonical two-input grid, separated as in [`grid_sums`].
-#[inline]
-fn grid_sums_with_gradient<const I: usize, const M: usize>(
-    g: &ConsequentGrid<I, M>,
-    x: &[f64; I],
-    mu: &[[f64; M]; I],
-    dmu: &[[f64; M]; I],
-) -> Sums<I> {
-    let f = g.values(x);
-    let mut s = Sums::default();
-    let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
-    for j in 0..M {
-        s2 += mu[1][j];
-        ds2 += dmu[1][j];
-    }
-    for (i, row) in f.iter().enumerate() {
-        // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
-        let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
-        for (j, f) in row.iter().enumerate() {
-            a += mu[1][j] * f;
-            b += dmu[1][j] * f;
-            for k in 0..I {
-                p[k] += mu[1][j] * g.coeffs[k][i][j];
-            }
-        }
-        s1 += mu[0][i];
-        ds1 += dmu[0][i];
-        s.swf += mu[0][i] * a;
-        s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
-        s.dswf[1] += mu[0][i] * (b + p[1]);
-    }
-    s.sw = s1 * s2;
-    s.dsw[0] = ds1 * s2;
-    s.dsw[1] = s1 * ds2;
-    s
 }

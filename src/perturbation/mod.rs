@@ -84,6 +84,7 @@ pub struct SlowFast<const N: usize, const P: usize> {
 /// The model's terms on the slow manifold's chart, `x_b = ẋ_b = 0`, and there the base-row
 /// bias, which is exactly `C̄_br` (velocity coupling, gravity, and the spring preload of the
 /// chosen origin).
+#[inline]
 fn slow_terms<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     model: &M,
     q: &SVector<f64, N>,
@@ -101,6 +102,7 @@ fn slow_terms<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
 }
 
 /// `x̄_b = −K_b⁻¹ (C̄_br + M̄_rbᵀ ū)` (eq. 22 in physical units).
+#[inline]
 fn slow_manifold<const N: usize, const P: usize>(
     mass: &MassBlocks<N, P>,
     c_br: &SVector<f64, P>,
