@@ -83,9 +83,9 @@ impl Trig {
     }
 }
 
-/// `|δ|` up to which [`Trig::shifted`] takes the angle-addition formulas: `2⁻⁹`, an RK4
-/// stage's move `h q̇` at 19.5 rad/s for `h = 1e-4 s`. There the truncated series below
-/// err by under `δ⁶/720 < 1e-19` (relative `δ⁶/5040` for `sin δ`).
+/// `|δ|` up to which [`Turn::small`] serves: `2⁻⁹`, the half step's move `h q̇/2` at
+/// 39 rad/s for `h = 1e-4 s`. There the truncated series err by under
+/// `δ⁶/720 < 1e-19` (relative `δ⁶/5040` for `sin δ`).
 const SMALL_SHIFT: f64 = 1.0 / 512.0;
 
 /// `sin δ` and `cos δ − 1` of both joints' moves: what [`Trig::turned`] rotates by.
@@ -136,8 +136,7 @@ impl Trig {
     }
 
     /// The functions at `q + δ` (`q_new`, as rounded): turned by [`Turn::small`] when
-    /// both `|δᵢ| ≤ SMALL_SHIFT` (an RK4 stage moves the joints by `h q̇/2` or `h q̇`),
-    /// else afresh.
+    /// both `|δᵢ| ≤ SMALL_SHIFT`, else afresh.
     #[inline(always)]
     fn shifted(&self, delta: [f64; 2], q_new: &Vector2<f64>) -> Self {
         if small(delta, SMALL_SHIFT) {
