@@ -8,7 +8,7 @@ mod common;
 
 use basedamp::integrate::{DrivenPlant, OdeState, Rk4};
 use basedamp::model::{
-    AppendixA, BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics,
+    AppendixA, BaseManipulator, Bias, PlanarArmOnBase, SeedPaper, State, TipKinematics,
 };
 use common::*;
 use nalgebra::{DMatrix, DVector, SVector, Vector2};
@@ -372,45 +372,19 @@ fn appendix_matches_general(
     prop_assert!(all(mc.m_rb.as_slice(), mg.m_rb.as_slice()));
     prop_assert!(all(mc.m_bb.as_slice(), mg.m_bb.as_slice()));
     let (bc, bg) = (closed.bias(&s), general.bias(&s));
-    let parts: [(&str, &[f64], &[f64]); 8] = [
-        ("V", bc.arm.coriolis.as_slice(), bg.arm.coriolis.as_slice()),
-        (
-            "C_b/r",
-            bc.arm.coupling.as_slice(),
-            bg.arm.coupling.as_slice(),
-        ),
-        (
-            "arm gravity",
-            bc.arm.gravity.as_slice(),
-            bg.arm.gravity.as_slice(),
-        ),
-        (
-            "friction",
-            bc.arm.friction.as_slice(),
-            bg.arm.friction.as_slice(),
-        ),
-        (
-            "C_br",
-            bc.base.coupling.as_slice(),
-            bg.base.coupling.as_slice(),
-        ),
-        (
-            "damping",
-            bc.base.damping.as_slice(),
-            bg.base.damping.as_slice(),
-        ),
-        (
-            "spring",
-            bc.base.stiffness.as_slice(),
-            bg.base.stiffness.as_slice(),
-        ),
-        (
-            "base weight",
-            bc.base.gravity.as_slice(),
-            bg.base.gravity.as_slice(),
-        ),
+    type Part = fn(&Bias<2, 1>) -> &[f64];
+    let parts: [(&str, Part); 8] = [
+        ("V", |b| b.arm.coriolis.as_slice()),
+        ("C_b/r", |b| b.arm.coupling.as_slice()),
+        ("arm gravity", |b| b.arm.gravity.as_slice()),
+        ("friction", |b| b.arm.friction.as_slice()),
+        ("C_br", |b| b.base.coupling.as_slice()),
+        ("damping", |b| b.base.damping.as_slice()),
+        ("spring", |b| b.base.stiffness.as_slice()),
+        ("base weight", |b| b.base.gravity.as_slice()),
     ];
-    for (name, a, b) in parts {
+    for (name, part) in parts {
+        let (a, b) = (part(&bc), part(&bg));
         prop_assert!(all(a, b), "{name}: {a:?} vs {b:?}");
     }
     let (tc, tg) = (closed.terms(&s), general.terms(&s));

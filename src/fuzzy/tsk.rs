@@ -505,21 +505,10 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
         let (mu, dmu) = self.memberships_and_slopes(x);
-        self.gradient_from(x, &mu, &dmu)
-    }
-
-    /// The output and gradient at `x` from the memberships and their slopes there.
-    #[inline]
-    fn gradient_from(
-        &self,
-        x: &[f64; I],
-        mu: &[[f64; M]; I],
-        dmu: &[[f64; M]; I],
-    ) -> (f64, [f64; I]) {
         let sums = if self.grid2 {
-            self.grid_sums_with_gradient(x, mu, dmu)
+            self.grid_sums_with_gradient(x, &mu, &dmu)
         } else {
-            self.rule_sums_with_gradient(x, mu, dmu)
+            self.rule_sums_with_gradient(x, &mu, &dmu)
         };
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {

@@ -43,7 +43,6 @@ pub struct AppendixA {
     m11: f64,
     m22: f64,
     m_bb: Matrix1<f64>,
-    inv_m_bb: f64,
     stiffness: Matrix1<f64>,
     damping: Matrix1<f64>,
     compliance: Matrix1<f64>,
@@ -179,7 +178,6 @@ impl SeedPaper {
             m11: m12 * a1 * a1 + m2 * a2 * a2,
             m22: m2 * a2 * a2,
             m_bb: Matrix1::new(m_bb),
-            inv_m_bb: 1.0 / m_bb,
             stiffness: Matrix1::new(self.kb),
             damping: Matrix1::new(self.base_damping()),
             compliance: Matrix1::new(1.0 / self.kb),
@@ -231,10 +229,12 @@ impl AppendixA {
         )
     }
 
-    /// The base row: `C_br`'s velocity part, damping, spring and weight.
+    /// The base row: `C_br`'s velocity part (from the [`centripetal_lift`] terms
+    /// `lift`), damping, spring and weight.
+    ///
+    /// [`centripetal_lift`]: Self::centripetal_lift
     #[inline(always)]
-    fn base_terms(&self, t: &Trig, s: &State<2, 1>) -> BaseBias<1> {
-        let (link1, link2) = self.centripetal_lift(t, &s.qd);
+    fn base_terms(&self, (link1, link2): (f64, f64), s: &State<2, 1>) -> BaseBias<1> {
         BaseBias {
             coupling: Vector1::new(-link1 - link2),
             damping: self.damping * s.xbd,
@@ -260,7 +260,7 @@ impl BaseManipulator<2, 1> for AppendixA {
                 gravity,
                 friction: Vector2::zeros(),
             },
-            base: self.base_terms(&t, s),
+            base: self.base_terms(self.centripetal_lift(&t, &s.qd), s),
         }
     }
 
@@ -270,7 +270,7 @@ impl BaseManipulator<2, 1> for AppendixA {
         Terms {
             mass: self.mass(&t),
             arm: coriolis + gravity,
-            base: self.base_terms(&t, s),
+            base: self.base_terms(self.centripetal_lift(&t, &s.qd), s),
         }
     }
 
@@ -443,8 +443,8 @@ impl AppendixA {
     ) -> Accelerations<2, 1> {
         let p = self.posture(trig);
         let (coriolis, gravity) = self.arm_terms(trig, &s.qd);
-        let base = self.base_terms(trig, s);
         let lift = self.centripetal_lift(trig, &s.qd);
+        let base = self.base_terms(lift, s);
         // The right-hand side τ − bias, posture part first; the base row takes the two
         // lift terms one at a time rather than their sum, one operation shorter.
         let r1 = (tau[0] - gravity[0]) - coriolis[0];
