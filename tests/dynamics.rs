@@ -335,11 +335,12 @@ fn rk4_steps_report_the_first_non_finite_step() {
     let x0 = State::at_rest(Vector2::new(0.3, -0.2), SVector::<f64, 1>::zeros());
     let models: [&dyn BaseManipulator<2, 1>; 2] = [&closed, &general];
     for m in models {
-        // A torque that overflows the accelerations after a few steps' growth.
-        let (tau, f_d) = (Vector2::new(1e307, 0.0), SVector::<f64, 1>::zeros());
+        // A torque whose velocity terms overflow after some steps (the seventh), so that the
+        // failure is found after the run and the replay has to locate it.
+        let (tau, f_d) = (Vector2::new(1e6, 0.0), SVector::<f64, 1>::zeros());
         let mut x = x0;
         let stop = m.rk4_steps(&mut x, &tau, &f_d, 1e-4, 50).unwrap_err();
-        assert!(!x.is_finite() && stop.last_finite.is_finite());
+        assert!(!x.is_finite() && stop.last_finite.is_finite() && stop.step > 0);
         let mut replay = x0;
         m.rk4_steps(&mut replay, &tau, &f_d, 1e-4, stop.step)
             .unwrap();

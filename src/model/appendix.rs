@@ -330,18 +330,15 @@ impl BaseManipulator<2, 1> for AppendixA {
         h: f64,
         n: usize,
     ) -> Result<(), NonFiniteStep<2, 1>> {
-        let mut trig = Trig::new(&x.q);
-        for step in 0..n {
-            let last_finite = *x;
-            trig = self.carried_step(x, trig, tau, f_d, h);
-            if !x.is_finite() {
-                return Err(NonFiniteStep { step, last_finite });
-            }
-            if (step + 1) % REANCHOR == 0 {
-                trig = Trig::new(&x.q);
-            }
+        // Each component is carried as `x + h·slope`, so once one is not finite it stays
+        // so: checking the end suffices, and only a failed run is replayed, step by step,
+        // to find the first bad step (the replay repeats the same arithmetic exactly).
+        let start = *x;
+        if self.carried_steps::<false>(x, tau, f_d, h, n).is_ok() && x.is_finite() {
+            return Ok(());
         }
-        Ok(())
+        *x = start;
+        self.carried_steps::<true>(x, tau, f_d, h, n)
     }
 }
 
@@ -350,6 +347,30 @@ impl BaseManipulator<2, 1> for AppendixA {
 const REANCHOR: usize = 16;
 
 impl AppendixA {
+    /// `n` carried steps; with `CHECK`, stopping at the first whose result is not finite.
+    #[inline(always)]
+    fn carried_steps<const CHECK: bool>(
+        &self,
+        x: &mut State<2, 1>,
+        tau: &SVector<f64, 2>,
+        f_d: &SVector<f64, 1>,
+        h: f64,
+        n: usize,
+    ) -> Result<(), NonFiniteStep<2, 1>> {
+        let mut trig = Trig::new(&x.q);
+        for step in 0..n {
+            let last_finite = *x;
+            trig = self.carried_step(x, trig, tau, f_d, h);
+            if CHECK && !x.is_finite() {
+                return Err(NonFiniteStep { step, last_finite });
+            }
+            if (step + 1) % REANCHOR == 0 {
+                trig = Trig::new(&x.q);
+            }
+        }
+        Ok(())
+    }
+
     /// One RK4 step from `trig`, the functions at `x.q`; returns those at the new `x.q`.
     #[inline(always)]
     fn carried_step(
