@@ -334,7 +334,8 @@ impl BaseManipulator<2, 1> for AppendixA {
         // so: checking the end suffices, and only a failed run is replayed, step by step,
         // to find the first bad step (the replay repeats the same arithmetic exactly).
         let start = *x;
-        if self.carried_steps::<false>(x, tau, f_d, h, n).is_ok() && x.is_finite() {
+        self.carried_steps::<false>(x, tau, f_d, h, n)?;
+        if x.is_finite() {
             return Ok(());
         }
         *x = start;

@@ -234,9 +234,10 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
     ///
     /// The default evaluates [`forward_dynamics`](Self::forward_dynamics) at the four
     /// stages. Models override it to share work between the stages, and must then give the
-    /// same step to rounding ([`AppendixA`] reuses the first stage's trigonometric
-    /// functions). [`experiments::simulate`](crate::experiments::simulate) steps the plant
-    /// with [`rk4_steps`](Self::rk4_steps), which calls it.
+    /// same step to rounding ([`AppendixA`] turns the first stage's trigonometric
+    /// functions to the later stages' postures instead of recomputing them).
+    /// [`experiments::simulate`](crate::experiments::simulate) steps the plant with
+    /// [`rk4_steps`](Self::rk4_steps), whose default calls this.
     fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
         let plant = crate::integrate::DrivenPlant {
             plant: self,
