@@ -450,11 +450,10 @@ fn integer_slope_shortcut_matches_powf() {
     assert!(worst <= 1e-12, "worst relative error {worst:e}");
 }
 
-/// MATLAB's invkine1 (a 7 × 7 grid, the separated path) and the same system with its rules
-/// listed in reverse order (the rule-by-rule path).
-fn invkine1_and_reversed() -> (Tsk<2, 7>, Tsk<2, 7>) {
-    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
-    let reversed = Tsk::<2, 7>::new(
+/// `sys` with its rules listed in reverse order: no longer the canonical grid, so it takes
+/// the rule-by-rule path.
+fn reversed<const M: usize>(sys: &Tsk<2, M>) -> Tsk<2, M> {
+    Tsk::<2, M>::new(
         "reversed",
         sys.inputs().clone(),
         "out",
@@ -463,25 +462,80 @@ fn invkine1_and_reversed() -> (Tsk<2, 7>, Tsk<2, 7>) {
         sys.consequents().to_vec(),
         sys.rules().iter().rev().copied().collect(),
     )
+    .unwrap()
+}
+
+/// MATLAB's invkine1 (a 7 × 7 grid, the separated path) and the same system with its rules
+/// listed in reverse order (the rule-by-rule path).
+fn invkine1_and_reversed() -> (Tsk<2, 7>, Tsk<2, 7>) {
+    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
+    let rev = reversed(&sys);
+    (sys, rev)
+}
+
+/// The separated grid's value and gradient against the rule-by-rule path's at `n` points
+/// of `[lo, hi]²`.
+fn check_separated<const M: usize>(sys: &Tsk<2, M>, lo: [f64; 2], hi: [f64; 2], n: usize) {
+    let rev = reversed(sys);
+    let mut seed = 0x9e37_u64 + M as u64;
+    for _ in 0..n {
+        let x = [0, 1].map(|i| lo[i] + (hi[i] - lo[i]) * uniform(&mut seed));
+        let (a, b) = (sys.eval(&x), rev.eval(&x));
+        assert!(
+            (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+            "M = {M}, {x:?}: {a} vs {b}"
+        );
+        let ((ya, ga), (yb, gb)) = (sys.eval_with_gradient(&x), rev.eval_with_gradient(&x));
+        assert!(
+            (ya - yb).abs() <= 1e-12 * ya.abs().max(1.0),
+            "M = {M}, {x:?}"
+        );
+        for k in 0..2 {
+            let scale = ga[k].abs().max(ya.abs()).max(1.0);
+            assert!(
+                (ga[k] - gb[k]).abs() <= 1e-12 * scale,
+                "M = {M}, ∂y/∂x{k} at {x:?}: {} vs {}",
+                ga[k],
+                gb[k]
+            );
+        }
+    }
+}
+
+/// A grid partition with fractional slopes and distinct consequents.
+fn shaped_grid<const M: usize>() -> Tsk<2, M> {
+    let mut sys = Tsk::<2, M>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+    for i in 0..2 {
+        for m in 0..M {
+            let MembershipFn::Bell { a, c, .. } = sys.inputs()[i].mfs[m] else {
+                unreachable!("a grid partition is bells")
+            };
+            let b = 1.3 + 0.17 * (i * M + m) as f64;
+            sys.set_membership(i, m, MembershipFn::bell(a, b, c).unwrap())
+                .unwrap();
+        }
+    }
+    sys.update_consequents(|k, c| {
+        *c = Linear {
+            coeffs: [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()],
+            constant: k as f64 / 10.0 - 1.0,
+        }
+    })
     .unwrap();
-    (sys, reversed)
+    sys
 }
 
 #[test]
 fn separated_grid_sums_equal_the_rule_by_rule_sums() {
-    // The same system with its rules listed in reverse order takes the general path.
-    let (sys, reversed) = invkine1_and_reversed();
-    for k in 0..400 {
-        let x = [
-            -6.0 + 0.059 * k as f64,
-            17.0 * ((k * 37) % 400) as f64 / 400.0,
-        ];
-        let (a, b) = (sys.eval(&x), reversed.eval(&x));
-        assert!(
-            (a - b).abs() <= 1e-12 * a.abs().max(1.0),
-            "{x:?}: {a} vs {b}"
-        );
-    }
+    let (sys, _) = invkine1_and_reversed();
+    check_separated(&sys, [-6.0, 0.0], [17.0, 17.0], 400);
+    // Even and odd label counts: the packed pairs of the separated sums, with and without
+    // a padded last pair.
+    check_separated(&shaped_grid::<2>(), [-1.5, -2.5], [1.5, 2.5], 200);
+    check_separated(&shaped_grid::<3>(), [-1.5, -2.5], [1.5, 2.5], 200);
+    check_separated(&shaped_grid::<4>(), [-1.5, -2.5], [1.5, 2.5], 200);
+    check_separated(&shaped_grid::<5>(), [-1.5, -2.5], [1.5, 2.5], 200);
+    check_separated(&support::trained_fis(), [-1.2, -1.2], [1.2, 1.2], 200);
 }
 
 /// A small xorshift generator: the accuracy sweeps need millions of cases, more than

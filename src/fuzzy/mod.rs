@@ -8,6 +8,7 @@
 pub mod anfis;
 mod controller;
 pub mod fis;
+mod grid;
 mod membership;
 mod power;
 mod tsk;

@@ -26,6 +26,8 @@
 //!
 //! The tables are computed at compile time (`const fn`, below), not pasted as literals.
 
+use wide::f64x2;
+
 /// Bins per octave of both tables.
 const BITS: u32 = 8;
 const BINS: usize = 1 << BITS;
@@ -104,10 +106,13 @@ pub fn pow_abs(x: f64, y: f64) -> f64 {
     pow_abs_grid(&[[x]], &[[y]])[0][0]
 }
 
-/// [`pow_abs`] elementwise over an `I × M` array (the bells of a grid partition), written
-/// stage by stage over all the elements so that the compiler pairs them into packed
-/// instructions: for the paper's 2 × 5 bells about 1.4× faster than one at a time. Elements
-/// outside the fast path are redone by the platform `pow` after the packed stages.
+/// [`pow_abs`] elementwise over an `I × M` array (the bells of a grid partition), two
+/// elements at a time in packed instructions and stage by stage over all of them: every
+/// logarithm, then every exponential. Each power is one long dependency chain, and this
+/// order lets the chains of different pairs overlap (for the paper's 2 × 5 bells the
+/// 25-rule evaluation took 62 ns with each pair carried through both stages at once, 53
+/// ns this way). Elements outside the fast path are redone by the platform `pow` after the
+/// packed stages.
 #[inline(always)]
 pub fn pow_abs_grid<const I: usize, const M: usize>(
     x: &[[f64; M]; I],
@@ -123,41 +128,85 @@ pub(crate) fn pow_abs_grid_flagged<const I: usize, const M: usize>(
     x: &[[f64; M]; I],
     y: &[[f64; M]; I],
 ) -> ([[f64; M]; I], bool) {
-    let mut bits = [[0u64; M]; I];
-    let mut fast = [[true; M]; I];
-    let mut z = [[0.0; M]; I];
-    for i in 0..I {
-        for k in 0..M {
-            let b = x[i][k].to_bits() & !(1 << 63);
-            // Normal, finite and non-zero `|x|` only: the exponent field in 1..=2046.
-            fast[i][k] = b.wrapping_sub(1 << 52) < (0x7ff << 52) - (1 << 52);
-            bits[i][k] = if fast[i][k] { b } else { 1.0f64.to_bits() };
-        }
-    }
-    for i in 0..I {
-        for k in 0..M {
-            z[i][k] = y[i][k] * log2_normal(bits[i][k]);
-        }
-    }
     let mut out = [[0.0; M]; I];
-    let mut all_fast = true;
-    for i in 0..I {
-        for k in 0..M {
-            fast[i][k] &= z[i][k].abs() <= MAX_LOG2;
-            all_fast &= fast[i][k];
-            out[i][k] = exp2_reduced(if fast[i][k] { z[i][k] } else { 0.0 });
-        }
+    let slow = pow_abs_each(x.as_flattened(), y.as_flattened(), out.as_flattened_mut());
+    (out, slow)
+}
+
+/// `out[k] = |xs[k]|^ys[k]` for every `k` of `out` (a constant length where this is
+/// inlined), as [`pow_abs_grid`] computes it; returns whether some element left the fast
+/// path.
+#[inline(always)]
+fn pow_abs_each(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
+    let mut slow = false;
+    let blocks = xs.chunks(BLOCK).zip(ys.chunks(BLOCK));
+    for ((xs, ys), out) in blocks.zip(out.chunks_mut(BLOCK)) {
+        slow |= pow_abs_block(xs, ys, out);
     }
+    slow
+}
+
+/// The most powers [`pow_abs_block`] takes at once (its `y log₂ x` are kept on the stack).
+const BLOCK: usize = 64;
+
+/// [`pow_abs_each`] for at most [`BLOCK`] elements.
+#[inline(always)]
+fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
+    let n = out.len();
+    let (xs, ys) = (&xs[..n], &ys[..n]);
+    let mut z = [0.0; BLOCK];
+    let z = &mut z[..n];
+    // Lanes off the fast path compute garbage (every table index is masked); each pair's
+    // test is a lane mask, and the masks are looked at once, after the stages.
+    let mut fast = f64x2::splat(f64::from_bits(u64::MAX));
+    pairwise([xs, ys], [1.0, 1.0], z, |[x, y]| {
+        let z = std::array::from_fn(|l| y[l] * log2_normal(x[l].abs().to_bits()));
+        fast &= fast_lanes(f64x2::new(x), f64x2::new(z));
+        z
+    });
+    pairwise([z], [0.0], out, |[z]| z.map(exp2_reduced));
+    let all_fast = fast.all();
     if !all_fast {
-        for i in 0..I {
-            for k in 0..M {
-                if !fast[i][k] {
-                    out[i][k] = x[i][k].abs().powf(y[i][k]);
-                }
+        for k in 0..n {
+            let z = f64x2::splat(ys[k] * log2_normal(xs[k].abs().to_bits()));
+            if !fast_lanes(f64x2::splat(xs[k]), z).all() {
+                out[k] = xs[k].abs().powf(ys[k]);
             }
         }
     }
-    (out, !all_fast)
+    !all_fast
+}
+
+/// `out = f(inputs)` two elements at a time, written lane by lane so that each stage of
+/// `f` pairs into packed instructions; an odd last element is paired with `pad`.
+#[inline(always)]
+fn pairwise<const N: usize>(
+    inputs: [&[f64]; N],
+    pad: [f64; N],
+    out: &mut [f64],
+    mut f: impl FnMut([[f64; 2]; N]) -> [f64; 2],
+) {
+    let n = out.len();
+    for k in (0..n).step_by(2) {
+        let two = k + 1 < n;
+        let v = f(std::array::from_fn(|i| {
+            [inputs[i][k], if two { inputs[i][k + 1] } else { pad[i] }]
+        }));
+        out[k] = v[0];
+        if two {
+            out[k + 1] = v[1];
+        }
+    }
+}
+
+/// The lanes of `x^y` on the fast path (all ones): `|x|` normal and finite and
+/// `|y log₂ x| ≤ MAX_LOG2`, `z` being `y log₂ x` as computed (NaN fails every comparison).
+#[inline(always)]
+fn fast_lanes(x: f64x2, z: f64x2) -> f64x2 {
+    let ax = x.abs();
+    ax.simd_ge(f64x2::splat(f64::MIN_POSITIVE))
+        & ax.simd_le(f64x2::splat(f64::MAX))
+        & z.abs().simd_le(f64x2::splat(MAX_LOG2))
 }
 
 /// `log₂ x` from the bits of a positive normal `x`.

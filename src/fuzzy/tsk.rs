@@ -1,6 +1,7 @@
 //! First-order Takagi–Sugeno–Kang systems over `I` inputs with `M` membership functions per
 //! input: product t-norm, weighted-average defuzzification, linear consequents.
 
+use super::grid::GridConsequents;
 use super::membership::{integer_bell_power, small_integer};
 use super::power::pow_abs_grid_flagged;
 use super::{FuzzyError, MembershipFn};
@@ -85,9 +86,10 @@ pub struct Tsk<const I: usize, const M: usize> {
     consequent_labels: Vec<String>,
     consequents: Vec<Linear<I>>,
     rules: Vec<Rule<I>>,
-    /// The rules are the canonical full grid of two inputs (rule `i·M + j` has antecedent
-    /// `(i, j)`, consequent `i·M + j`, weight 1), so the weighted sums separate.
-    grid2: bool,
+    /// When the rules are the canonical full grid of two inputs (rule `i·M + j` has
+    /// antecedent `(i, j)`, consequent `i·M + j`, weight 1), the consequents laid out for
+    /// the separated weighted sums (kept in step with `consequents`).
+    grid: Option<GridConsequents<M>>,
     /// The bells' parameters laid out for the batched evaluation, when every function is a
     /// bell (kept in step with `inputs` by every method that changes them).
     bells: Option<BellGrid<I, M>>,
@@ -126,7 +128,7 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
             std::array::from_fn(|i| std::array::from_fn(|m| 1.0 / (1.0 + p[i][m])))
         };
         if self.fractional {
-            grade(fractional_powers(t, &self.two_b).0)
+            grade(pow_abs_grid_flagged(t, &self.two_b).0)
         } else {
             grade(std::array::from_fn(|i| {
                 std::array::from_fn(|m| integer_bell_power(t[i][m], 0.5 * self.two_b[i][m]))
@@ -141,11 +143,11 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
     #[inline(always)]
     fn grades_and_slopes(&self, t: &[[f64; M]; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
         let q = if self.fractional {
-            let (q, slow) = fractional_powers(t, &self.two_b_m1);
+            let (q, slow) = pow_abs_grid_flagged(t, &self.two_b_m1);
             if slow {
                 // Only the powers' slow path can give an infinite `q` (a zero or
                 // subnormal `t` with `b < 1/2`), where `p` is tiny but `q |t|` is not.
-                return self.grades_and_slopes_from(t, &q, &fractional_powers(t, &self.two_b).0);
+                return self.grades_and_slopes_from(t, &q, &pow_abs_grid_flagged(t, &self.two_b).0);
             }
             q
         } else {
@@ -261,7 +263,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 )));
             }
         }
-        let grid2 = I == 2
+        let is_grid = I == 2
             && rules.len() == M * M
             && consequents.len() == M * M
             && rules.iter().enumerate().all(|(r, rule)| {
@@ -271,7 +273,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                     && rule.antecedent[1] == Some(r % M)
             });
         Ok(Self {
-            grid2,
+            grid: is_grid.then(|| GridConsequents::of(&consequents)),
             bells: BellGrid::of(&inputs),
             name: name.into(),
             inputs,
@@ -390,6 +392,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             f(k, c);
         }
         check_consequents(&next)?;
+        if self.grid.is_some() {
+            self.grid = Some(GridConsequents::of(&next));
+        }
         self.consequents = next;
         Ok(())
     }
@@ -505,10 +510,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
         let (mu, dmu) = self.memberships_and_slopes(x);
-        let sums = if self.grid2 {
-            self.grid_sums_with_gradient(x, &mu, &dmu)
-        } else {
-            self.rule_sums_with_gradient(x, &mu, &dmu)
+        let sums = match &self.grid {
+            Some(grid) => grid.sums_with_gradient(x, &mu, &dmu),
+            None => self.rule_sums_with_gradient(x, &mu, &dmu),
         };
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {
@@ -556,51 +560,12 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         s
     }
 
-    /// [`Sums`] on the canonical two-input grid, separated as in
-    /// [`grid_sums`](Self::grid_sums).
-    #[inline]
-    fn grid_sums_with_gradient(
-        &self,
-        x: &[f64; I],
-        mu: &[[f64; M]; I],
-        dmu: &[[f64; M]; I],
-    ) -> Sums<I> {
-        let mut s = Sums::default();
-        let (mut s1, mut s2, mut ds1, mut ds2) = (0.0, 0.0, 0.0, 0.0);
-        for j in 0..M {
-            s2 += mu[1][j];
-            ds2 += dmu[1][j];
-        }
-        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
-            // Σⱼ μ₂ⱼ fᵢⱼ, Σⱼ μ₂ⱼ' fᵢⱼ and Σⱼ μ₂ⱼ ∂fᵢⱼ/∂x.
-            let (mut a, mut b, mut p) = (0.0, 0.0, [0.0; I]);
-            for (j, c) in row.iter().enumerate() {
-                let f = c.eval(x);
-                a += mu[1][j] * f;
-                b += dmu[1][j] * f;
-                for k in 0..I {
-                    p[k] += mu[1][j] * c.coeffs[k];
-                }
-            }
-            s1 += mu[0][i];
-            ds1 += dmu[0][i];
-            s.swf += mu[0][i] * a;
-            s.dswf[0] += dmu[0][i] * a + mu[0][i] * p[0];
-            s.dswf[1] += mu[0][i] * (b + p[1]);
-        }
-        s.sw = s1 * s2;
-        s.dsw[0] = ds1 * s2;
-        s.dsw[1] = s1 * ds2;
-        s
-    }
-
     /// The output at `x` from its membership degrees.
     #[inline]
     fn eval_from(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> f64 {
-        let (sw, swf) = if self.grid2 {
-            self.grid_sums(x, mu)
-        } else {
-            self.rule_sums(x, mu)
+        let (sw, swf) = match &self.grid {
+            Some(grid) => grid.sums(x, mu),
+            None => self.rule_sums(x, mu),
         };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
@@ -619,25 +584,6 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
             swf += w * self.consequents[rule.consequent].eval(x);
         }
         (sw, swf)
-    }
-
-    /// The same sums on the canonical two-input grid, separated:
-    /// `Σᵢⱼ μ₁ᵢ μ₂ⱼ fᵢⱼ = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`.
-    #[inline]
-    fn grid_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
-        let (mut s1, mut s2, mut swf) = (0.0, 0.0, 0.0);
-        for j in 0..M {
-            s2 += mu[1][j];
-        }
-        for (i, row) in self.consequents.chunks_exact(M).enumerate() {
-            let mut acc = 0.0;
-            for (j, c) in row.iter().enumerate() {
-                acc += mu[1][j] * c.eval(x);
-            }
-            s1 += mu[0][i];
-            swf += mu[0][i] * acc;
-        }
-        (s1 * s2, swf)
     }
 
     /// The zero-firing fallback documented on [`Tsk`].
@@ -672,25 +618,14 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 }
 
-/// The bells' powers for fractional slopes. Kept out of line: inlined into
-/// `memberships`, the batched powers' code came out slower (90 against 77 ns for the
-/// paper's 25-rule evaluation).
-#[inline(never)]
-fn fractional_powers<const I: usize, const M: usize>(
-    t: &[[f64; M]; I],
-    exponent: &[[f64; M]; I],
-) -> ([[f64; M]; I], bool) {
-    pow_abs_grid_flagged(t, exponent)
-}
-
 /// The weighted sums of a TSK output and their gradients: `Σ w`, `Σ w f`, `∂(Σ w)/∂x`,
 /// `∂(Σ w f)/∂x`.
 #[derive(Debug, Clone, Copy)]
-struct Sums<const I: usize> {
-    sw: f64,
-    swf: f64,
-    dsw: [f64; I],
-    dswf: [f64; I],
+pub(crate) struct Sums<const I: usize> {
+    pub(crate) sw: f64,
+    pub(crate) swf: f64,
+    pub(crate) dsw: [f64; I],
+    pub(crate) dswf: [f64; I],
 }
 
 impl<const I: usize> Default for Sums<I> {
