@@ -5,7 +5,7 @@ use basedamp::SimulationError;
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::*;
 use basedamp::experiments::*;
-use basedamp::model::{SeedPaper, State};
+use basedamp::model::{SeedPaper, State, TipKinematics};
 use nalgebra::{SVector, Vector1, Vector2};
 
 fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
@@ -179,4 +179,40 @@ fn runs_are_reproducible_and_options_are_checked() {
         },
     );
     assert!(matches!(bad, Err(SimulationError::BadStep { .. })));
+}
+
+#[test]
+fn recorded_tips_are_the_plants_tips() {
+    // The desired tip is kept between samples whose desired angles are equal: it must still
+    // be the plant's tip at those angles, through the step's switches and along a sweep
+    // whose desired angles change every sample.
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let ctrl = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
+    let options = LoopOptions {
+        duration: 2.5,
+        ..Default::default()
+    };
+    let step = simulate(
+        &plant,
+        &ctrl,
+        &StepPulse::paper(SVector::zeros()),
+        x0,
+        &options,
+    );
+    let sweep = JointSweep {
+        start: Vector2::zeros(),
+        sweep: 1.0,
+        duration: 2.0,
+    };
+    let sweep = simulate(&plant, &ctrl, &sweep, x0, &options);
+    for run in [step.unwrap(), sweep.unwrap()] {
+        let switches = run.windows(2).filter(|w| w[0].q_d != w[1].q_d).count();
+        assert!(switches >= 2, "{switches} changes of the desired angles");
+        for s in &run {
+            let at_rest = State::at_rest(s.q_d, Vector1::zeros());
+            assert_eq!(s.tip_d, plant.tip(&at_rest).position, "t = {}", s.t);
+            assert_eq!(s.tip, plant.tip(&s.state).position, "t = {}", s.t);
+        }
+    }
 }

@@ -111,6 +111,9 @@ where
     let mut noise = Gaussian::new(options.noise_seed);
     let mut samples = Vec::with_capacity(n_samples + 1);
     let mut x = x0;
+    // The desired tip is redone only when the desired angles change, bit for bit (between
+    // the switches of a step reference they do not).
+    let mut desired: Option<(SVector<f64, N>, Vector2<f64>)> = None;
     for k in 0..=n_samples {
         let t = k as f64 * period;
         let measured = measure(&x, options, &mut noise);
@@ -122,6 +125,16 @@ where
         if let Some(limit) = options.torque_limit {
             tau = tau.map(|v| v.clamp(-limit, limit));
         }
+        let tip_d = match desired {
+            Some((q_d, tip)) if same_bits(&q_d, &reference.q) => tip,
+            _ => {
+                let tip = plant
+                    .tip(&State::at_rest(reference.q, SVector::zeros()))
+                    .position;
+                desired = Some((reference.q, tip));
+                tip
+            }
+        };
         samples.push(Sample {
             t,
             state: x,
@@ -129,9 +142,7 @@ where
             tau,
             u_f: out.u_f,
             tip: plant.tip(&x).position,
-            tip_d: plant
-                .tip(&State::at_rest(reference.q, SVector::zeros()))
-                .position,
+            tip_d,
         });
         if k == n_samples {
             break;
@@ -142,6 +153,13 @@ where
         }
     }
     Ok(samples)
+}
+
+/// `a` and `b` hold the same numbers bit for bit.
+fn same_bits<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(u, v)| u.to_bits() == v.to_bits())
 }
 
 fn diverged<const N: usize, const P: usize>(

@@ -159,12 +159,12 @@ fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     // Lanes off the fast path compute garbage (every table index is masked); each pair's
     // test is a lane mask, and the masks are looked at once, after the stages.
     let mut fast = f64x2::splat(f64::from_bits(u64::MAX));
-    pairwise([xs, ys], [1.0, 1.0], z, |[x, y]| {
+    pairwise([xs, ys], [1.0, 1.0], [z], |[x, y]| {
         let z = std::array::from_fn(|l| y[l] * log2_normal(x[l].abs().to_bits()));
         fast &= fast_lanes(f64x2::new(x), f64x2::new(z));
-        z
+        [z]
     });
-    pairwise([z], [0.0], out, |[z]| z.map(exp2_reduced));
+    pairwise([z], [0.0], [out], |[z]| [z.map(exp2_reduced)]);
     let all_fast = fast.all();
     if !all_fast {
         for k in 0..n {
@@ -177,24 +177,27 @@ fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     !all_fast
 }
 
-/// `out = f(inputs)` two elements at a time, written lane by lane so that each stage of
-/// `f` pairs into packed instructions; an odd last element is paired with `pad`.
+/// `outs = f(inputs)` two elements at a time, written lane by lane so that each stage of
+/// `f` pairs into packed instructions; an odd last element is paired with `pad` (and its
+/// second lane of output dropped).
 #[inline(always)]
-fn pairwise<const N: usize>(
+pub(super) fn pairwise<const N: usize, const K: usize>(
     inputs: [&[f64]; N],
     pad: [f64; N],
-    out: &mut [f64],
-    mut f: impl FnMut([[f64; 2]; N]) -> [f64; 2],
+    mut outs: [&mut [f64]; K],
+    mut f: impl FnMut([[f64; 2]; N]) -> [[f64; 2]; K],
 ) {
-    let n = out.len();
+    let n = outs.first().map_or(0, |o| o.len());
     for k in (0..n).step_by(2) {
         let two = k + 1 < n;
         let v = f(std::array::from_fn(|i| {
             [inputs[i][k], if two { inputs[i][k + 1] } else { pad[i] }]
         }));
-        out[k] = v[0];
-        if two {
-            out[k + 1] = v[1];
+        for (out, v) in outs.iter_mut().zip(v) {
+            out[k] = v[0];
+            if two {
+                out[k + 1] = v[1];
+            }
         }
     }
 }

@@ -3,8 +3,9 @@
 
 use super::grid::GridConsequents;
 use super::membership::{integer_bell_power, small_integer};
-use super::power::pow_abs_grid_flagged;
+use super::power::{pairwise, pow_abs_grid_flagged};
 use super::{FuzzyError, MembershipFn};
+use wide::f64x2;
 
 /// A linear consequent `f(x) = Σ pᵢ xᵢ + r` (MATLAB `linear [p₁ … p_I r]`; a `constant`
 /// output is the case `p = 0`).
@@ -170,15 +171,18 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
         p: &[[f64; M]; I],
     ) -> ([[f64; M]; I], [[f64; M]; I]) {
         let (mut mu, mut slope) = ([[0.0; M]; I], [[0.0; M]; I]);
-        for i in 0..I {
-            for m in 0..M {
-                let (t, p) = (t[i][m], p[i][m]);
-                let u = 1.0 / (1.0 + p);
-                mu[i][m] = u;
-                let s = self.slope_scale[i][m] * (u * u) * q[i][m].copysign(t);
-                slope[i][m] = if t != 0.0 && p.is_finite() { s } else { 0.0 };
-            }
-        }
+        let inputs = [t, q, p, &self.slope_scale].map(|a| a.as_flattened());
+        let outs = [mu.as_flattened_mut(), slope.as_flattened_mut()];
+        let sign = f64x2::splat(-0.0);
+        // A pad of t = 0 is a bell at its centre: harmless.
+        pairwise(inputs, [0.0; 4], outs, |[t, q, p, scale]| {
+            let [t, q, p, scale] = [t, q, p, scale].map(f64x2::new);
+            let u = f64x2::ONE / (f64x2::ONE + p);
+            // −(2b/a) μ² q sign t: `q` takes `t`'s sign by its sign bit.
+            let s = scale * (u * u) * ((q & !sign) | (t & sign));
+            let keep = t.simd_ne(f64x2::ZERO) & p.is_finite();
+            [u.to_array(), keep.select(s, f64x2::ZERO).to_array()]
+        });
         (mu, slope)
     }
 
