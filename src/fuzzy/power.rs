@@ -22,7 +22,8 @@
 //! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
 //!
 //! Speed: see BENCHMARKS.md. About 28 floating-point operations per power; the ten of a
-//! 25-rule evaluation go through [`pow_abs_grid`], which lets the compiler pair them.
+//! 25-rule evaluation go through [`pow_abs_grid`], two at a time in packed instructions and
+//! stage by stage over all ten, so that their dependency chains overlap.
 //!
 //! The tables are computed at compile time (`const fn`, below), not pasted as literals.
 
