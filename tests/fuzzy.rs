@@ -664,6 +664,38 @@ fn pow_abs_grid_redoes_only_the_lanes_outside_the_fast_path() {
     }
 }
 
+#[test]
+fn large_and_odd_grids_take_the_same_powers() {
+    use basedamp::fuzzy::{pow_abs, pow_abs_grid};
+    // 3 × 45 = 135 elements: more than one block of the kernel, an odd count, and slow
+    // lanes (zero, subnormal, infinite, NaN, beyond e^±700) in each block.
+    let mut seed = 0x0dd_u64;
+    let mut x = [[0.0; 45]; 3];
+    let mut y = [[0.0; 45]; 3];
+    for i in 0..3 {
+        for k in 0..45 {
+            x[i][k] = 10f64.powf(6.0 * uniform(&mut seed) - 3.0);
+            y[i][k] = 0.2 + 8.0 * uniform(&mut seed);
+        }
+    }
+    let specials = [0.0, 1e-310, f64::INFINITY, f64::NAN, 1e300];
+    for (n, v) in specials.iter().enumerate() {
+        x[n % 3][7 * n] = *v;
+        x[(n + 1) % 3][40 - n] = -v;
+    }
+    let p = pow_abs_grid(&x, &y);
+    for i in 0..3 {
+        for k in 0..45 {
+            let want = pow_abs(x[i][k], y[i][k]);
+            assert!(
+                p[i][k].to_bits() == want.to_bits(),
+                "({i}, {k}): {} vs {want}",
+                p[i][k]
+            );
+        }
+    }
+}
+
 /// `∂y/∂x` against central differences at `n` points of `[lo, hi]²` (skipping points
 /// within `1e-4` of a piecewise-linear function's corner, where the difference straddles
 /// a kink), and the values against `eval`.
