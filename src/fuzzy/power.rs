@@ -134,9 +134,7 @@ pub(crate) fn pow_abs_grid_flagged<const I: usize, const M: usize>(
     (out, slow)
 }
 
-/// `out[k] = |xs[k]|^ys[k]` for every `k` of `out` (a constant length where this is
-/// inlined), as [`pow_abs_grid`] computes it; returns whether some element left the fast
-/// path.
+/// `out[k] = |xs[k]|^ys[k]` for every `k` of `out`, block by block.
 #[inline(always)]
 fn pow_abs_each(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     let mut slow = false;
@@ -150,7 +148,8 @@ fn pow_abs_each(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
 /// The most powers [`pow_abs_block`] takes at once (its `y log₂ x` are kept on the stack).
 const BLOCK: usize = 64;
 
-/// [`pow_abs_each`] for at most [`BLOCK`] elements.
+/// `out[k] = |xs[k]|^ys[k]` for at most [`BLOCK`] elements, as [`pow_abs_grid`] computes
+/// it; returns whether some element left the fast path.
 #[inline(always)]
 fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     let n = out.len();
@@ -161,7 +160,7 @@ fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     // test is a lane mask, and the masks are looked at once, after the stages.
     let mut fast = f64x2::splat(f64::from_bits(u64::MAX));
     pairwise([xs, ys], [1.0, 1.0], [z], |[x, y]| {
-        let z = std::array::from_fn(|l| y[l] * log2_normal(x[l].abs().to_bits()));
+        let z = std::array::from_fn(|l| y_log2_x(x[l], y[l]));
         fast &= fast_lanes(f64x2::new(x), f64x2::new(z));
         [z]
     });
@@ -169,7 +168,8 @@ fn pow_abs_block(xs: &[f64], ys: &[f64], out: &mut [f64]) -> bool {
     let all_fast = fast.all();
     if !all_fast {
         for k in 0..n {
-            let z = f64x2::splat(ys[k] * log2_normal(xs[k].abs().to_bits()));
+            // The same `z` as the packed stage computed, so the same test.
+            let z = f64x2::splat(y_log2_x(xs[k], ys[k]));
             if !fast_lanes(f64x2::splat(xs[k]), z).all() {
                 out[k] = xs[k].abs().powf(ys[k]);
             }
@@ -211,6 +211,12 @@ fn fast_lanes(x: f64x2, z: f64x2) -> f64x2 {
     ax.simd_ge(f64x2::splat(f64::MIN_POSITIVE))
         & ax.simd_le(f64x2::splat(f64::MAX))
         & z.abs().simd_le(f64x2::splat(MAX_LOG2))
+}
+
+/// `y log₂ |x|`, the exponent of `2^(y log₂ x)` (garbage off the fast path).
+#[inline(always)]
+fn y_log2_x(x: f64, y: f64) -> f64 {
+    y * log2_normal(x.abs().to_bits())
 }
 
 /// `log₂ x` from the bits of a positive normal `x`.
