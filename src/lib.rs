@@ -10,4 +10,4 @@ pub mod inverse;
 pub mod model;
 pub mod perturbation;
 
-pub use error::{ModelError, SimulationError};
+pub use error::{ModelError, ParameterError, SimulationError};
