@@ -4,8 +4,9 @@
 
 mod support;
 
-use basedamp::integrate::{DrivenPlant, Rk4};
+use basedamp::integrate::Rk4;
 use basedamp::model::{BaseManipulator, SeedPaper};
+use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
@@ -40,23 +41,27 @@ fn bench_model<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
             x
         })
     });
-    // The model's own step (`BaseManipulator::rk4_step`: the same as above unless the
-    // model overrides it), as `experiments::simulate` takes it.
+}
+
+/// The plant stepper's single step (as `sim::simulate` takes it); 1000 chained single
+/// steps: the latency a simulation sees (each step waits for the last), where the
+/// single-step rows let independent steps overlap; and the same 1000 steps in one call,
+/// which a specialized stepper may carry work across.
+fn bench_chained<M, S>(c: &mut Criterion, label: &str, m: &M, mut stepper: S)
+where
+    M: BaseManipulator<2, 1>,
+    S: PlantStepper<M, 2, 1>,
+{
+    let s = state::<2, 1>();
+    let tau = SVector::<f64, 2>::repeat(0.1);
+    let fd = |_t: f64| SVector::<f64, 1>::zeros();
     c.bench_with_input(BenchmarkId::new("model_rk4_step", label), &s, |b, s| {
         b.iter(|| {
             let mut x = black_box(*s);
-            m.rk4_step(&mut x, &tau, &fd, 1e-4);
+            stepper.steps(m, &mut x, 0.0, &tau, &fd, 1e-4, 1).unwrap();
             x
         })
     });
-}
-
-/// 1000 chained steps of the model's own RK4 step: the latency a simulation sees (each
-/// step waits for the last), where the single-step rows let independent steps overlap;
-/// and the same 1000 steps in one `rk4_steps` call, which may carry work between steps.
-fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M) {
-    let s = state::<2, 1>();
-    let (tau, fd) = (SVector::<f64, 2>::repeat(0.1), SVector::<f64, 1>::zeros());
     c.bench_with_input(
         BenchmarkId::new("model_rk4_1000_chained", label),
         &s,
@@ -64,7 +69,7 @@ fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M
             b.iter(|| {
                 let mut x = black_box(*s);
                 for _ in 0..1000 {
-                    m.rk4_step(&mut x, &tau, &fd, 1e-4);
+                    stepper.steps(m, &mut x, 0.0, &tau, &fd, 1e-4, 1).unwrap();
                 }
                 x
             })
@@ -76,7 +81,9 @@ fn bench_chained<M: BaseManipulator<2, 1>>(c: &mut Criterion, label: &str, m: &M
         |b, s| {
             b.iter(|| {
                 let mut x = black_box(*s);
-                m.rk4_steps(&mut x, &tau, &fd, 1e-4, 1000).unwrap();
+                stepper
+                    .steps(m, &mut x, 0.0, &tau, &fd, 1e-4, 1000)
+                    .unwrap();
                 x
             })
         },
@@ -96,8 +103,8 @@ fn plant(c: &mut Criterion) {
     );
     bench_model(c, "table1", &general);
     bench_model(c, "appendix_a", &closed);
-    bench_chained(c, "table1", &general);
-    bench_chained(c, "appendix_a", &closed);
+    bench_chained(c, "table1", &general, Rk4Stepper);
+    bench_chained(c, "appendix_a", &closed, CarriedTrigRk4);
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 

@@ -102,6 +102,29 @@ pub enum SimulationError {
         /// The non-finite state that stopped the run.
         state: Vec<f64>,
     },
+    /// The run would take more steps than the limit (a step far too small for its interval).
+    TooManySteps {
+        /// The steps it would take.
+        steps: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// The run would record more samples than the limit (they are kept in memory).
+    TooManySamples {
+        /// The samples it would record.
+        samples: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// An option of the loop is invalid.
+    Parameter(ParameterError),
+    /// The controller could not give a command.
+    Control {
+        /// The sample time (s).
+        time: f64,
+        /// Why.
+        error: ControlError,
+    },
     /// The step size or interval is not usable.
     BadStep {
         /// The step size given.
@@ -122,6 +145,18 @@ impl fmt::Display for SimulationError {
                 f,
                 "simulation diverged at t = {time} s: state {state:?} (last finite state {last_finite_state:?})"
             ),
+            Self::TooManySteps { steps, limit } => write!(
+                f,
+                "the run would take {steps:e} steps, more than the limit {limit:e}: the step is too small for the interval"
+            ),
+            Self::TooManySamples { samples, limit } => write!(
+                f,
+                "the run would record {samples:e} samples, more than the limit {limit:e}: lower the sample rate or the duration"
+            ),
+            Self::Parameter(e) => write!(f, "{e}"),
+            Self::Control { time, error } => {
+                write!(f, "the controller gave no command at t = {time} s: {error}")
+            }
             Self::BadStep { step, span } => write!(
                 f,
                 "step size {step} must be positive and finite over a finite non-negative interval of length {span}"
@@ -131,6 +166,12 @@ impl fmt::Display for SimulationError {
 }
 
 impl std::error::Error for SimulationError {}
+
+impl From<ParameterError> for SimulationError {
+    fn from(e: ParameterError) -> Self {
+        Self::Parameter(e)
+    }
+}
 
 /// An option or argument outside its domain: which one, its value, and what it must be.
 ///
@@ -215,6 +256,69 @@ pub(crate) mod check {
     ) -> Result<(), ParameterError> {
         for v in values {
             finite(name, *v)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why a controller (or one of the decompositions it is built on) gave no command.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// An input is NaN or infinite.
+    NotFinite {
+        /// Which input, e.g. `"measured base rate"`.
+        what: &'static str,
+        /// Which component (0-based).
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The controller needs a measurement that the loop does not provide (and no estimator
+    /// supplies it).
+    Unmeasured {
+        /// Which, e.g. `"base rate ẋ_b"`.
+        what: &'static str,
+    },
+    /// A matrix the control law must factor or invert is singular or not positive definite
+    /// at this state.
+    Singular {
+        /// Which, e.g. `"mass matrix M"`.
+        what: &'static str,
+    },
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NotFinite { what, index, value } => {
+                write!(f, "{what} [{index}] = {value} is not finite")
+            }
+            Self::Unmeasured { what } => write!(
+                f,
+                "the {what} is not measured: configure its sensor or give the controller an estimator"
+            ),
+            Self::Singular { what } => write!(f, "the {what} is singular at this state"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+impl ControlError {
+    /// `Ok` if every entry of `values` is finite, else the first that is not.
+    pub(crate) fn check_finite<'a>(
+        what: &'static str,
+        values: impl IntoIterator<Item = &'a f64>,
+    ) -> Result<(), Self> {
+        for (index, v) in values.into_iter().enumerate() {
+            if !v.is_finite() {
+                return Err(Self::NotFinite {
+                    what,
+                    index,
+                    value: *v,
+                });
+            }
         }
         Ok(())
     }

@@ -9,5 +9,6 @@ pub mod integrate;
 pub mod inverse;
 pub mod model;
 pub mod perturbation;
+pub mod sim;
 
-pub use error::{ModelError, ParameterError, SimulationError};
+pub use error::{ControlError, ModelError, ParameterError, SimulationError};

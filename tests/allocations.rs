@@ -4,12 +4,11 @@
 
 #![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
 
-use basedamp::control::{
-    AddOnController, CompositeController, Controller, Pd, Reference, Stabilizer,
-};
+use basedamp::control::{AddOnController, CompositeController, Pd, Reference, Stabilizer};
 use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
-use basedamp::integrate::{DrivenPlant, Rk4};
+use basedamp::integrate::Rk4;
 use basedamp::model::{BaseManipulator, SeedPaper, State};
+use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use nalgebra::{Vector1, Vector2};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -92,14 +91,14 @@ fn hot_paths_allocate_nothing() {
         };
         let fz_closed = CompositeController::new(&closed, &fuzzy, st);
         // Warm up once (lazy statics in the standard library, if any), then count.
-        let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.control(&s, &r));
+        let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.step(&s, &r));
         let _ = fz_closed.step(&s, &r);
         let n = allocations_in(|| {
             for _ in 0..100 {
-                std::hint::black_box(pd.step(std::hint::black_box(&s), &r));
-                std::hint::black_box(fz.step(std::hint::black_box(&s), &r));
-                std::hint::black_box(addon.control(std::hint::black_box(&s), &r));
-                std::hint::black_box(fz_closed.step(std::hint::black_box(&s), &r));
+                let _ = std::hint::black_box(pd.step(std::hint::black_box(&s), &r));
+                let _ = std::hint::black_box(fz.step(std::hint::black_box(&s), &r));
+                let _ = std::hint::black_box(addon.step(std::hint::black_box(&s), &r));
+                let _ = std::hint::black_box(fz_closed.step(std::hint::black_box(&s), &r));
             }
         });
         assert_eq!(
@@ -116,10 +115,11 @@ fn hot_paths_allocate_nothing() {
         for _ in 0..100 {
             rk.step(&sys, 0.0, &mut x, 1e-4);
             rk.step(&sys_closed, 0.0, &mut y, 1e-4);
-            closed.rk4_step(&mut z, &Vector2::new(0.1, 0.2), &Vector1::zeros(), 1e-4);
-            let held = (Vector2::new(0.1, 0.2), Vector1::zeros());
-            std::hint::black_box(closed.rk4_steps(&mut z, &held.0, &held.1, 1e-4, 10).is_ok());
-            std::hint::black_box(plant.rk4_steps(&mut x, &held.0, &held.1, 1e-4, 2).is_ok());
+            let (tau, f_d) = (Vector2::new(0.1, 0.2), |_t: f64| Vector1::zeros());
+            let carried = CarriedTrigRk4.steps(&closed, &mut z, 0.0, &tau, &f_d, 1e-4, 10);
+            std::hint::black_box(carried.is_ok());
+            let classical = Rk4Stepper.steps(&plant, &mut x, 0.0, &tau, &f_d, 1e-4, 2);
+            std::hint::black_box(classical.is_ok());
             std::hint::black_box(plant.forward_dynamics(&x, &Vector2::zeros(), &Vector1::zeros()));
             std::hint::black_box(fuzzy.joints[0].eval(&[0.3, -0.2]));
             std::hint::black_box(fuzzy.joints[1].eval(&[0.3, -0.2]));

@@ -6,10 +6,11 @@
 
 mod common;
 
-use basedamp::integrate::{DrivenPlant, OdeState, Rk4};
+use basedamp::integrate::{OdeState, Rk4};
 use basedamp::model::{
     AppendixA, BaseManipulator, Bias, PlanarArmOnBase, SeedPaper, State, TipKinematics,
 };
+use basedamp::sim::{CarriedTrigRk4, DrivenPlant, NonFiniteStep, PlantStepper, Rk4Stepper};
 use common::*;
 use nalgebra::{DMatrix, DVector, SVector, Vector2};
 use proptest::prelude::*;
@@ -209,6 +210,30 @@ proptest! {
             appendix_matches_general(&paper, &raw, &tau)?;
         }
     }
+    /// Not only Table 1: random Table-1-like parameters (each within a factor of about 3
+    /// of the paper's), so that a term the closed form drops or mis-scales cannot hide
+    /// behind one parameter set.
+    #[test]
+    fn appendix_a_equals_the_general_chain_for_random_parameters(
+        raw in states(6),
+        tau in states(3),
+        scale in prop::collection::vec(0.3f64..3.0, 8),
+        origin in any::<bool>(),
+    ) {
+        let d = SeedPaper::default();
+        let paper = SeedPaper {
+            m1: d.m1 * scale[0],
+            m2: d.m2 * scale[1],
+            a1: d.a1 * scale[2],
+            a2: d.a2 * scale[3],
+            mb: d.mb * scale[4],
+            kb: d.kb * scale[5],
+            damping_ratio: d.damping_ratio * scale[6],
+            g: d.g * scale[7],
+            static_equilibrium_origin: origin,
+        };
+        appendix_matches_general(&paper, &raw, &tau)?;
+    }
 }
 
 /// One case of the RK4 step tests: both models of the paper's plant, a state from `raw`
@@ -236,10 +261,10 @@ impl StepCase {
     }
 }
 
-/// `AppendixA::rk4_step` (trigonometric functions shifted between stages) against
-/// `Rk4::step` on the same plant, with joint rates scaled by `speed` so that the stages'
-/// moves `h q̇` fall on both sides of the shift's limit; the default `rk4_step` of the
-/// general chain is `Rk4::step` exactly, and both go through references unchanged.
+/// `CarriedTrigRk4` (trigonometric functions shifted between stages) against `Rk4::step`
+/// on the same plant, with joint rates scaled by `speed` so that the stages' moves `h q̇`
+/// fall on both sides of the shift's limit; `Rk4Stepper` is `Rk4::step` exactly, and
+/// references forward the model's methods.
 fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<(), TestCaseError> {
     let StepCase {
         closed,
@@ -248,11 +273,12 @@ fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<()
         tau,
         f_d,
     } = StepCase::new(raw, inputs, speed);
+    let held = |_t: f64| f_d;
     let generic = |m: &dyn BaseManipulator<2, 1>| {
         let plant = DrivenPlant {
             plant: m,
             tau,
-            excitation: |_t: f64| f_d,
+            excitation: held,
         };
         let mut x = x0;
         Rk4::new(h).step(&plant, 0.0, &mut x, h);
@@ -260,16 +286,17 @@ fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<()
     };
     let want = generic(&closed);
     let mut got = x0;
-    closed.rk4_step(&mut got, &tau, &f_d, h);
+    CarriedTrigRk4
+        .steps(&closed, &mut got, 0.0, &tau, &held, h, 1)
+        .unwrap();
     let (a, b) = (got.to_vec(), want.to_vec());
     for (u, v) in a.iter().zip(&b) {
         prop_assert!((u - v).abs() <= 1e-13 * (1.0 + v.abs()), "{a:?} vs {b:?}");
     }
-    let mut by_ref = x0;
-    <&AppendixA as BaseManipulator<2, 1>>::rk4_step(&&closed, &mut by_ref, &tau, &f_d, h);
-    prop_assert_eq!(by_ref, got);
     let mut chain = x0;
-    general.rk4_step(&mut chain, &tau, &f_d, h);
+    Rk4Stepper
+        .steps(&general, &mut chain, 0.0, &tau, &held, h, 1)
+        .unwrap();
     prop_assert_eq!(chain, generic(&general));
     prop_assert_eq!(
         <&AppendixA as BaseManipulator<2, 1>>::forward_dynamics(&&closed, &x0, &tau, &f_d),
@@ -278,9 +305,9 @@ fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<()
     Ok(())
 }
 
-/// `AppendixA::rk4_steps` (trigonometric functions carried from step to step, re-anchored
-/// every 16) against `n` generic `Rk4::step`s; the general chain's default `rk4_steps` is
-/// `n` of its `rk4_step`s exactly; references forward both.
+/// `CarriedTrigRk4` over `n` steps (trigonometric functions carried from step to step,
+/// re-anchored every 16) against `n` generic `Rk4::step`s, under a time-varying excitation
+/// evaluated at the stages; `Rk4Stepper`'s `n` steps are `n` single steps exactly.
 fn repeated_steps_agree(
     raw: &[f64],
     inputs: &[f64],
@@ -295,17 +322,21 @@ fn repeated_steps_agree(
         tau,
         f_d,
     } = StepCase::new(raw, inputs, speed);
+    let moving = |t: f64| f_d * (1.0 + (40.0 * t).sin());
     let plant = DrivenPlant {
         plant: &closed,
         tau,
-        excitation: |_t: f64| f_d,
+        excitation: moving,
     };
+    let t0 = 0.25;
     let mut want = x0;
-    for _ in 0..n {
-        Rk4::new(h).step(&plant, 0.0, &mut want, h);
+    for i in 0..n {
+        Rk4::new(h).step(&plant, t0 + i as f64 * h, &mut want, h);
     }
     let mut got = x0;
-    closed.rk4_steps(&mut got, &tau, &f_d, h, n).unwrap();
+    CarriedTrigRk4
+        .steps(&closed, &mut got, t0, &tau, &moving, h, n)
+        .unwrap();
     let worst = got
         .to_vec()
         .iter()
@@ -313,43 +344,55 @@ fn repeated_steps_agree(
         .map(|(u, v)| (u - v).abs() / (1.0 + v.abs()))
         .fold(0.0, f64::max);
     prop_assert!(worst <= 1e-13, "{n} steps: {got:?} vs {want:?}");
-    let mut by_ref = x0;
-    <&AppendixA as BaseManipulator<2, 1>>::rk4_steps(&&closed, &mut by_ref, &tau, &f_d, h, n)
-        .unwrap();
-    prop_assert_eq!(by_ref, got);
     let (mut chain, mut one_by_one) = (x0, x0);
-    general.rk4_steps(&mut chain, &tau, &f_d, h, n).unwrap();
-    for _ in 0..n {
-        general.rk4_step(&mut one_by_one, &tau, &f_d, h);
+    Rk4Stepper
+        .steps(&general, &mut chain, t0, &tau, &moving, h, n)
+        .unwrap();
+    for i in 0..n {
+        Rk4Stepper
+            .steps(
+                &general,
+                &mut one_by_one,
+                t0 + i as f64 * h,
+                &tau,
+                &moving,
+                h,
+                1,
+            )
+            .unwrap();
     }
     prop_assert_eq!(chain, one_by_one);
     Ok(())
 }
 
-/// `rk4_steps` stops at the first step that leaves the finite states, with that step's
-/// index and the state it started from, for the closed form and the default alike.
+/// A stepper stops at the first step that leaves the finite states, with that step's
+/// index and the state it started from, for the carried and the classical stepper alike.
 #[test]
-fn rk4_steps_report_the_first_non_finite_step() {
+fn steppers_report_the_first_non_finite_step() {
     let paper = SeedPaper::default();
     let (closed, general) = (paper.closed_form().unwrap(), paper.build().unwrap());
     let x0 = State::at_rest(Vector2::new(0.3, -0.2), SVector::<f64, 1>::zeros());
-    let models: [&dyn BaseManipulator<2, 1>; 2] = [&closed, &general];
-    for m in models {
+    let f_d = |_t: f64| SVector::<f64, 1>::zeros();
+    type Run<'a> =
+        Box<dyn Fn(&mut State<2, 1>, &Vector2<f64>, usize) -> Result<(), NonFiniteStep<2, 1>> + 'a>;
+    let runs: [Run; 3] = [
+        Box::new(|x, tau, n| CarriedTrigRk4.steps(&closed, x, 0.0, tau, &f_d, 1e-4, n)),
+        Box::new(|x, tau, n| Rk4Stepper.steps(&closed, x, 0.0, tau, &f_d, 1e-4, n)),
+        Box::new(|x, tau, n| Rk4Stepper.steps(&general, x, 0.0, tau, &f_d, 1e-4, n)),
+    ];
+    for run in runs {
         // A torque whose velocity terms overflow after some steps (the seventh), so that the
         // failure is found after the run and the replay has to locate it.
-        let (tau, f_d) = (Vector2::new(1e6, 0.0), SVector::<f64, 1>::zeros());
+        let tau = Vector2::new(1e6, 0.0);
         let mut x = x0;
-        let stop = m.rk4_steps(&mut x, &tau, &f_d, 1e-4, 50).unwrap_err();
+        let stop = run(&mut x, &tau, 50).unwrap_err();
         assert!(!x.is_finite() && stop.last_finite.is_finite() && stop.step > 0);
         let mut replay = x0;
-        m.rk4_steps(&mut replay, &tau, &f_d, 1e-4, stop.step)
-            .unwrap();
+        run(&mut replay, &tau, stop.step).unwrap();
         assert_eq!(replay, stop.last_finite);
         // A NaN torque: the first step.
         let mut x = x0;
-        let stop = m
-            .rk4_steps(&mut x, &Vector2::new(f64::NAN, 0.0), &f_d, 1e-4, 5)
-            .unwrap_err();
+        let stop = run(&mut x, &Vector2::new(f64::NAN, 0.0), 5).unwrap_err();
         assert_eq!((stop.step, stop.last_finite), (0, x0));
     }
 }

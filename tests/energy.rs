@@ -3,8 +3,9 @@
 
 mod common;
 
-use basedamp::integrate::{DrivenPlant, Flow, integrate};
+use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State};
+use basedamp::sim::DrivenPlant;
 use nalgebra::{SVector, Vector1, Vector2};
 
 fn drift<M: BaseManipulator<N, P>, const N: usize, const P: usize>(

@@ -6,6 +6,9 @@ use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::*;
 use basedamp::experiments::*;
 use basedamp::model::{SeedPaper, State, TipKinematics};
+use basedamp::sim::{
+    Actuators, LoopOptions, Rk4Stepper, Sample, Sensors, Testbed, Trajectory, simulate,
+};
 use nalgebra::{SVector, Vector1, Vector2};
 
 fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
@@ -16,8 +19,10 @@ fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
             ..State::at_rest(Vector2::new(0.0, -e2), Vector1::zeros())
         },
         q_d: Vector2::zeros(),
+        tau_command: Vector2::zeros(),
         tau: Vector2::zeros(),
         u_f: Vector2::zeros(),
+        f_d: Vector1::zeros(),
         tip: Vector2::new(tip_err, 0.0),
         tip_d: Vector2::zeros(),
     }
@@ -128,57 +133,55 @@ fn addon_stabilizer_also_lowers_the_link2_tracking_error() {
 #[test]
 fn runs_are_reproducible_and_options_are_checked() {
     let plant = SeedPaper::default().build().unwrap();
-    let ctrl = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl =
+        CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
     let traj = StepPulse::paper(SVector::zeros());
     let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
-    let noisy = LoopOptions {
-        duration: 1.0,
-        base_noise: 1e-4,
-        base_rate_noise: 1e-3,
-        encoder_resolution: Some(1e-3),
-        noise_seed: 7,
+    let noisy = Testbed {
+        timing: LoopOptions {
+            duration: 1.0,
+            ..Default::default()
+        },
+        sensors: Sensors {
+            base_noise: 1e-4,
+            base_rate: Some(1e-3),
+            encoder_resolution: Some(1e-3),
+            seed: 7,
+            ..Default::default()
+        },
         ..Default::default()
     };
-    let a = simulate(&plant, &ctrl, &traj, x0, &noisy).unwrap();
-    let b = simulate(&plant, &ctrl, &traj, x0, &noisy).unwrap();
+    let mut run =
+        |testbed: &Testbed<2, 1>| simulate(&plant, &mut Rk4Stepper, &mut ctrl, &traj, x0, testbed);
+    let a = run(&noisy).unwrap();
+    let b = run(&noisy).unwrap();
     assert_eq!(a, b);
-    let c = simulate(
-        &plant,
-        &ctrl,
-        &traj,
-        x0,
-        &LoopOptions {
-            noise_seed: 8,
-            ..noisy
-        },
-    )
-    .unwrap();
+    let mut other_seed = noisy.clone();
+    other_seed.sensors.seed = 8;
+    let c = run(&other_seed).unwrap();
     assert_ne!(a, c);
     assert_eq!(a.len(), 1001);
-    let limited = simulate(
-        &plant,
-        &ctrl,
-        &traj,
-        x0,
-        &LoopOptions {
+    let limited = Testbed {
+        timing: LoopOptions {
             duration: 0.2,
-            torque_limit: Some(0.5),
             ..Default::default()
         },
-    )
-    .unwrap();
+        actuators: Actuators::saturated(0.5),
+        ..Default::default()
+    };
+    let limited = run(&limited).unwrap();
     assert!(limited.iter().all(|s| s.tau.amax() <= 0.5));
-    let bad = simulate(
-        &plant,
-        &ctrl,
-        &traj,
-        x0,
-        &LoopOptions {
-            sample_rate: 0.0,
-            ..Default::default()
-        },
-    );
-    assert!(matches!(bad, Err(SimulationError::BadStep { .. })));
+    assert!(limited.iter().any(|s| s.tau_command.amax() > 0.5));
+    let bad = run(&Testbed::ideal(LoopOptions {
+        sample_rate: 0.0,
+        ..Default::default()
+    }));
+    match bad {
+        Err(SimulationError::Parameter(e)) => {
+            assert_eq!((e.name, e.value), ("LoopOptions::sample_rate (Hz)", 0.0))
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
@@ -187,15 +190,17 @@ fn recorded_tips_are_the_plants_tips() {
     // be the plant's tip at those angles, through the step's switches and along a sweep
     // whose desired angles change every sample.
     let plant = SeedPaper::default().closed_form().unwrap();
-    let ctrl = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl =
+        CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
     let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
-    let options = LoopOptions {
+    let options = Testbed::ideal(LoopOptions {
         duration: 2.5,
         ..Default::default()
-    };
+    });
     let step = simulate(
         &plant,
-        &ctrl,
+        &mut Rk4Stepper,
+        &mut ctrl,
         &StepPulse::paper(SVector::zeros()),
         x0,
         &options,
@@ -205,7 +210,7 @@ fn recorded_tips_are_the_plants_tips() {
         sweep: 1.0,
         duration: 2.0,
     };
-    let sweep = simulate(&plant, &ctrl, &sweep, x0, &options);
+    let sweep = simulate(&plant, &mut Rk4Stepper, &mut ctrl, &sweep, x0, &options);
     for run in [step.unwrap(), sweep.unwrap()] {
         let switches = run.windows(2).filter(|w| w[0].q_d != w[1].q_d).count();
         assert!(switches >= 2, "{switches} changes of the desired angles");

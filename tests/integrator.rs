@@ -1,8 +1,9 @@
 //! RK4 convergence order on the plant, early stop, and divergence reporting.
 
 use basedamp::SimulationError;
-use basedamp::integrate::{DrivenPlant, Flow, OdeState, integrate};
+use basedamp::integrate::{Flow, OdeState, integrate};
 use basedamp::model::{SeedPaper, State};
+use basedamp::sim::DrivenPlant;
 use nalgebra::{SVector, Vector1, Vector2};
 
 fn run(h: f64) -> State<2, 1> {

@@ -3,9 +3,10 @@
 
 mod common;
 
-use basedamp::integrate::{ClosedLoop, Flow, integrate};
+use basedamp::integrate::{Flow, integrate};
 use basedamp::inverse::{FeedbackLinearization, InverseBlocks, h22a, ha};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
+use basedamp::sim::ClosedLoop;
 use common::*;
 use nalgebra::{DMatrix, SVector, Vector1, Vector2};
 use proptest::prelude::*;
@@ -69,7 +70,7 @@ fn linearized_loop_has_exactly_linear_error_dynamics() {
             FeedbackLinearization::new(&plant.mass_blocks(&s.q, &s.xb), &plant.bias(s)).unwrap();
         fl.torque(&u)
     };
-    let sys = ClosedLoop { plant: &plant, law };
+    let sys = ClosedLoop::unexcited(&plant, law);
     let s0 = State::at_rest(Vector2::new(0.1, 0.2), Vector1::new(0.0));
     let e0 = qd - s0.q;
     let mut worst: f64 = 0.0;

@@ -3,10 +3,11 @@
 mod common;
 
 use basedamp::ModelError;
-use basedamp::integrate::{DrivenPlant, Flow, integrate};
+use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{
     BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, SeedPaper, State,
 };
+use basedamp::sim::DrivenPlant;
 use nalgebra::{Matrix2, SMatrix, SVector, Vector1, Vector2};
 
 fn settles_at<M: BaseManipulator<2, 1>>(plant: &M, s: State<2, 1>) {

@@ -199,7 +199,7 @@ fn stabilizer_command_stays_bounded_where_authority_is_lost() {
         let v = (sf.k_cl * eta - eta * 225.0 - eta_d * 21.0).amax();
         let u = st.command(&sf, &eta, &eta_d);
         assert!(u.iter().all(|x| x.is_finite()));
-        assert!(u.norm() <= v / (2.0 * st.regularization * sf.authority_scale) * (1.0 + 1e-12));
+        assert!(u.norm() <= v / (2.0 * st.regularization * sf.authority_scale()) * (1.0 + 1e-12));
         worst = worst.max(u.norm());
     }
     assert!(worst.is_finite());

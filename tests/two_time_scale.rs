@@ -5,9 +5,10 @@
 mod common;
 
 use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
-use basedamp::integrate::{ClosedLoop, Flow, integrate};
+use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, PlanarBase, SeedPaper, State};
 use basedamp::perturbation::TimeScale;
+use basedamp::sim::ClosedLoop;
 use nalgebra::{SVector, Vector1, Vector2};
 
 const H: f64 = 1e-4;
@@ -48,7 +49,7 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
     };
     let ctrl = CompositeController::new(&plant, pd, stabilizer);
     let law = |_t: f64, s: &State<2, 1>| ctrl.step(s, &target).map_or(nan_torque(), |o| o.tau);
-    let sys = ClosedLoop { plant: &plant, law };
+    let sys = ClosedLoop::unexcited(&plant, law);
 
     // The slow system, integrated on the same grid.
     let slow = |_t: f64, x: &SVector<f64, 4>, dx: &mut SVector<f64, 4>| {
@@ -157,7 +158,7 @@ fn step_response<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     let target = Reference::hold(q0.add_scalar(step));
     let ctrl = CompositeController::new(plant, Pd::from_poles(slow_omega, 1.0), stabilizer);
     let law = |_t: f64, s: &State<N, P>| ctrl.step(s, &target).map_or(nan_torque(), |o| o.tau);
-    let sys = ClosedLoop { plant, law };
+    let sys = ClosedLoop::unexcited(plant, law);
     let mut samples = Vec::new();
     let end = integrate(
         &sys,

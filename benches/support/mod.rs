@@ -183,12 +183,13 @@ where
     let k_cl = &h22a * &k_b;
     let c_br = dvec(&model.bias(&slow).base.total());
     let x_bar = k_cl.clone().try_inverse().unwrap() * (-&h22a * c_br + &ha * dvec(&u_bar));
-    let sf = SlowFast {
-        k_cl: SMatrix::from_column_slice(k_cl.as_slice()),
-        h_a: SMatrix::from_column_slice(ha.as_slice()),
-        slow_manifold: SVector::from_column_slice(x_bar.as_slice()),
-        authority_scale: 1.0,
-    };
+    // The same controller as the fast step: its authority scale from the slow mass blocks.
+    let sf = SlowFast::from_parts(
+        SMatrix::from_column_slice(k_cl.as_slice()),
+        SMatrix::from_column_slice(ha.as_slice()),
+        SVector::from_column_slice(x_bar.as_slice()),
+        &model.mass_blocks(&slow.q, &slow.xb),
+    );
     let u_f = stabilizer.command(&sf, &(s.xb - sf.slow_manifold), &s.xbd);
     // Eq. (9) at the state.
     let [h11, h12, _, _] = inverse_blocks(&model.mass_blocks(&s.q, &s.xb));

@@ -3,7 +3,8 @@
 //! boundary-layer stabilizer's torque added on top.
 
 use super::composite::two_time_scale_parts;
-use super::{ControlOutput, Controller, Reference, Stabilizer, TrackingController};
+use super::{ControlOutput, Controller, Measurement, Reference, Stabilizer, TrackingController};
+use crate::error::ControlError;
 use crate::model::{BaseManipulator, State};
 
 /// `τ = M_r(q) ū + V(q, q̇) + G(q) + F(q̇)` from the tracking law alone (the base treated as
@@ -19,16 +20,18 @@ pub struct AddOnController<M, T, const N: usize, const P: usize> {
     pub stabilizer: Stabilizer<N, P>,
 }
 
-impl<M, T, const N: usize, const P: usize> Controller<N, P> for AddOnController<M, T, N, P>
+impl<M, T, const N: usize, const P: usize> AddOnController<M, T, N, P>
 where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
-    fn control(
+    /// One step at a (measured or estimated) state. Errors as
+    /// [`CompositeController::step`](super::CompositeController::step). Allocates nothing.
+    pub fn step(
         &self,
         state: &State<N, P>,
         reference: &Reference<N>,
-    ) -> Option<ControlOutput<N, P>> {
+    ) -> Result<ControlOutput<N, P>, ControlError> {
         let p = two_time_scale_parts(
             &self.model,
             &self.tracking,
@@ -50,6 +53,21 @@ where
             self.model.terms(&rigid).arm
         };
         let tau_track = p.terms.mass.m_r * p.u_bar + arm;
-        Some(p.output(tau_track + p.linearization.schur_mul(&p.u_f)))
+        Ok(p.output(tau_track + p.linearization.schur_mul(&p.u_f)))
+    }
+}
+
+impl<M, T, const N: usize, const P: usize> Controller<N, P> for AddOnController<M, T, N, P>
+where
+    M: BaseManipulator<N, P>,
+    T: TrackingController<N>,
+{
+    fn control(
+        &mut self,
+        _t: f64,
+        measurement: &Measurement<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        self.step(&measurement.state()?, reference)
     }
 }

@@ -1,6 +1,7 @@
 //! The composite controller `u = ū + u_f` (eq. 19) realised by the torque of eq. (9).
 
-use super::{Controller, Reference, Stabilizer, TrackingController};
+use super::{Controller, Measurement, Reference, Stabilizer, TrackingController, check_state};
+use crate::error::ControlError;
 use crate::inverse::FeedbackLinearization;
 use crate::model::{BaseManipulator, State, Terms};
 use crate::perturbation::SlowFast;
@@ -48,14 +49,15 @@ where
         }
     }
 
-    /// One step: `ū` from the joint error, the slow manifold and `η`, `u_f` from the
-    /// stabilizer, then `τ` from eq. (9). `None` if the state is not finite (the model's
-    /// mass matrix cannot be factored). Allocates nothing.
+    /// One step at a (measured or estimated) state: `ū` from the joint error, the slow
+    /// manifold and `η`, `u_f` from the stabilizer, then `τ` from eq. (9). Errors if the
+    /// state or the reference is not finite, or the model's mass matrix cannot be
+    /// factored. Allocates nothing.
     pub fn step(
         &self,
         state: &State<N, P>,
         reference: &Reference<N>,
-    ) -> Option<ControlOutput<N, P>> {
+    ) -> Result<ControlOutput<N, P>, ControlError> {
         let p = two_time_scale_parts(
             &self.model,
             &self.tracking,
@@ -63,7 +65,7 @@ where
             state,
             reference,
         )?;
-        Some(p.output(p.linearization.torque(&(p.u_bar + p.u_f))))
+        Ok(p.output(p.linearization.torque(&(p.u_bar + p.u_f))))
     }
 }
 
@@ -97,18 +99,21 @@ impl<const N: usize, const P: usize> TwoTimeScaleParts<N, P> {
 }
 
 /// `ū` from the joint error, the terms and linearization at the state, the slow manifold
-/// and `η`, and the stabilizer's `u_f` (eqs. 19–28).
+/// and `η`, and the stabilizer's `u_f` (eqs. 19–28). Checks the state and the reference
+/// first, so that a non-finite reading is reported rather than turned into a torque.
 pub(crate) fn two_time_scale_parts<M, T, const N: usize, const P: usize>(
     model: &M,
     tracking: &T,
     stabilizer: &Stabilizer<N, P>,
     state: &State<N, P>,
     reference: &Reference<N>,
-) -> Option<TwoTimeScaleParts<N, P>>
+) -> Result<TwoTimeScaleParts<N, P>, ControlError>
 where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
+    check_state(state)?;
+    reference.check()?;
     let e = reference.q - state.q;
     let e_dot = reference.qd - state.qd;
     let relative = stabilizer.relative_rate && !matches!(stabilizer.gain, super::FastGain::Off);
@@ -127,7 +132,9 @@ where
         None => state.xbd,
     };
     let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
-    Some(TwoTimeScaleParts {
+    ControlError::check_finite("slow control ū", u_bar.iter())?;
+    ControlError::check_finite("fast control u_f", u_f.iter())?;
+    Ok(TwoTimeScaleParts {
         terms,
         linearization,
         slow_fast,
@@ -143,11 +150,12 @@ where
     T: TrackingController<N>,
 {
     fn control(
-        &self,
-        state: &State<N, P>,
+        &mut self,
+        _t: f64,
+        measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Option<ControlOutput<N, P>> {
-        self.step(state, reference)
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        self.step(&measurement.state()?, reference)
     }
 }
 

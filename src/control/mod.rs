@@ -4,34 +4,112 @@
 
 mod addon;
 mod composite;
+mod estimate;
 mod pd;
 pub mod riccati;
 mod stabilizer;
 
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
+pub use estimate::{BaseEstimator, Estimated, FilteredDifference};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 
+use crate::error::ControlError;
 use crate::model::State;
 use nalgebra::SVector;
 
-/// A joint-torque controller of the arm on its base: what a sampled or continuous loop
-/// calls. `None` when the state is not finite.
-pub trait Controller<const N: usize, const P: usize> {
-    /// The control at a (measured) state for a reference sample.
-    fn control(&self, state: &State<N, P>, reference: &Reference<N>)
-    -> Option<ControlOutput<N, P>>;
+/// What a sampled controller sees: the sensors' readings, not the plant's state.
+///
+/// The joint angles and rates come from the encoders; the base displacement from a base
+/// sensor (for a truth plant with more base DOF than the controller models, its first
+/// coordinates). The base rate and acceleration are there only when a sensor measures
+/// them; a controller that needs a rate the loop does not measure carries an estimator
+/// ([`Estimated`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement<const N: usize, const P: usize> {
+    /// Joint angles `q` (rad).
+    pub q: SVector<f64, N>,
+    /// Joint rates `q̇` (rad/s).
+    pub qd: SVector<f64, N>,
+    /// Base displacement `x_b` (m or rad).
+    pub xb: SVector<f64, P>,
+    /// Base rate `ẋ_b`, if measured.
+    pub xbd: Option<SVector<f64, P>>,
+    /// Base acceleration `ẍ_b`, if an accelerometer measures it.
+    pub xbdd: Option<SVector<f64, P>>,
 }
 
-impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &C {
+impl<const N: usize, const P: usize> Measurement<N, P> {
+    /// A perfect measurement of the whole state (base rate included, no accelerometer).
+    pub fn exact(state: &State<N, P>) -> Self {
+        Self {
+            q: state.q,
+            qd: state.qd,
+            xb: state.xb,
+            xbd: Some(state.xbd),
+            xbdd: None,
+        }
+    }
+
+    /// The measured state. Errors if the base rate is not measured or a reading is not
+    /// finite.
+    pub fn state(&self) -> Result<State<N, P>, ControlError> {
+        let xbd = self.xbd.ok_or(ControlError::Unmeasured {
+            what: "base rate ẋ_b",
+        })?;
+        let state = State {
+            q: self.q,
+            xb: self.xb,
+            qd: self.qd,
+            xbd,
+        };
+        check_state(&state)?;
+        Ok(state)
+    }
+}
+
+/// `Ok` if every component of the state is finite, else the first that is not.
+pub(crate) fn check_state<const N: usize, const P: usize>(
+    s: &State<N, P>,
+) -> Result<(), ControlError> {
+    ControlError::check_finite("joint angle q", s.q.iter())?;
+    ControlError::check_finite("joint rate q̇", s.qd.iter())?;
+    ControlError::check_finite("base coordinate x_b", s.xb.iter())?;
+    ControlError::check_finite("base rate ẋ_b", s.xbd.iter())
+}
+
+/// A sampled joint-torque controller of the arm on its base: what the test-bed loop calls
+/// once per sample. It may hold state (estimators, filters, integral action), which
+/// [`reset`](Self::reset) clears before a new run.
+pub trait Controller<const N: usize, const P: usize> {
+    /// The command at sample time `t` (s) from the measurement and the reference sample.
+    /// Errors say why no command can be given (a non-finite reading, an unmeasured rate, a
+    /// singular model).
     fn control(
-        &self,
-        state: &State<N, P>,
+        &mut self,
+        t: f64,
+        measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Option<ControlOutput<N, P>> {
-        (**self).control(state, reference)
+    ) -> Result<ControlOutput<N, P>, ControlError>;
+
+    /// Forget what earlier samples taught (the default holds no state).
+    fn reset(&mut self) {}
+}
+
+impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &mut C {
+    fn control(
+        &mut self,
+        t: f64,
+        measurement: &Measurement<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        (**self).control(t, measurement, reference)
+    }
+
+    fn reset(&mut self) {
+        (**self).reset()
     }
 }
 
@@ -47,6 +125,13 @@ pub struct Reference<const N: usize> {
 }
 
 impl<const N: usize> Reference<N> {
+    /// `Ok` if every entry is finite, else the first that is not.
+    pub fn check(&self) -> Result<(), ControlError> {
+        ControlError::check_finite("reference q_d", self.q.iter())?;
+        ControlError::check_finite("reference q̇_d", self.qd.iter())?;
+        ControlError::check_finite("reference q̈_d", self.qdd.iter())
+    }
+
     /// Hold a constant posture.
     pub fn hold(q: SVector<f64, N>) -> Self {
         Self {

@@ -13,7 +13,7 @@
 //!   and desired tip, divided by the circle's radius (the paper's 0.447 → 0.155).
 //! - **Reduction**: `1 − with/without`, in percent.
 
-use super::closed_loop::Sample;
+use crate::sim::Sample;
 
 /// Root mean square; zero for no values.
 pub fn rms(values: impl IntoIterator<Item = f64>) -> f64 {

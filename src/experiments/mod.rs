@@ -1,18 +1,15 @@
 //! The paper's experiments: trajectories, the sampled closed loop, metrics, and output
 //! (CSV and SVG) for plotting.
 
-pub mod closed_loop;
 pub mod metrics;
-mod noise;
 pub mod output;
 pub mod paper;
 pub mod trajectory;
 
-pub use closed_loop::{LoopOptions, Sample, simulate};
-pub use paper::{PaperExperiment, Report, Structure};
-pub use trajectory::{JointSweep, StepPulse, Trajectory};
+pub use paper::{BaseRate, JointFriction, PaperExperiment, Report, Rocking, Structure};
+pub use trajectory::{JointSweep, StepPulse};
 
-use crate::error::{ModelError, SimulationError};
+use crate::error::{ModelError, ParameterError, SimulationError};
 use crate::fuzzy::FuzzyError;
 use std::fmt;
 
@@ -26,6 +23,8 @@ pub enum ExperimentError {
     Fuzzy(FuzzyError),
     /// The simulation diverged or its steps are unusable.
     Simulation(SimulationError),
+    /// An option is invalid.
+    Parameter(ParameterError),
 }
 
 impl fmt::Display for ExperimentError {
@@ -34,6 +33,7 @@ impl fmt::Display for ExperimentError {
             Self::Model(e) => write!(f, "model: {e}"),
             Self::Fuzzy(e) => write!(f, "fuzzy controller: {e}"),
             Self::Simulation(e) => write!(f, "simulation: {e}"),
+            Self::Parameter(e) => write!(f, "{e}"),
         }
     }
 }
@@ -55,5 +55,11 @@ impl From<FuzzyError> for ExperimentError {
 impl From<SimulationError> for ExperimentError {
     fn from(e: SimulationError) -> Self {
         Self::Simulation(e)
+    }
+}
+
+impl From<ParameterError> for ExperimentError {
+    fn from(e: ParameterError) -> Self {
+        Self::Parameter(e)
     }
 }

@@ -1,6 +1,6 @@
 //! Output without plotting dependencies: CSV time series and small SVG line charts.
 
-use super::closed_loop::Sample;
+use crate::sim::Sample;
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;

@@ -3,16 +3,25 @@
 //! the metrics the paper reports beside its own figures.
 
 use super::ExperimentError;
-use super::closed_loop::{LoopOptions, Sample, simulate};
 use super::metrics::{
     base_peak, base_rms, normalized_base_rms, normalized_tip_error, reduction, steady_state_error,
 };
-use super::trajectory::{JointSweep, StepPulse, Trajectory};
-use crate::control::{AddOnController, CompositeController, Controller, Stabilizer};
+use super::trajectory::{JointSweep, StepPulse};
+use crate::control::{
+    AddOnController, CompositeController, Controller, Estimated, FilteredDifference, Stabilizer,
+};
+use crate::error::{ParameterError, check};
 use crate::fuzzy::FuzzyTracking;
 use crate::fuzzy::anfis::AnfisOptions;
-use crate::model::{AppendixA, SeedPaper, State};
-use nalgebra::{SVector, Vector2};
+use crate::model::{
+    AppendixA, BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase,
+    SeedPaper, State, TipKinematics,
+};
+use crate::sim::{
+    Actuators, CarriedTrigRk4, Excitation, LoopOptions, PlantStepper, Rk4Stepper, Sample, Sensors,
+    Testbed, Trajectory, simulate,
+};
+use nalgebra::{Matrix2, SVector, Vector2};
 
 /// Which controller structure to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,6 +31,58 @@ pub enum Structure {
     /// An existing tracking controller that ignores the base, with the stabilizer on top
     /// ([`AddOnController`]).
     AddOn,
+}
+
+/// Joint friction in the truth plant (the same on both joints): viscous plus smooth
+/// Coulomb, `F_v q̇ + F_c tanh(k q̇)` ([`Link::with_friction`]). The controller's model has
+/// none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointFriction {
+    /// Viscous coefficient `F_v` (N m s/rad).
+    pub viscous: f64,
+    /// Coulomb level `F_c` (N m).
+    pub coulomb: f64,
+    /// Sharpness `k` of the smooth sign (s/rad).
+    pub sharpness: f64,
+}
+
+/// An unmodelled rocking of the base in the truth plant: besides translating, the base
+/// rotates about a pivot below the shoulder on a rotational spring, so the truth plant
+/// has two base DOF (translation, rocking) while the controller models the translation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rocking {
+    /// The rocking mode's frequency with the arm hanging (Hz); the spring is sized for it.
+    pub frequency: f64,
+    /// Depth of the pivot below the shoulder (m).
+    pub pivot_depth: f64,
+    /// The base's own rotational inertia about the pivot (kg m²).
+    pub inertia: f64,
+    /// Damping ratio of the rocking mode.
+    pub damping_ratio: f64,
+}
+
+impl Default for Rocking {
+    fn default() -> Self {
+        Self {
+            frequency: 4.0,
+            pivot_depth: 0.1,
+            inertia: 0.02,
+            damping_ratio: 0.02,
+        }
+    }
+}
+
+/// Where the stabilizer's base rate comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BaseRate {
+    /// The loop's base rate sensor ([`Sensors::base_rate`] must be set).
+    Measured,
+    /// The base displacement sensor's filtered difference ([`FilteredDifference`]),
+    /// cutoff in rad/s.
+    FilteredDifference {
+        /// Cutoff (rad/s).
+        cutoff: f64,
+    },
 }
 
 /// The experimental setting, with defaults that reproduce the paper's (Table 1 plant, 1 kHz
@@ -46,8 +107,20 @@ pub struct PaperExperiment {
     pub stabilizer: Stabilizer<2, 1>,
     /// Controller structure.
     pub structure: Structure,
-    /// Sampling, integration and measurement.
-    pub loop_options: LoopOptions,
+    /// Sampling and integration (the duration is the experiment's own).
+    pub timing: LoopOptions,
+    /// Base excitation on the translation (N).
+    pub excitation: Excitation<1>,
+    /// The actuators.
+    pub actuators: Actuators<2>,
+    /// The sensors.
+    pub sensors: Sensors,
+    /// Where the stabilizer's base rate comes from.
+    pub base_rate: BaseRate,
+    /// Joint friction in the truth plant (then simulated as the general chain).
+    pub friction: Option<JointFriction>,
+    /// An unmodelled rocking DOF in the truth plant (then simulated as the general chain).
+    pub rocking: Option<Rocking>,
 }
 
 impl Default for PaperExperiment {
@@ -63,7 +136,13 @@ impl Default for PaperExperiment {
                 ..Stabilizer::damping(0.3)
             },
             structure: Structure::Composite,
-            loop_options: LoopOptions::default(),
+            timing: LoopOptions::default(),
+            excitation: Excitation::None,
+            actuators: Actuators::default(),
+            sensors: Sensors::default(),
+            base_rate: BaseRate::Measured,
+            friction: None,
+            rocking: None,
         }
     }
 }
@@ -151,7 +230,127 @@ impl PaperExperiment {
         Ok(ctrl)
     }
 
-    /// Run one trajectory with or without the stabilizer.
+    /// Check every option that the loop does not check itself (typed error naming it).
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        check::finite("PaperExperiment::payload", self.payload)?;
+        if self.payload <= -1.0 {
+            return Err(ParameterError {
+                name: "PaperExperiment::payload",
+                value: self.payload,
+                expected: "above -1 (a positive mass)",
+            }
+            .into());
+        }
+        check::positive("PaperExperiment::slow_omega (rad/s)", self.slow_omega)?;
+        check::positive("PaperExperiment::slow_limit (rad/s²)", self.slow_limit)?;
+        if let BaseRate::FilteredDifference { cutoff } = self.base_rate {
+            check::positive("BaseRate::FilteredDifference cutoff (rad/s)", cutoff)?;
+        }
+        if let Some(f) = self.friction {
+            check::non_negative("JointFriction::viscous (N m s/rad)", f.viscous)?;
+            check::non_negative("JointFriction::coulomb (N m)", f.coulomb)?;
+            check::positive("JointFriction::sharpness (s/rad)", f.sharpness)?;
+        }
+        if let Some(r) = self.rocking {
+            check::positive("Rocking::frequency (Hz)", r.frequency)?;
+            check::non_negative("Rocking::pivot_depth (m)", r.pivot_depth)?;
+            check::positive("Rocking::inertia (kg m²)", r.inertia)?;
+            check::non_negative("Rocking::damping_ratio", r.damping_ratio)?;
+        }
+        self.testbed(self.timing, self.excitation.clone())
+            .validate()?;
+        Ok(())
+    }
+
+    /// The loop's options with `timing` and `excitation` on a base of `P` DOF.
+    fn testbed<const P: usize>(
+        &self,
+        timing: LoopOptions,
+        excitation: Excitation<P>,
+    ) -> Testbed<2, P> {
+        Testbed {
+            timing,
+            excitation,
+            actuators: self.actuators,
+            sensors: self.sensors,
+        }
+    }
+
+    /// Which truth plant and stepper the runs simulate.
+    pub fn truth_description(&self) -> &'static str {
+        match (self.rocking, self.friction) {
+            (Some(_), _) => {
+                "general planar chain, base translating and rocking (2 base DOF), classical RK4"
+            }
+            (None, Some(_)) => "general planar chain with joint friction, classical RK4",
+            (None, None) => "closed form of Appendix A, carried-trigonometry RK4",
+        }
+    }
+
+    /// The truth plant's links: Table 1's point masses with the configured friction.
+    fn truth_links(&self) -> [Link; 2] {
+        let p = &self.plant;
+        let links = [Link::point_mass(p.a1, p.m1), Link::point_mass(p.a2, p.m2)];
+        match self.friction {
+            Some(f) => links.map(|l| l.with_friction(f.viscous, f.coulomb, f.sharpness)),
+            None => links,
+        }
+    }
+
+    /// The general chain of the truth plant with a 1-DOF base (used with friction).
+    pub fn truth_chain(&self) -> Result<PlanarArmOnBase<2, 1>, ExperimentError> {
+        let general = self.plant.build()?;
+        let plant = PlanarArmOnBase::new(self.truth_links(), *general.base(), general.gravity())?
+            .with_origin(BaseOrigin::StaticEquilibrium {
+            q: SeedPaper::hanging(),
+        })?;
+        Ok(plant)
+    }
+
+    /// The truth plant with the base's unmodelled rocking: the translation of Table 1,
+    /// then a rotation about a pivot `pivot_depth` below the shoulder, its spring sized so
+    /// that the rocking mode (arm hanging, translation held) has the given frequency.
+    pub fn rocking_plant(&self, r: &Rocking) -> Result<PlanarArmOnBase<2, 2>, ExperimentError> {
+        let p = &self.plant;
+        let pivot = Vector2::new(0.0, -r.pivot_depth);
+        let probe = |stiffness: Matrix2<f64>, damping: Matrix2<f64>| {
+            let base = PlanarBase {
+                joints: [
+                    BaseJoint::Translation {
+                        direction: Vector2::new(0.0, 1.0),
+                    },
+                    BaseJoint::Rotation { pivot },
+                ],
+                inertia: Matrix2::new(p.mb, 0.0, 0.0, r.inertia),
+                damping,
+                stiffness,
+                own_weight: SVector::<f64, 2>::new(p.mb * p.g, 0.0),
+                mount: Vector2::zeros(),
+            };
+            PlanarArmOnBase::new(self.truth_links(), base, Vector2::new(0.0, -p.g))
+        };
+        let kb = p.kb;
+        let cb = p.base_damping();
+        // The rocking inertia with the arm hanging (the arm's share included).
+        let unit = probe(Matrix2::new(kb, 0.0, 0.0, 1.0), Matrix2::zeros())?;
+        let inertia = unit
+            .mass_blocks(&SeedPaper::hanging(), &SVector::zeros())
+            .m_bb[(1, 1)];
+        let w = std::f64::consts::TAU * r.frequency;
+        let k_rock = w * w * inertia;
+        let c_rock = 2.0 * r.damping_ratio * w * inertia;
+        let plant = probe(
+            Matrix2::new(kb, 0.0, 0.0, k_rock),
+            Matrix2::new(cb, 0.0, 0.0, c_rock),
+        )?
+        .with_origin(BaseOrigin::StaticEquilibrium {
+            q: SeedPaper::hanging(),
+        })?;
+        Ok(plant)
+    }
+
+    /// Run one trajectory with or without the stabilizer, on the truth plant the options
+    /// describe, with the controller on its own (closed-form) model.
     pub fn run<T: Trajectory<2>>(
         &self,
         tracking: &FuzzyTracking<2, 5>,
@@ -160,26 +359,107 @@ impl PaperExperiment {
         duration: f64,
         stabilized: bool,
     ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
-        let plant = self.build_plant()?;
+        self.validate()?;
         let model = self.build_model()?;
         let stabilizer = if stabilized {
             self.stabilizer
         } else {
             Stabilizer::off()
         };
-        let options = LoopOptions {
+        match self.structure {
+            Structure::Composite => self.run_with(
+                CompositeController::new(&model, tracking, stabilizer),
+                trajectory,
+                x0,
+                duration,
+            ),
+            Structure::AddOn => self.run_with(
+                AddOnController {
+                    model: &model,
+                    tracking,
+                    stabilizer,
+                },
+                trajectory,
+                x0,
+                duration,
+            ),
+        }
+    }
+
+    /// The controller fed by the configured base-rate source.
+    fn run_with<C: Controller<2, 1>, T: Trajectory<2>>(
+        &self,
+        controller: C,
+        trajectory: &T,
+        x0: State<2, 1>,
+        duration: f64,
+    ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
+        match self.base_rate {
+            BaseRate::Measured => self.on_truth(controller, trajectory, x0, duration),
+            BaseRate::FilteredDifference { cutoff } => {
+                let estimator = FilteredDifference::new(cutoff)?;
+                self.on_truth(
+                    Estimated::new(controller, estimator),
+                    trajectory,
+                    x0,
+                    duration,
+                )
+            }
+        }
+    }
+
+    /// The loop on the configured truth plant; samples of a rocking truth plant are
+    /// reported with its translation as `x_b`.
+    fn on_truth<C: Controller<2, 1>, T: Trajectory<2>>(
+        &self,
+        mut controller: C,
+        trajectory: &T,
+        x0: State<2, 1>,
+        duration: f64,
+    ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
+        let timing = LoopOptions {
             duration,
-            ..self.loop_options
+            ..self.timing
         };
-        let run = |c: &dyn Controller<2, 1>| simulate(&plant, c, trajectory, x0, &options);
-        Ok(match self.structure {
-            Structure::Composite => run(&CompositeController::new(&model, tracking, stabilizer))?,
-            Structure::AddOn => run(&AddOnController {
-                model: &model,
-                tracking,
-                stabilizer,
-            })?,
-        })
+        if let Some(r) = &self.rocking {
+            let truth = self.rocking_plant(r)?;
+            let x0 = State {
+                q: x0.q,
+                xb: SVector::<f64, 2>::new(x0.xb[0], 0.0),
+                qd: x0.qd,
+                xbd: SVector::<f64, 2>::new(x0.xbd[0], 0.0),
+            };
+            let run = loop_on(
+                &truth,
+                Rk4Stepper,
+                &mut controller,
+                trajectory,
+                x0,
+                &self.testbed(timing, self.excitation.embed()),
+            )?;
+            return Ok(run.iter().map(translation_only).collect());
+        }
+        let testbed = self.testbed(timing, self.excitation.clone());
+        if self.friction.is_some() {
+            let truth = self.truth_chain()?;
+            return loop_on(
+                &truth,
+                Rk4Stepper,
+                &mut controller,
+                trajectory,
+                x0,
+                &testbed,
+            );
+        }
+        let truth = self.build_plant()?;
+        loop_on(
+            &truth,
+            CarriedTrigRk4,
+            &mut controller,
+            trajectory,
+            x0,
+            &testbed,
+        )
     }
 
     /// The step-pulse experiment (Figs. 8–11): 1 rad pulses on both joints switching every
@@ -243,5 +523,51 @@ impl PaperExperiment {
             with,
             rows,
         })
+    }
+}
+
+/// [`simulate`] with the experiment's error type.
+fn loop_on<M, S, C, T, const P: usize>(
+    truth: &M,
+    mut stepper: S,
+    controller: &mut C,
+    trajectory: &T,
+    x0: State<2, P>,
+    testbed: &Testbed<2, P>,
+) -> Result<Vec<Sample<2, P>>, ExperimentError>
+where
+    M: BaseManipulator<2, P> + TipKinematics<2, P>,
+    S: PlantStepper<M, 2, P>,
+    C: Controller<2, 1>,
+    T: Trajectory<2>,
+{
+    Ok(simulate(
+        truth,
+        &mut stepper,
+        controller,
+        trajectory,
+        x0,
+        testbed,
+    )?)
+}
+
+/// A sample of a 2-DOF-base run with only its translation.
+fn translation_only(s: &Sample<2, 2>) -> Sample<2, 1> {
+    let one = |v: &SVector<f64, 2>| SVector::<f64, 1>::new(v[0]);
+    Sample {
+        t: s.t,
+        state: State {
+            q: s.state.q,
+            xb: one(&s.state.xb),
+            qd: s.state.qd,
+            xbd: one(&s.state.xbd),
+        },
+        q_d: s.q_d,
+        tau_command: s.tau_command,
+        tau: s.tau,
+        u_f: s.u_f,
+        f_d: one(&s.f_d),
+        tip: s.tip,
+        tip_d: s.tip_d,
     }
 }

@@ -1,18 +1,9 @@
-//! Desired joint trajectories of the paper's experiments.
+//! The paper's desired joint trajectories (the [`Trajectory`] trait is the loop's, in
+//! `crate::sim`).
 
 use crate::control::Reference;
+use crate::sim::Trajectory;
 use nalgebra::SVector;
-
-/// A desired joint trajectory.
-pub trait Trajectory<const N: usize> {
-    /// The reference at time `t`.
-    fn at(&self, t: f64) -> Reference<N>;
-    /// Times at which the reference jumps, the start included (for windowing steady-state
-    /// metrics).
-    fn switch_times(&self, _until: f64) -> Vec<f64> {
-        Vec::new()
-    }
-}
 
 /// The step pulse of Fig. 8: every joint's desired angle alternates between `offset +
 /// amplitude` and `offset`, switching every `half_period` seconds, starting high.

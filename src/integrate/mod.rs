@@ -1,18 +1,19 @@
 //! Fixed-step integration: the classical fourth-order Runge–Kutta method behind a small
 //! right-hand-side trait, and a driver with a per-step observer that can stop early.
+//!
+//! A plain ODE layer: it knows vectors and right-hand sides, not plants (the plant as an
+//! ODE, its steppers and the closed loop are in `crate::sim`).
 
-mod plant;
 mod rk4;
 
-pub use plant::{ClosedLoop, DrivenPlant};
-pub use rk4::{Rk4, StageRate, classical_step, integrate};
+pub use rk4::{MAX_STEPS, Rk4, StageRate, classical_step, integrate};
 
-use crate::model::State;
 use nalgebra::SVector;
 
 /// A state an integrator can advance: a vector space with a finiteness check.
 ///
-/// Implemented for `SVector<f64, D>` (any dimension) and for the plant [`State`].
+/// Implemented for `SVector<f64, D>` (any dimension); `crate::sim` implements it for the
+/// plant's state.
 pub trait OdeState: Copy {
     /// `self += a · x`.
     fn axpy(&mut self, a: f64, x: &Self);
@@ -31,25 +32,6 @@ impl<const D: usize> OdeState for SVector<f64, D> {
     }
     fn to_vec(&self) -> Vec<f64> {
         self.as_slice().to_vec()
-    }
-}
-
-impl<const N: usize, const P: usize> OdeState for State<N, P> {
-    fn axpy(&mut self, a: f64, x: &Self) {
-        OdeState::axpy(&mut self.q, a, &x.q);
-        OdeState::axpy(&mut self.xb, a, &x.xb);
-        OdeState::axpy(&mut self.qd, a, &x.qd);
-        OdeState::axpy(&mut self.xbd, a, &x.xbd);
-    }
-    fn is_finite(&self) -> bool {
-        self.q.is_finite() && self.xb.is_finite() && self.qd.is_finite() && self.xbd.is_finite()
-    }
-    fn to_vec(&self) -> Vec<f64> {
-        let mut v = self.q.to_vec();
-        v.extend(self.xb.iter());
-        v.extend(self.qd.iter());
-        v.extend(self.xbd.iter());
-        v
     }
 }
 

@@ -63,10 +63,15 @@ pub fn classical_step<S: OdeState>(x: &mut S, h: f64, f: &mut impl StageRate<S>)
     x.axpy(h / 6.0, &k4);
 }
 
+/// The most steps one run may take: a step so small that the interval needs more is refused
+/// (it would not finish in reasonable time, and its count could overflow).
+pub const MAX_STEPS: f64 = 1e9;
+
 /// Integrate `f` from `(t0, x0)` to `t_end` with fixed step `h` (the last step is shortened
 /// to land on `t_end`), calling `observer` at the start and after every step.
 ///
 /// Errors: [`SimulationError::BadStep`] for a non-positive or non-finite step or interval,
+/// [`SimulationError::TooManySteps`] when the interval needs more than [`MAX_STEPS`] steps,
 /// and [`SimulationError::Diverged`] with the time and state as soon as the state stops
 /// being finite.
 ///
@@ -95,6 +100,13 @@ where
     let span = t_end - t0;
     if !(h > 0.0 && h.is_finite() && span.is_finite() && span >= 0.0) {
         return Err(SimulationError::BadStep { step: h, span });
+    }
+    let steps = (span / h).ceil();
+    if steps > MAX_STEPS {
+        return Err(SimulationError::TooManySteps {
+            steps,
+            limit: MAX_STEPS,
+        });
     }
     let rk = Rk4::new(h);
     let mut x = x0;

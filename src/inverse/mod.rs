@@ -18,6 +18,7 @@
 //! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
 //! only factorizations (LDLᵀ) of the SPD blocks `M_bb` and `S`.
 
+use crate::error::ControlError;
 use crate::model::{Bias, Ldlt, MassBlocks, MassFactor, Terms, ldlt};
 use nalgebra::{SMatrix, SVector};
 
@@ -64,26 +65,46 @@ pub fn ha<const N: usize, const P: usize>(f: &MassFactor<N, P>) -> SMatrix<f64, 
 #[derive(Debug, Clone)]
 pub struct FeedbackLinearization<const N: usize, const P: usize> {
     /// The mass blocks at this state.
-    pub mass: MassBlocks<N, P>,
+    pub(crate) mass: MassBlocks<N, P>,
     /// LDLᵀ factorization of `M_bb`.
-    pub ldl_bb: Ldlt<P>,
+    pub(crate) ldl_bb: Ldlt<P>,
     /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a`.
-    pub bb_inv_rbt: SMatrix<f64, P, N>,
+    pub(crate) bb_inv_rbt: SMatrix<f64, P, N>,
     /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
-    pub drift_torque: SVector<f64, N>,
+    pub(crate) drift_torque: SVector<f64, N>,
     /// `M_bb⁻¹ c_base`; the base acceleration at `u = 0` is its negative.
-    pub base_drift: SVector<f64, P>,
+    pub(crate) base_drift: SVector<f64, P>,
 }
 
+/// The error of a base mass block that cannot be factored.
+pub(crate) const M_BB_SINGULAR: ControlError = ControlError::Singular {
+    what: "base mass block M_bb",
+};
+
 impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
-    /// Build from the mass blocks and bias at a state. `None` if `M_bb` cannot be factored
-    /// (a non-finite state).
-    pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Option<Self> {
+    /// The mass blocks at this state.
+    pub fn mass(&self) -> &MassBlocks<N, P> {
+        &self.mass
+    }
+
+    /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a`.
+    pub fn bb_inv_rbt(&self) -> &SMatrix<f64, P, N> {
+        &self.bb_inv_rbt
+    }
+
+    /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
+    pub fn drift_torque(&self) -> &SVector<f64, N> {
+        &self.drift_torque
+    }
+
+    /// Build from the mass blocks and bias at a state. Errors with
+    /// [`ControlError::Singular`] if `M_bb` cannot be factored (a non-finite state).
+    pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Result<Self, ControlError> {
         Self::from_parts(mass, &bias.arm.total(), &bias.base.total())
     }
 
     /// Build from [`Terms`].
-    pub fn from_terms(terms: &Terms<N, P>) -> Option<Self> {
+    pub fn from_terms(terms: &Terms<N, P>) -> Result<Self, ControlError> {
         Self::from_parts(&terms.mass, &terms.arm, &terms.base.total())
     }
 
@@ -91,11 +112,11 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
         mass: &MassBlocks<N, P>,
         c_arm: &SVector<f64, N>,
         c_base: &SVector<f64, P>,
-    ) -> Option<Self> {
-        let ldl_bb = ldlt(&mass.m_bb)?;
+    ) -> Result<Self, ControlError> {
+        let ldl_bb = ldlt(&mass.m_bb).ok_or(M_BB_SINGULAR)?;
         let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
         let base_drift = ldl_bb.solve(c_base);
-        Some(Self {
+        Ok(Self {
             mass: *mass,
             ldl_bb,
             bb_inv_rbt,

@@ -20,7 +20,7 @@ mod paper;
 mod planar;
 mod validate;
 
-pub use appendix::AppendixA;
+pub use appendix::{AppendixA, PostureTrig};
 pub use mass::{Ldlt, MassBlocks, MassFactor, ldlt};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
@@ -227,63 +227,9 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
             },
         }
     }
-
-    /// One classical RK4 step of length `h` of the plant under joint torques `tau` and a
-    /// base force `f_d`, both held over the step (what [`Rk4::step`](crate::integrate::Rk4::step)
-    /// does to a [`DrivenPlant`](crate::integrate::DrivenPlant) with constant `f_d`).
-    ///
-    /// The default evaluates [`forward_dynamics`](Self::forward_dynamics) at the four
-    /// stages. Models override it to share work between the stages, and must then give the
-    /// same step to rounding ([`AppendixA`] turns the first stage's trigonometric
-    /// functions to the later stages' postures instead of recomputing them).
-    /// [`experiments::simulate`](crate::experiments::simulate) steps the plant with
-    /// [`rk4_steps`](Self::rk4_steps), whose default calls this.
-    fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
-        let plant = crate::integrate::DrivenPlant {
-            plant: self,
-            tau: *tau,
-            excitation: |_t: f64| *f_d,
-        };
-        crate::integrate::Rk4::new(h).step(&plant, 0.0, x, h);
-    }
-
-    /// `n` steps of [`rk4_step`](Self::rk4_step) under the same held `tau` and `f_d` (the
-    /// plant between two control samples), stopping at the first step whose result is not
-    /// finite: then [`NonFiniteStep`] says which step and the state before it, and `x` is
-    /// left where that step took it.
-    ///
-    /// The default calls `rk4_step` `n` times. Models override it to carry work from one
-    /// step to the next, and must then give the same steps to rounding ([`AppendixA`]
-    /// carries the trigonometric functions).
-    fn rk4_steps(
-        &self,
-        x: &mut State<N, P>,
-        tau: &SVector<f64, N>,
-        f_d: &SVector<f64, P>,
-        h: f64,
-        n: usize,
-    ) -> Result<(), NonFiniteStep<N, P>> {
-        for step in 0..n {
-            let last_finite = *x;
-            self.rk4_step(x, tau, f_d, h);
-            if !crate::integrate::OdeState::is_finite(x) {
-                return Err(NonFiniteStep { step, last_finite });
-            }
-        }
-        Ok(())
-    }
 }
 
-/// Where [`BaseManipulator::rk4_steps`] stopped: the first step whose result was not
-/// finite.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NonFiniteStep<const N: usize, const P: usize> {
-    /// Its index, from 0.
-    pub step: usize,
-    /// The state it started from.
-    pub last_finite: State<N, P>,
-}
-
+/// Forwards every method, so that a model's overrides reach callers that hold a reference.
 impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseManipulator<N, P>
     for &T
 {
@@ -311,6 +257,12 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
         (**self).potential_energy(q, xb)
     }
+    fn kinetic_energy(&self, state: &State<N, P>) -> f64 {
+        (**self).kinetic_energy(state)
+    }
+    fn total_energy(&self, state: &State<N, P>) -> f64 {
+        (**self).total_energy(state)
+    }
     fn forward_dynamics(
         &self,
         state: &State<N, P>,
@@ -318,18 +270,5 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
         (**self).forward_dynamics(state, tau, f_d)
-    }
-    fn rk4_step(&self, x: &mut State<N, P>, tau: &SVector<f64, N>, f_d: &SVector<f64, P>, h: f64) {
-        (**self).rk4_step(x, tau, f_d, h)
-    }
-    fn rk4_steps(
-        &self,
-        x: &mut State<N, P>,
-        tau: &SVector<f64, N>,
-        f_d: &SVector<f64, P>,
-        h: f64,
-        n: usize,
-    ) -> Result<(), NonFiniteStep<N, P>> {
-        (**self).rk4_steps(x, tau, f_d, h, n)
     }
 }

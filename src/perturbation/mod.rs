@@ -19,7 +19,8 @@
 //! `M_bb = L Lᵀ`), the squared lowest natural frequency of the base with the joints held,
 //! so that `ε` is the slowest fast time scale and `K̃^cl` has eigenvalues `≥ 1`.
 
-use crate::inverse::FeedbackLinearization;
+use crate::error::ControlError;
+use crate::inverse::{FeedbackLinearization, M_BB_SINGULAR};
 use crate::model::{BaseManipulator, Ldlt, MassBlocks, State, Terms, ldlt};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
@@ -33,28 +34,32 @@ pub struct TimeScale {
 }
 
 impl TimeScale {
-    /// `κ` as the smallest eigenvalue of `K^cl = M_bb⁻¹ K_b`. `None` if `M_bb` or `K_b` is not
-    /// positive definite.
+    /// `κ` as the smallest eigenvalue of `K^cl = M_bb⁻¹ K_b`. Errors with
+    /// [`ControlError::Singular`] if `M_bb` or `K_b` is not positive definite.
     pub fn from_blocks<const P: usize>(
         m_bb: &SMatrix<f64, P, P>,
         k_b: &SMatrix<f64, P, P>,
-    ) -> Option<Self> {
-        let l = m_bb.cholesky()?.l();
-        let l_inv = l.try_inverse()?;
+    ) -> Result<Self, ControlError> {
+        let l = m_bb.cholesky().ok_or(M_BB_SINGULAR)?.l();
+        let l_inv = l.try_inverse().ok_or(M_BB_SINGULAR)?;
         let c = l_inv * k_b * l_inv.transpose();
         let sym = DMatrix::from_iterator(P, P, ((c + c.transpose()) * 0.5).iter().copied());
         let kappa = sym.symmetric_eigenvalues().min();
-        (kappa > 0.0 && kappa.is_finite()).then(|| Self {
-            kappa,
-            epsilon: kappa.powf(-0.5),
-        })
+        if kappa > 0.0 && kappa.is_finite() {
+            Ok(Self {
+                kappa,
+                epsilon: kappa.powf(-0.5),
+            })
+        } else {
+            Err(K_B_SINGULAR)
+        }
     }
 
     /// The time scale of a model at posture `q` with the base at `x_b = 0`.
     pub fn of<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
         model: &M,
         q: &SVector<f64, N>,
-    ) -> Option<Self> {
+    ) -> Result<Self, ControlError> {
         let m = model.mass_blocks(q, &SVector::zeros());
         Self::from_blocks(&m.m_bb, model.base_stiffness())
     }
@@ -78,8 +83,21 @@ pub struct SlowFast<const N: usize, const P: usize> {
     /// positive definiteness bounds `‖M_rb‖` by `√(‖M_r‖ ‖M_bb‖)`, and `H^a = −M_bb⁻¹M_rbᵀ`),
     /// in the units of `H̄^a`: the scale that controllability margins and the stabilizer's
     /// regularization are judged against.
-    pub authority_scale: f64,
+    pub(crate) authority_scale: f64,
 }
+
+/// `√(‖M_r‖/‖M_bb‖)` (Frobenius norms), with two square roots rather than three.
+#[inline]
+fn authority<const N: usize, const P: usize>(mass: &MassBlocks<N, P>) -> f64 {
+    (mass.m_r.norm_squared() / mass.m_bb.norm_squared())
+        .sqrt()
+        .sqrt()
+}
+
+/// The error of a base stiffness that cannot be factored.
+const K_B_SINGULAR: ControlError = ControlError::Singular {
+    what: "base stiffness K_b",
+};
 
 /// The model's terms on the slow manifold's chart, `x_b = ẋ_b = 0`, and there the base-row
 /// bias, which is exactly `C̄_br` (velocity coupling, gravity, and the spring preload of the
@@ -113,14 +131,37 @@ fn slow_manifold<const N: usize, const P: usize>(
 }
 
 impl<const N: usize, const P: usize> SlowFast<N, P> {
-    /// Evaluate at `(q, q̇)` with the fast states at zero, for slow control `ū`. `None` if a
-    /// block is not positive definite (a non-finite state).
+    /// The scale of `‖H̄^a‖` the inertias allow, `√(‖M̄_r‖ / ‖M̄_bb‖)` (Frobenius norms):
+    /// what controllability margins and the stabilizer's regularization are judged against.
+    pub fn authority_scale(&self) -> f64 {
+        self.authority_scale
+    }
+
+    /// A decomposition from its parts computed elsewhere (for instance literally, from the
+    /// inverse blocks of eqs. 5–8), with the authority scale taken from the slow mass
+    /// blocks `mass` as [`new`](Self::new) takes it.
+    pub fn from_parts(
+        k_cl: SMatrix<f64, P, P>,
+        h_a: SMatrix<f64, P, N>,
+        slow_manifold: SVector<f64, P>,
+        mass: &MassBlocks<N, P>,
+    ) -> Self {
+        Self {
+            k_cl,
+            h_a,
+            slow_manifold,
+            authority_scale: authority(mass),
+        }
+    }
+
+    /// Evaluate at `(q, q̇)` with the fast states at zero, for slow control `ū`. Errors with
+    /// [`ControlError::Singular`] if a block is not positive definite (a non-finite state).
     pub fn new<M: BaseManipulator<N, P>>(
         model: &M,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
         u_bar: &SVector<f64, N>,
-    ) -> Option<Self> {
+    ) -> Result<Self, ControlError> {
         let (t, c_br) = slow_terms(model, q, qd);
         Self::from_mass(
             &t.mass,
@@ -154,13 +195,13 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         terms: &Terms<N, P>,
         fl: &FeedbackLinearization<N, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Option<Self> {
+    ) -> Result<Self, ControlError> {
         if model.base_translational() {
             let k_b = model.base_stiffness();
             let c_br =
                 terms.base.coupling + terms.base.gravity + terms.base.stiffness - k_b * state.xb;
             let compliance = model.base_compliance();
-            Some(Self::from_factored(
+            Ok(Self::from_factored(
                 &terms.mass,
                 &fl.ldl_bb,
                 &fl.bb_inv_rbt,
@@ -180,8 +221,9 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         c_br: &SVector<f64, P>,
         k_b: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Option<Self> {
-        Self::from_mass(mass, c_br, k_b, &ldlt(k_b)?.inverse(), u_bar)
+    ) -> Result<Self, ControlError> {
+        let compliance = ldlt(k_b).ok_or(K_B_SINGULAR)?.inverse();
+        Self::from_mass(mass, c_br, k_b, &compliance, u_bar)
     }
 
     /// [`from_terms`](Self::from_terms) with the compliance `K_b⁻¹` already known.
@@ -191,10 +233,10 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         k_b: &SMatrix<f64, P, P>,
         compliance: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Option<Self> {
-        let ldl_bb = ldlt(&mass.m_bb)?;
+    ) -> Result<Self, ControlError> {
+        let ldl_bb = ldlt(&mass.m_bb).ok_or(M_BB_SINGULAR)?;
         let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
-        Some(Self::from_factored(
+        Ok(Self::from_factored(
             mass,
             &ldl_bb,
             &bb_inv_rbt,
@@ -220,10 +262,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
             k_cl: ldl_bb.solve(k_b),
             h_a: -bb_inv_rbt,
             slow_manifold: slow_manifold(mass, c_br, compliance, u_bar),
-            // √(‖M_r‖/‖M_bb‖) (Frobenius norms), with two square roots rather than three.
-            authority_scale: (mass.m_r.norm_squared() / mass.m_bb.norm_squared())
-                .sqrt()
-                .sqrt(),
+            authority_scale: authority(mass),
         }
     }
 

@@ -1,7 +1,7 @@
 //! The plant as an ODE: joint torques held over a step (zero-order hold) and a base
 //! excitation `f_d(t)`.
 
-use super::System;
+use crate::integrate::System;
 use crate::model::{BaseManipulator, State};
 use nalgebra::SVector;
 
@@ -55,24 +55,42 @@ where
 }
 
 /// The plant under a continuous state-feedback torque law `τ = law(t, x)` (evaluated at
-/// every right-hand-side call, so the controller acts in continuous time).
+/// every right-hand-side call, so the controller acts in continuous time) and a base
+/// excitation `f_d(t)`.
 #[derive(Debug, Clone, Copy)]
-pub struct ClosedLoop<'a, M, L> {
+pub struct ClosedLoop<'a, M, L, F> {
     /// The plant.
     pub plant: &'a M,
     /// The torque law; return NaN torques when the controller cannot act (the integrator
     /// then stops with a divergence error naming the time and state).
     pub law: L,
+    /// The base excitation force `f_d(t)` of eq. (1).
+    pub excitation: F,
 }
 
-impl<M, L, const N: usize, const P: usize> System<State<N, P>> for ClosedLoop<'_, M, L>
+impl<'a, M, L> ClosedLoop<'a, M, L, fn(f64) -> SVector<f64, 1>> {
+    /// The loop with no base excitation.
+    pub fn unexcited<const P: usize>(
+        plant: &'a M,
+        law: L,
+    ) -> ClosedLoop<'a, M, L, fn(f64) -> SVector<f64, P>> {
+        ClosedLoop {
+            plant,
+            law,
+            excitation: no_excitation::<P>,
+        }
+    }
+}
+
+impl<M, L, F, const N: usize, const P: usize> System<State<N, P>> for ClosedLoop<'_, M, L, F>
 where
     M: BaseManipulator<N, P>,
     L: Fn(f64, &State<N, P>) -> SVector<f64, N>,
+    F: Fn(f64) -> SVector<f64, P>,
 {
     fn derivative(&self, t: f64, x: &State<N, P>, dx: &mut State<N, P>) {
         let tau = (self.law)(t, x);
-        let acc = self.plant.forward_dynamics(x, &tau, &SVector::zeros());
+        let acc = self.plant.forward_dynamics(x, &tau, &(self.excitation)(t));
         *dx = State {
             q: x.qd,
             xb: x.xbd,

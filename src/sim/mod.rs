@@ -1,0 +1,33 @@
+//! The virtual test bed: the plant as an ODE, its steppers, and the sampled closed loop
+//! with base excitation, actuators and sensors, the truth plant apart from the
+//! controller's model.
+//!
+//! ```text
+//!  trajectory ─► controller (its own model, estimator) ─► actuators (delay, saturation,
+//!      ▲              ▲                                      rate limit, lag)
+//!      │          sensors (encoders, base sensor,                 │
+//!      │           rate, accelerometer)                           ▼
+//!      └───────────── truth plant ◄── stepper (RK4) ◄── excitation f_d(t)
+//! ```
+//!
+//! [`simulate`] runs it; [`Testbed`] holds the options, each validated before a run.
+
+mod actuator;
+mod carried;
+mod excitation;
+pub(crate) mod noise;
+mod plant;
+mod sensor;
+mod state;
+mod stepper;
+mod testbed;
+mod trajectory;
+
+pub use actuator::{Actuators, MAX_DELAY};
+pub use carried::{CarriedTrigRk4, REANCHOR};
+pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
+pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
+pub use sensor::Sensors;
+pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
+pub use testbed::{LoopOptions, MAX_SAMPLES, Sample, Testbed, simulate};
+pub use trajectory::Trajectory;

@@ -1,0 +1,259 @@
+//! The sampled-data closed loop as on a real test bed: the controller sampled at a rate
+//! and seeing only the sensors' readings, its command passed through the actuators and
+//! held, the truth plant (which may differ from the controller's model) stepped by its
+//! stepper at a finer step under the base excitation.
+
+use super::actuator::{ActuatorState, Actuators};
+use super::excitation::Excitation;
+use super::sensor::{SensorState, Sensors};
+use super::stepper::{NonFiniteStep, PlantStepper};
+use super::trajectory::Trajectory;
+use crate::control::Controller;
+use crate::error::{ParameterError, SimulationError, check};
+use crate::integrate::{MAX_STEPS, OdeState};
+use crate::model::{BaseManipulator, State, TipKinematics};
+use nalgebra::{SVector, Vector2};
+
+/// Sampling and integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopOptions {
+    /// Controller sample rate (Hz); the command is held between samples.
+    pub sample_rate: f64,
+    /// Largest plant integration step (s); shortened to divide the sample period.
+    pub plant_step: f64,
+    /// Length of the run (s).
+    pub duration: f64,
+}
+
+impl Default for LoopOptions {
+    fn default() -> Self {
+        Self {
+            sample_rate: 1000.0,
+            plant_step: 1e-4,
+            duration: 10.0,
+        }
+    }
+}
+
+/// The most samples a run may record (they are kept in memory).
+pub const MAX_SAMPLES: f64 = 1e8;
+
+impl LoopOptions {
+    /// Check the fields and size the run: `(samples, plant steps per sample, plant step)`.
+    /// Errors name the field; a run of more than [`MAX_SAMPLES`] samples or [`MAX_STEPS`]
+    /// plant steps is refused.
+    pub fn plan(&self) -> Result<(usize, usize, f64), SimulationError> {
+        check::positive("LoopOptions::sample_rate (Hz)", self.sample_rate)?;
+        check::positive("LoopOptions::plant_step (s)", self.plant_step)?;
+        check::positive("LoopOptions::duration (s)", self.duration)?;
+        let period = 1.0 / self.sample_rate;
+        let samples = (self.duration * self.sample_rate).round();
+        if samples > MAX_SAMPLES {
+            return Err(SimulationError::TooManySamples {
+                samples,
+                limit: MAX_SAMPLES,
+            });
+        }
+        if samples < 1.0 {
+            return Err(ParameterError {
+                name: "LoopOptions::duration (s)",
+                value: self.duration,
+                expected: "at least one sample period",
+            }
+            .into());
+        }
+        let substeps = (period / self.plant_step).ceil().max(1.0);
+        if samples * substeps > MAX_STEPS {
+            return Err(SimulationError::TooManySteps {
+                steps: samples * substeps,
+                limit: MAX_STEPS,
+            });
+        }
+        Ok((samples as usize, substeps as usize, period / substeps))
+    }
+}
+
+/// Everything about the loop but the plant, the controller and the reference.
+#[derive(Debug, Clone, Default)]
+pub struct Testbed<const N: usize, const P: usize> {
+    /// Sampling and integration.
+    pub timing: LoopOptions,
+    /// The base excitation `f_d(t)` on the truth plant's base DOF.
+    pub excitation: Excitation<P>,
+    /// The actuators.
+    pub actuators: Actuators<N>,
+    /// The sensors.
+    pub sensors: Sensors,
+}
+
+impl<const N: usize, const P: usize> Testbed<N, P> {
+    /// The ideal loop with the given timing.
+    pub fn ideal(timing: LoopOptions) -> Self {
+        Self {
+            timing,
+            ..Self::default()
+        }
+    }
+
+    /// Check every option (typed error naming it and the value).
+    pub fn validate(&self) -> Result<(), SimulationError> {
+        self.timing.plan()?;
+        self.excitation.validate()?;
+        self.actuators.validate()?;
+        self.sensors.validate()?;
+        Ok(())
+    }
+}
+
+/// One controller sample of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample<const N: usize, const P: usize> {
+    /// Time (s).
+    pub t: f64,
+    /// The truth plant's state.
+    pub state: State<N, P>,
+    /// Desired joint angles.
+    pub q_d: SVector<f64, N>,
+    /// The controller's command `τ_cmd` (N m).
+    pub tau_command: SVector<f64, N>,
+    /// The torque the actuators apply over the next plant step (N m).
+    pub tau: SVector<f64, N>,
+    /// The stabilizer's command `u_f` (rad/s²).
+    pub u_f: SVector<f64, N>,
+    /// The base excitation `f_d(t)`.
+    pub f_d: SVector<f64, P>,
+    /// Tip position (world frame, base motion included; m).
+    pub tip: Vector2<f64>,
+    /// Desired tip position (desired angles on a base at rest at `x_b = 0`; m).
+    pub tip_d: Vector2<f64>,
+}
+
+impl<const N: usize, const P: usize> Sample<N, P> {
+    /// The joint error `e = q_d − q`.
+    pub fn error(&self) -> SVector<f64, N> {
+        self.q_d - self.state.q
+    }
+}
+
+/// Run `controller` (which models `PC ≤ PT` base DOF and sees the first `PC` base
+/// coordinates) on the truth `plant` (stepped by `stepper`) along `trajectory` from `x0`,
+/// in the loop `testbed` describes. The controller is reset first.
+///
+/// Errors: a [`SimulationError::Parameter`] naming an invalid option, before anything
+/// runs; [`SimulationError::TooManySamples`] or [`SimulationError::TooManySteps`] for a
+/// run too long for its steps; [`SimulationError::Control`] when the controller gives no
+/// command; [`SimulationError::Diverged`] naming the time and state when the state stops
+/// being finite. Allocates the record and the delay line once, nothing per step.
+pub fn simulate<M, S, C, T, const N: usize, const PT: usize, const PC: usize>(
+    plant: &M,
+    stepper: &mut S,
+    controller: &mut C,
+    trajectory: &T,
+    x0: State<N, PT>,
+    testbed: &Testbed<N, PT>,
+) -> Result<Vec<Sample<N, PT>>, SimulationError>
+where
+    M: BaseManipulator<N, PT> + TipKinematics<N, PT>,
+    S: PlantStepper<M, N, PT>,
+    C: Controller<N, PC> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+{
+    const {
+        assert!(
+            PC <= PT,
+            "the controller models more base DOF than the plant has"
+        )
+    };
+    testbed.validate()?;
+    let (n_samples, substeps, h) = testbed.timing.plan()?;
+    let period = 1.0 / testbed.timing.sample_rate;
+    if !x0.is_finite() {
+        return Err(diverged(0.0, &x0, &x0));
+    }
+    let excitation = &testbed.excitation;
+    let f_d = |t: f64| excitation.force(t);
+    let mut actuators = ActuatorState::new(&testbed.actuators, h);
+    let dynamic = testbed.actuators.dynamic();
+    let mut sensors = SensorState::new(&testbed.sensors);
+    controller.reset();
+    let mut samples = Vec::with_capacity(n_samples + 1);
+    let mut x = x0;
+    // The desired tip is redone only when the desired angles change, bit for bit (between
+    // the switches of a step reference they do not).
+    let mut desired: Option<(SVector<f64, N>, Vector2<f64>)> = None;
+    for k in 0..=n_samples {
+        let t = k as f64 * period;
+        let force = f_d(t);
+        let measured = sensors.measure::<N, PT, PC>(&x, || {
+            plant
+                .forward_dynamics(&x, &actuators.applied(), &force)
+                .xbdd
+        });
+        let reference = trajectory.at(t);
+        let out = controller
+            .control(t, &measured, &reference)
+            .map_err(|error| SimulationError::Control { time: t, error })?;
+        let target = actuators.command(&out.tau);
+        let tip_d = match desired {
+            Some((q_d, tip)) if same_bits(&q_d, &reference.q) => tip,
+            _ => {
+                let tip = plant
+                    .tip(&State::at_rest(reference.q, SVector::zeros()))
+                    .position;
+                desired = Some((reference.q, tip));
+                tip
+            }
+        };
+        let applied = if dynamic { actuators.advance() } else { target };
+        samples.push(Sample {
+            t,
+            state: x,
+            q_d: reference.q,
+            tau_command: out.tau,
+            tau: applied,
+            u_f: out.u_f,
+            f_d: force,
+            tip: plant.tip(&x).position,
+            tip_d,
+        });
+        if k == n_samples {
+            break;
+        }
+        let step = |x: &mut State<N, PT>, stepper: &mut S, t0: f64, tau: &SVector<f64, N>, n| {
+            stepper
+                .steps(plant, x, t0, tau, &f_d, h, n)
+                .map_err(|stop: NonFiniteStep<N, PT>| {
+                    diverged(t0 + (stop.step + 1) as f64 * h, &stop.last_finite, x)
+                })
+        };
+        if dynamic {
+            step(&mut x, stepper, t, &applied, 1)?;
+            for i in 1..substeps {
+                let tau = actuators.advance();
+                step(&mut x, stepper, t + i as f64 * h, &tau, 1)?;
+            }
+        } else {
+            step(&mut x, stepper, t, &applied, substeps)?;
+        }
+    }
+    Ok(samples)
+}
+
+/// `a` and `b` hold the same numbers bit for bit.
+fn same_bits<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(u, v)| u.to_bits() == v.to_bits())
+}
+
+fn diverged<const N: usize, const P: usize>(
+    t: f64,
+    last: &State<N, P>,
+    x: &State<N, P>,
+) -> SimulationError {
+    SimulationError::Diverged {
+        time: t,
+        last_finite_state: last.to_vec(),
+        state: x.to_vec(),
+    }
+}
