@@ -129,3 +129,64 @@ fn hot_paths_allocate_nothing() {
     // The counter does count: a Vec allocates.
     assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))) > 0);
 }
+
+/// The test-bed loop with every option on (a 2-DOF truth plant under a 1-DOF model, a
+/// random base excitation, lag, delay, saturation and rate limit, noisy quantized sensors
+/// with an accelerometer, the base rate estimated): the allocations of a run do not grow
+/// with its length, so a loop step allocates nothing (the record and the delay line are
+/// allocated once).
+#[test]
+fn a_test_bed_loop_step_allocates_nothing() {
+    use basedamp::control::{Estimated, FilteredDifference};
+    use basedamp::experiments::{PaperExperiment, Rocking, StepPulse};
+    use basedamp::sim::{Actuators, Excitation, LoopOptions, Sensors, Spectrum, Testbed, simulate};
+    use nalgebra::SVector;
+    let e = PaperExperiment::default();
+    let truth = e.rocking_plant(&Rocking::default()).unwrap();
+    let model = SeedPaper::default().closed_form().unwrap();
+    let sea = Spectrum::Jonswap {
+        hs: 0.02,
+        tp: 2.0,
+        gamma: 3.3,
+    };
+    let testbed = |duration| Testbed::<2, 2> {
+        timing: LoopOptions {
+            duration,
+            ..LoopOptions::default()
+        },
+        excitation: Excitation::random(&sea, SVector::<f64, 2>::new(200.0, 5.0), 64, 3).unwrap(),
+        actuators: Actuators {
+            lag: SVector::repeat(0.01),
+            delay: 2,
+            torque_limit: SVector::repeat(5.0),
+            rate_limit: SVector::repeat(500.0),
+        },
+        sensors: Sensors {
+            encoder_resolution: Some(1e-3),
+            encoder_noise: 1e-4,
+            joint_rate_noise: 1e-3,
+            base_noise: 1e-4,
+            base_bias: 1e-5,
+            base_rate: None,
+            accelerometer: Some(1e-2),
+            seed: 5,
+        },
+    };
+    let traj = StepPulse::paper(SVector::zeros());
+    let x0 = State::<2, 2>::at_rest(Vector2::zeros(), SVector::zeros());
+    let count = |duration| {
+        let mut ctrl = Estimated::new(
+            CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3)),
+            FilteredDifference::<1>::new(60.0).unwrap(),
+        );
+        let tb = testbed(duration);
+        let mut stepper = basedamp::sim::Rk4Stepper;
+        allocations_in(|| {
+            let run = simulate(&truth, &mut stepper, &mut ctrl, &traj, x0, &tb).unwrap();
+            assert_eq!(run.len(), (duration * 1000.0).round() as usize + 1);
+        })
+    };
+    let (short, long) = (count(0.1), count(2.0));
+    assert_eq!(short, long, "{short} allocations in 0.1 s, {long} in 2 s");
+    assert!(short <= 3, "{short} allocations per run");
+}

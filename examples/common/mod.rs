@@ -43,7 +43,7 @@ options (defaults reproduce the paper's setting; each checked before the run):
   --sea HS,TP             JONSWAP sea-state base force (gamma 3.3, 200 N per m of wave;
                           significant height m, peak period s; 256 components, --seed)
  presets
-  --testbed               10 ms lag + one-sample delay, joint friction 0.01,0.02, base rate
+  --testbed               10 ms lag + one-sample delay, joint friction 0.002,0.005, base rate
                           from the filtered difference of a 0.1 mm-noise displacement
                           sensor, 4096-count encoders
  output
@@ -81,21 +81,6 @@ fn pair_of(v: Option<String>, flag: &str) -> Result<(f64, f64), String> {
         number(Some(a.trim().into()), flag)?,
         number(Some(b.trim().into()), flag)?,
     ))
-}
-
-/// The `--testbed` preset's imperfections.
-pub fn testbed_preset(e: &mut PaperExperiment) {
-    e.actuators.lag = SVector::repeat(0.01);
-    e.actuators.delay = 1;
-    e.friction = Some(JointFriction {
-        viscous: 0.01,
-        coulomb: 0.02,
-        sharpness: 100.0,
-    });
-    e.sensors.base_noise = 1e-4;
-    e.sensors.base_rate = None;
-    e.sensors.encoder_resolution = Some(std::f64::consts::TAU / 4096.0);
-    e.base_rate = BaseRate::FilteredDifference { cutoff: 60.0 };
 }
 
 pub fn parse(name: &str) -> Result<Option<Cli>, String> {
@@ -157,7 +142,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
             }
             "--sine" => sine = Some(pair_of(it.next(), &a)?),
             "--sea" => sea = Some(pair_of(it.next(), &a)?),
-            "--testbed" => testbed_preset(&mut e),
+            "--testbed" => e = e.with_testbed(),
             "--out" => out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
             other => return Err(format!("unknown option {other}")),
         }

@@ -9,6 +9,7 @@ mod pd;
 pub mod riccati;
 mod stabilizer;
 
+pub use crate::error::ControlError;
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
 pub use estimate::{BaseEstimator, Estimated, FilteredDifference};
@@ -16,7 +17,6 @@ pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 
-use crate::error::ControlError;
 use crate::model::State;
 use nalgebra::SVector;
 

@@ -11,6 +11,9 @@
 //!   their ratio is the ratio of their RMS values (the paper's 0.632 → 0.382).
 //! - **Normalized RMS tip error** (circle): the RMS of the world-frame distance between tip
 //!   and desired tip, divided by the circle's radius (the paper's 0.447 → 0.155).
+//! - **Overshoot** of a joint on a step reference: after each switch, the largest excursion
+//!   of the joint past its new desired angle, as a percentage of the switch's jump; the
+//!   largest over the switches (the paper's Fig. 9 shows link 1 overshooting).
 //! - **Reduction**: `1 − with/without`, in percent.
 
 use crate::sim::Sample;
@@ -85,6 +88,49 @@ pub fn normalized_tip_error<const N: usize, const P: usize>(
     radius: f64,
 ) -> f64 {
     rms(s.iter().map(|x| (x.tip - x.tip_d).norm())) / radius
+}
+
+/// RMS world-frame tip error over `[t0, t1]` divided by `radius` (the circle's travel
+/// window, where the reference moves).
+pub fn normalized_tip_error_over<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    radius: f64,
+    (t0, t1): (f64, f64),
+) -> f64 {
+    rms(window(s, t0, t1).map(|x| (x.tip - x.tip_d).norm())) / radius
+}
+
+/// Peak overshoot of `joint` (percent of each jump; definition in the module docs), over
+/// the reference switches `switches` (times at which `q_d` jumps; a switch with no jump is
+/// skipped). Zero if the joint never passes its target.
+pub fn overshoot<const N: usize, const P: usize>(
+    s: &[Sample<N, P>],
+    joint: usize,
+    switches: &[f64],
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (k, &t_switch) in switches.iter().enumerate() {
+        let end = switches.get(k + 1).copied().unwrap_or(f64::INFINITY);
+        let mut pulse = s
+            .iter()
+            .filter(|x| x.t >= t_switch - 1e-12 && x.t < end - 1e-12);
+        let Some(first) = pulse.next() else { continue };
+        let before = s
+            .iter()
+            .rev()
+            .find(|x| x.t < t_switch - 1e-12)
+            .map_or(first.state.q[joint], |x| x.q_d[joint]);
+        let jump = first.q_d[joint] - before;
+        if jump.abs() < 1e-12 {
+            continue;
+        }
+        let past = pulse
+            .chain(std::iter::once(first))
+            .map(|x| (x.state.q[joint] - x.q_d[joint]) / jump)
+            .fold(0.0, f64::max);
+        worst = worst.max(100.0 * past);
+    }
+    worst
 }
 
 /// `1 − with/without` in percent.

@@ -5,28 +5,37 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
-/// Write a run as CSV: `t, q…, q_d…, e…, x_b…, ẋ_b…, τ…, u_f…, tip_x, tip_y, tip_d_x, tip_d_y`.
+/// Write a run as CSV, one row per sample, with a header naming each column and its unit:
+/// `t (s)`, joint angles `q`, desired angles `q_d`, errors `e` (rad), base coordinates
+/// `x_b` and rates `xd_b` (SI: m, m/s for translations; rad, rad/s for rotations), the
+/// controller's command `tau_cmd` and the applied torque `tau` (N m), the stabilizer's
+/// `u_f` (rad/s²), the base excitation `f_d` (N or N m), and the tip and desired tip
+/// (m, world frame).
 pub fn write_csv<const N: usize, const P: usize>(
     path: &Path,
     samples: &[Sample<N, P>],
 ) -> io::Result<()> {
-    let mut s = String::from("t");
+    std::fs::write(path, csv(samples))
+}
+
+/// The CSV text [`write_csv`] writes.
+pub fn csv<const N: usize, const P: usize>(samples: &[Sample<N, P>]) -> String {
+    let mut s = String::from("t (s)");
+    let columns = |s: &mut String, name: &str, count: usize, unit: &str| {
+        for i in 1..=count {
+            let _ = write!(s, ",{name}{i} ({unit})");
+        }
+    };
     for name in ["q", "q_d", "e"] {
-        for i in 1..=N {
-            let _ = write!(s, ",{name}{i}");
-        }
+        columns(&mut s, name, N, "rad");
     }
-    for name in ["x_b", "xd_b"] {
-        for j in 1..=P {
-            let _ = write!(s, ",{name}{j}");
-        }
-    }
-    for name in ["tau", "u_f"] {
-        for i in 1..=N {
-            let _ = write!(s, ",{name}{i}");
-        }
-    }
-    s.push_str(",tip_x,tip_y,tip_d_x,tip_d_y\n");
+    columns(&mut s, "x_b", P, "m|rad");
+    columns(&mut s, "xd_b", P, "m/s|rad/s");
+    columns(&mut s, "tau_cmd", N, "N m");
+    columns(&mut s, "tau", N, "N m");
+    columns(&mut s, "u_f", N, "rad/s^2");
+    columns(&mut s, "f_d", P, "N|N m");
+    s.push_str(",tip_x (m),tip_y (m),tip_d_x (m),tip_d_y (m)\n");
     for x in samples {
         let _ = write!(s, "{}", x.t);
         let e = x.error();
@@ -38,8 +47,10 @@ pub fn write_csv<const N: usize, const P: usize>(
             .chain(e.iter())
             .chain(x.state.xb.iter())
             .chain(x.state.xbd.iter())
+            .chain(x.tau_command.iter())
             .chain(x.tau.iter())
             .chain(x.u_f.iter())
+            .chain(x.f_d.iter())
         {
             let _ = write!(s, ",{v:e}");
         }
@@ -49,7 +60,7 @@ pub fn write_csv<const N: usize, const P: usize>(
             x.tip.x, x.tip.y, x.tip_d.x, x.tip_d.y
         );
     }
-    std::fs::write(path, s)
+    s
 }
 
 /// One data series of a chart.
@@ -105,8 +116,13 @@ pub fn svg(panels: &[Panel]) -> String {
     s
 }
 
+/// At most about six round ticks in `[lo, hi]`, counted by index so that a span near the
+/// floating-point resolution of its ends cannot loop (the caller widens such spans).
 fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = (hi - lo).max(1e-300);
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return Vec::new();
+    }
     let raw = span / 5.0;
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
@@ -114,13 +130,24 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
         .map(|m| m * mag)
         .find(|s| span / s <= 6.0)
         .unwrap_or(10.0 * mag);
-    let mut t = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    while t <= hi + 1e-9 * step {
-        out.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
-        t += step;
+    let first = (lo / step).ceil();
+    (0..8)
+        .map(|k| (first + k as f64) * step)
+        .take_while(|t| *t <= hi + 1e-9 * step)
+        .map(|t| if t.abs() < 1e-12 * step { 0.0 } else { t })
+        .collect()
+}
+
+/// `(lo, hi)` widened to a span the axis can show: at least 1e-9 of the ends' magnitude
+/// (and of 1), centred where it was.
+fn usable_range(lo: f64, hi: f64) -> (f64, f64) {
+    let min_span = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
+    if hi - lo >= min_span {
+        (lo, hi)
+    } else {
+        let c = 0.5 * (lo + hi);
+        (c - min_span, c + min_span)
     }
-    out
 }
 
 fn panel(s: &mut String, p: &Panel, top: f64) {
@@ -152,6 +179,8 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
         y0 -= 1.0;
         y1 += 1.0;
     }
+    (x0, x1) = usable_range(x0, x1);
+    (y0, y1) = usable_range(y0, y1);
     let pad = 0.05 * (y1 - y0);
     y0 -= pad;
     y1 += pad;
@@ -212,6 +241,9 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
         top + MT + ph / 2.0,
         p.y_label
     );
+    // The legend's box, drawn after the curves so that it never hides behind them, with a
+    // translucent white background so that it never hides a curve entirely.
+    let mut legend = String::new();
     for (k, se) in p.series.iter().enumerate() {
         let path: Vec<String> = pts(se)
             .iter()
@@ -226,7 +258,7 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
         );
         let ly = top + MT + 14.0 + 16.0 * k as f64;
         let _ = writeln!(
-            s,
+            legend,
             r#"<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="2" stroke-dasharray="{4}"/><text x="{5}" y="{6}">{7}</text>"#,
             ML + pw - 170.0,
             ly,
@@ -238,6 +270,16 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
             se.label
         );
     }
+    if !p.series.is_empty() {
+        let _ = writeln!(
+            s,
+            r##"<rect x="{}" y="{}" width="165" height="{}" fill="white" fill-opacity="0.85" stroke="#999"/>"##,
+            ML + pw - 175.0,
+            top + MT + 4.0,
+            16.0 * p.series.len() as f64 + 4.0
+        );
+    }
+    s.push_str(&legend);
 }
 
 fn fmt_tick(t: f64) -> String {

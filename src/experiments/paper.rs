@@ -4,7 +4,8 @@
 
 use super::ExperimentError;
 use super::metrics::{
-    base_peak, base_rms, normalized_base_rms, normalized_tip_error, reduction, steady_state_error,
+    base_peak, base_rms, normalized_base_rms, normalized_tip_error, normalized_tip_error_over,
+    overshoot, reduction, steady_state_error,
 };
 use super::trajectory::{JointSweep, StepPulse};
 use crate::control::{
@@ -156,7 +157,7 @@ pub struct MetricRow {
     pub without: f64,
     /// With the stabilizer.
     pub with: f64,
-    /// The paper's figures: without, with, reduction (%).
+    /// The paper's figures: without, with, reduction (%); NaN where the paper gives none.
     pub paper: (f64, f64, f64),
 }
 
@@ -186,15 +187,17 @@ impl Report {
             "metric", "without", "with", "reduct.", "paper (w/o → with, %)"
         );
         for r in &self.rows {
+            let paper = if r.paper.0.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{:.3e} → {:.3e}, {:.1}%", r.paper.0, r.paper.1, r.paper.2)
+            };
             s += &format!(
-                "{:<46} {:>11.3e} {:>11.3e} {:>7.1}%   {:.3e} → {:.3e}, {:.1}%\n",
+                "{:<46} {:>11.3e} {:>11.3e} {:>7.1}%   {paper}\n",
                 r.name,
                 r.without,
                 r.with,
                 r.reduction(),
-                r.paper.0,
-                r.paper.1,
-                r.paper.2
             );
         }
         s
@@ -202,6 +205,35 @@ impl Report {
 }
 
 impl PaperExperiment {
+    /// The test-bed preset: 10 ms actuator lag on both joints plus a one-sample
+    /// computation delay, joint friction (0.002 N m s/rad viscous, 0.005 N m Coulomb: 3% of
+    /// link 2's largest gravity torque), the
+    /// base rate estimated by the filtered difference (60 rad/s) of a base displacement
+    /// sensor with 0.1 mm noise (no rate sensor), and 4096-count encoders. Either
+    /// structure.
+    pub fn with_testbed(self) -> Self {
+        Self {
+            actuators: Actuators {
+                lag: SVector::repeat(0.01),
+                delay: 1,
+                ..self.actuators
+            },
+            friction: Some(JointFriction {
+                viscous: 0.002,
+                coulomb: 0.005,
+                sharpness: 100.0,
+            }),
+            sensors: Sensors {
+                base_noise: 1e-4,
+                base_rate: None,
+                encoder_resolution: Some(std::f64::consts::TAU / 4096.0),
+                ..self.sensors
+            },
+            base_rate: BaseRate::FilteredDifference { cutoff: 60.0 },
+            ..self
+        }
+    }
+
     /// The plant being simulated, in the closed form of Appendix A (the same dynamics as
     /// [`SeedPaper::build`]'s general chain, about three times cheaper to evaluate).
     pub fn build_plant(&self) -> Result<AppendixA, ExperimentError> {
@@ -491,6 +523,12 @@ impl PaperExperiment {
                 with: normalized_base_rms(&with, 0, peak),
                 paper: (0.632, 0.382, 40.0),
             },
+            MetricRow {
+                name: "link-1 overshoot, largest over the pulses (%)",
+                without: overshoot(&without, 0, &switches),
+                with: overshoot(&with, 0, &switches),
+                paper: (f64::NAN, f64::NAN, f64::NAN),
+            },
         ];
         Ok(Report {
             without,
@@ -512,12 +550,21 @@ impl PaperExperiment {
         let without = self.run(&tracking, &traj, x0, 4.0, false)?;
         let with = self.run(&tracking, &traj, x0, 4.0, true)?;
         let radius = self.plant.a1 + self.plant.a2;
-        let rows = vec![MetricRow {
-            name: "normalized rms tip tracking error",
-            without: normalized_tip_error(&without, radius),
-            with: normalized_tip_error(&with, radius),
-            paper: (0.447, 0.155, 65.3),
-        }];
+        let travel = (0.0, traj.duration);
+        let rows = vec![
+            MetricRow {
+                name: "normalized rms tip tracking error",
+                without: normalized_tip_error(&without, radius),
+                with: normalized_tip_error(&with, radius),
+                paper: (0.447, 0.155, 65.3),
+            },
+            MetricRow {
+                name: "the same over the travel, 0–3 s",
+                without: normalized_tip_error_over(&without, radius, travel),
+                with: normalized_tip_error_over(&with, radius, travel),
+                paper: (f64::NAN, f64::NAN, f64::NAN),
+            },
+        ];
         Ok(Report {
             without,
             with,
