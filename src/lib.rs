@@ -7,6 +7,7 @@ pub mod experiments;
 pub mod fuzzy;
 pub mod integrate;
 pub mod inverse;
+pub mod linalg;
 pub mod model;
 pub mod perturbation;
 

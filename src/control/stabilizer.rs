@@ -2,8 +2,8 @@
 //! PD law on the fast subsystem `η̈ = −K̄^cl η + H̄^a u_f`, with `η = x_b − x̄_b` the base's
 //! distance from the slow manifold and `η̇ = ẋ_b` (`ζ₁ = η/ε²`, `ζ₂ = ẋ_b/ε`).
 
-use super::riccati::{RiccatiError, lqr};
-use crate::model::ldlt;
+use crate::linalg::care_internal::{care_gain, care_with_authority};
+use crate::linalg::{RiccatiError, ldlt, sqrtm_positive};
 use crate::perturbation::SlowFast;
 use nalgebra::{DMatrix, SMatrix, SVector};
 
@@ -92,9 +92,25 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     }
 
     /// An LQR gain on the fast subsystem of `sf` (physical time) with `weights`.
+    ///
+    /// Stabilizability is judged against what the inertias allow
+    /// ([`SlowFast::authority_scale`]), not against `H̄^a` itself: where the arm loses
+    /// authority over the base (the paper's arm hanging straight down), `H̄^a` is rounding
+    /// noise, and a structural test would accept it and return a gain of order 1e18.
+    /// Errors: the CARE's ([`crate::linalg::care`]), [`RiccatiError::NotStabilizable`] there.
     pub fn lqr(sf: &SlowFast<N, P>, weights: &LqrWeights) -> Result<Self, RiccatiError> {
         let (a, b) = sf.fast_system();
-        let (k, _) = lqr(&a, &b, &weights.q, &weights.r)?;
+        // The authority scale in the units of B R^-½: ‖R^-½‖₂ = 1/√λ_min(R).
+        // (Only for valid R; the CARE names what is wrong with any other.)
+        let r = &weights.r;
+        let r_min = if r.is_square() && r.nrows() > 0 && r.iter().all(|v| v.is_finite()) {
+            r.clone().symmetric_eigenvalues().min()
+        } else {
+            1.0
+        };
+        let b_scale = sf.authority_scale / r_min.max(f64::MIN_POSITIVE).sqrt();
+        let x = care_with_authority(&a, &b, &weights.q, &weights.r, b_scale)?;
+        let k = care_gain(&b, &weights.r, &x)?;
         let kp = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, j)]);
         let kd = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, P + j)]);
         Ok(Self::with_gain(FastGain::Fixed { kp, kd }))
@@ -115,7 +131,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
                 self.pseudo_inverse_apply(sf, &v)
             }
             FastGain::Damping { zeta } => {
-                let v = -(sqrt_stiffness(&sf.k_cl) * eta_dot) * (2.0 * zeta);
+                let v = -(sqrtm_positive(&sf.k_cl) * eta_dot) * (2.0 * zeta);
                 self.pseudo_inverse_apply(sf, &v)
             }
             FastGain::Fixed { kp, kd } => -(kp * eta + kd * eta_dot),
@@ -142,43 +158,6 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     }
 }
 
-/// The principal square root of `K^cl = M_bb⁻¹ K_b` (real positive eigenvalues). `P = 1`
-/// takes the scalar root; `P = 2` the closed form `√A = (A + √det A · I) / √(tr A + 2√det A)`;
-/// larger `P` the Denman–Beavers iteration, started from the trace-scaled matrix so that
-/// it converges in a handful of iterations, stopped once an update no longer changes the
-/// iterate beyond rounding.
-fn sqrt_stiffness<const P: usize>(k: &SMatrix<f64, P, P>) -> SMatrix<f64, P, P> {
-    if P == 1 {
-        return k.map(f64::sqrt);
-    }
-    if P == 2 {
-        let d = (k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)])
-            .max(0.0)
-            .sqrt();
-        let t = (k.trace() + 2.0 * d).sqrt();
-        return (k + SMatrix::<f64, P, P>::identity() * d) / t;
-    }
-    let scale = k.trace() / P as f64;
-    let mut y = k / scale;
-    let mut z = SMatrix::<f64, P, P>::identity();
-    let mut last_change = f64::INFINITY;
-    for _ in 0..20 {
-        let (Some(y_inv), Some(z_inv)) = (y.try_inverse(), z.try_inverse()) else {
-            break;
-        };
-        let y_next = (y + z_inv) * 0.5;
-        z = (z + y_inv) * 0.5;
-        let change = (y_next - y).amax();
-        y = y_next;
-        // Quadratic convergence: stop at rounding level, or when rounding stalls it.
-        if change <= 1e-13 * y.amax() || change >= last_change {
-            break;
-        }
-        last_change = change;
-    }
-    y * scale.sqrt()
-}
-
 /// LQR weights on the fast subsystem: `∫ [η; η̇]ᵀ Q [η; η̇] + u_fᵀ R u_f dt`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LqrWeights {
@@ -195,8 +174,12 @@ impl LqrWeights {
     /// `R_v = (H Hᵀ)⁻¹`; weighting only the base rate with `Q₂ = 4ζ² sym(R_v K^cl)` gives, for
     /// `P = 1` exactly (by the symmetric root locus `(s² + k)² − (Q₂/R_v) s² = 0`), closed-loop
     /// poles at the open-loop natural frequency with damping ratio `zeta`; for `P > 1` it is
-    /// exact when the modes decouple and close otherwise. Falls back to `R_v = I / λ²` where
-    /// `H Hᵀ` is singular.
+    /// exact when the modes decouple and close otherwise. For `P > 1`, `sym(R_v K^cl)` can be
+    /// indefinite (the CARE accepts a symmetric indefinite `Q` and still verifies a
+    /// stabilizing closed loop); the positive semidefinite alternatives tried (`Sᵀ R_v S` with
+    /// `S = √K^cl`, or the clamped symmetric part) overdamp coupled modes to real poles.
+    /// Falls back to `R_v = 1e6 I` where `H Hᵀ` is singular (then [`Stabilizer::lqr`]
+    /// reports the lost authority).
     pub fn damping<const N: usize, const P: usize>(sf: &SlowFast<N, P>, zeta: f64) -> Self {
         let hht = sf.h_a * sf.h_a.transpose();
         let r_v = hht
