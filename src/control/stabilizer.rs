@@ -2,10 +2,14 @@
 //! PD law on the fast subsystem `η̈ = −K̄^cl η + H̄^a u_f`, with `η = x_b − x̄_b` the base's
 //! distance from the slow manifold and `η̇ = ẋ_b` (`ζ₁ = η/ε²`, `ζ₂ = ẋ_b/ε`).
 
+use crate::error::{ParameterError, check};
 use crate::linalg::care_internal::{care_gain, care_with_authority};
-use crate::linalg::{RiccatiError, ldlt, sqrtm_positive};
+use crate::linalg::{RiccatiError, ldlt, sqrtm_positive, symmetric_eigenvalues};
 use crate::perturbation::SlowFast;
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{Complex, DMatrix, SMatrix, SVector};
+
+/// The default [`Stabilizer::regularization`].
+const DEFAULT_REGULARIZATION: f64 = 0.05;
 
 /// How the fast gain `K` is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,12 +49,22 @@ pub enum FastGain<const N: usize, const P: usize> {
 pub struct Stabilizer<const N: usize, const P: usize> {
     /// The gain law.
     pub gain: FastGain<N, P>,
-    /// Relative damping `ρ` of the pseudo-inverse `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by the
-    /// rescheduled gains, with `λ = ρ · SlowFast::authority_scale` (the largest `‖H̄^a‖` the
-    /// inertias allow). Where the arm loses authority over the base (`σ_min(H̄^a) → 0`:
-    /// `N < P`, or a posture where `M_rb` loses rank, such as the paper's arm pointing
-    /// straight up or down) it bounds the command by `|v| / 2λ` instead of letting it blow
-    /// up; elsewhere it costs a fraction `≈ (λ/σ)²` of the damping. Default 0.1.
+    /// Relative damping `ρ` of the damped pseudo-inverse `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by
+    /// the rescheduled gains, with a damping factor `λ` that depends on the posture through
+    /// `σ = σ_min(H̄^a)` (damped least squares with a variable damping factor). With
+    /// `λ_max = ρ · SlowFast::authority_scale` (the largest `‖H̄^a‖` the inertias allow):
+    /// `λ = λ_max` for `σ ≤ λ_max`, `λ² = σ (2λ_max − σ)` up to `σ = 2λ_max`, and `λ = 0`
+    /// beyond ([`damping_factor`](Self::damping_factor)).
+    ///
+    /// Why this profile: where the arm loses authority over the base (`σ → 0`: `N < P`, or a
+    /// posture where `M_rb` loses rank, such as the paper's arm pointing straight up or
+    /// down) the command stays bounded by `|v| / 2λ_max`, the bound of a constant `λ_max`;
+    /// it is the smallest damping that keeps that bound (the gain `σ/(σ² + λ²)` equals
+    /// `1/2λ_max` on the transition), and wherever `σ ≥ 2λ_max` the requested poles are met
+    /// exactly. A constant `λ` would instead cost a fraction `≈ (λ/σ)²` of the damping at
+    /// every posture. `0` gives the plain pseudo-inverse. Default 0.05: on the Table 1 plant
+    /// (`σ/authority_scale` up to 0.35) exact wherever `σ ≥ 0.1 · authority_scale`, that is
+    /// away from about ±16° of the vertical with the arm straight.
     pub regularization: f64,
     /// Bound on `‖u_f‖∞` (rad/s²); the command is scaled down to meet it.
     pub max_command: f64,
@@ -81,14 +95,58 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         Self::with_gain(FastGain::PolePlacement { omega, zeta })
     }
 
-    /// A gain with the default regularization (1e-3) and no command bound.
+    /// A gain with the default regularization (0.05, see
+    /// [`regularization`](Self::regularization)), no command bound and the paper's rate.
     pub fn with_gain(gain: FastGain<N, P>) -> Self {
         Self {
             gain,
-            regularization: 0.1,
+            regularization: DEFAULT_REGULARIZATION,
             max_command: f64::INFINITY,
             relative_rate: false,
         }
+    }
+
+    /// [`damping`](Self::damping), validated ([`validate`](Self::validate)).
+    pub fn try_damping(zeta: f64) -> Result<Self, ParameterError> {
+        Self::try_with_gain(FastGain::Damping { zeta })
+    }
+
+    /// [`pole_placement`](Self::pole_placement), validated.
+    pub fn try_pole_placement(omega: f64, zeta: f64) -> Result<Self, ParameterError> {
+        Self::try_with_gain(FastGain::PolePlacement { omega, zeta })
+    }
+
+    /// [`with_gain`](Self::with_gain), validated.
+    pub fn try_with_gain(gain: FastGain<N, P>) -> Result<Self, ParameterError> {
+        let s = Self::with_gain(gain);
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check every setting, naming the first invalid one: damping ratios finite and `≥ 0`
+    /// (a negative one destabilizes), the pole-placement frequency finite and `> 0`, fixed
+    /// gains finite, the regularization finite and `≥ 0` (NaN would silently zero the
+    /// command), the command bound `> 0` or `+∞` (a negative one flips the command's sign).
+    /// Fields are public, so a stabilizer assembled by hand should be checked with this
+    /// before use; the infallible constructors do not check their arguments.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        match self.gain {
+            FastGain::Off => {}
+            FastGain::Damping { zeta } => {
+                check::non_negative("FastGain::Damping::zeta", zeta)?;
+            }
+            FastGain::PolePlacement { omega, zeta } => {
+                check::positive("FastGain::PolePlacement::omega", omega)?;
+                check::non_negative("FastGain::PolePlacement::zeta", zeta)?;
+            }
+            FastGain::Fixed { kp, kd } => {
+                check::all_finite("FastGain::Fixed::kp", kp.iter())?;
+                check::all_finite("FastGain::Fixed::kd", kd.iter())?;
+            }
+        }
+        check::non_negative("Stabilizer::regularization", self.regularization)?;
+        check::positive_or_infinite("Stabilizer::max_command", self.max_command)?;
+        Ok(())
     }
 
     /// An LQR gain on the fast subsystem of `sf` (physical time) with `weights`.
@@ -111,6 +169,13 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         let b_scale = sf.authority_scale / r_min.max(f64::MIN_POSITIVE).sqrt();
         let x = care_with_authority(&a, &b, &weights.q, &weights.r, b_scale)?;
         let k = care_gain(&b, &weights.r, &x)?;
+        if let Some(v) = k.iter().find(|v| !v.is_finite()) {
+            return Err(RiccatiError::VerificationFailed {
+                what: "LQR gain entry",
+                value: *v,
+                limit: f64::MAX,
+            });
+        }
         let kp = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, j)]);
         let kd = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, P + j)]);
         Ok(Self::with_gain(FastGain::Fixed { kp, kd }))
@@ -124,8 +189,24 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         eta: &SVector<f64, P>,
         eta_dot: &SVector<f64, P>,
     ) -> SVector<f64, N> {
-        let u = match self.gain {
-            FastGain::Off => return SVector::zeros(),
+        let u = self.linear_command(sf, eta, eta_dot);
+        let peak = u.amax();
+        if peak > self.max_command {
+            u * (self.max_command / peak)
+        } else {
+            u
+        }
+    }
+
+    /// The command before the bound `max_command`: linear in `(η, η̇)`.
+    fn linear_command(
+        &self,
+        sf: &SlowFast<N, P>,
+        eta: &SVector<f64, P>,
+        eta_dot: &SVector<f64, P>,
+    ) -> SVector<f64, N> {
+        match self.gain {
+            FastGain::Off => SVector::zeros(),
             FastGain::PolePlacement { omega, zeta } => {
                 let v = sf.k_cl * eta - eta * (omega * omega) - eta_dot * (2.0 * zeta * omega);
                 self.pseudo_inverse_apply(sf, &v)
@@ -135,21 +216,88 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
                 self.pseudo_inverse_apply(sf, &v)
             }
             FastGain::Fixed { kp, kd } => -(kp * eta + kd * eta_dot),
-        };
-        let peak = u.amax();
-        if peak > self.max_command {
-            u * (self.max_command / peak)
-        } else {
-            u
         }
     }
 
-    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v` with `λ = ρ · authority_scale`.
+    /// The damping factor `λ` of the pseudo-inverse at `sf`'s posture (see
+    /// [`regularization`](Self::regularization)). Allocates nothing.
+    #[must_use]
+    pub fn damping_factor(&self, sf: &SlowFast<N, P>) -> f64 {
+        let hht = sf.h_a * sf.h_a.transpose();
+        self.damping_factor_squared(sf, &hht).sqrt()
+    }
+
+    /// `λ²` from `H Hᵀ`: `λ_max²` up to `σ = λ_max`, `σ (2λ_max − σ)` up to `2λ_max`, then 0.
+    fn damping_factor_squared(&self, sf: &SlowFast<N, P>, hht: &SMatrix<f64, P, P>) -> f64 {
+        let lambda_max = self.regularization * sf.authority_scale;
+        if lambda_max == 0.0 {
+            return 0.0;
+        }
+        // Gershgorin: every eigenvalue of H Hᵀ is at least min_i (g_ii − Σ_j≠i |g_ij|); when
+        // that already exceeds (2λ_max)², no eigenvalue is needed (the common case, P ≥ 3).
+        let threshold = 4.0 * lambda_max * lambda_max;
+        let gershgorin = (0..P)
+            .map(|i| {
+                let off: f64 = (0..P).filter(|&j| j != i).map(|j| hht[(i, j)].abs()).sum();
+                hht[(i, i)] - off
+            })
+            .fold(f64::INFINITY, f64::min);
+        if gershgorin >= threshold {
+            return 0.0;
+        }
+        // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding.
+        let sigma = symmetric_eigenvalues(hht)[0].max(0.0).sqrt();
+        if sigma <= lambda_max {
+            lambda_max * lambda_max
+        } else if sigma < 2.0 * lambda_max {
+            sigma * (2.0 * lambda_max - sigma)
+        } else {
+            0.0
+        }
+    }
+
+    /// The closed-loop poles of the fast subsystem `d/dt [η; η̇] = A [η; η̇] + B u_f` of
+    /// eq. (26) (physical time) under this law at `sf` (before the `max_command` bound,
+    /// which only acts on large states): the eigenvalues of `A − B [K_p K_d]`, the gains
+    /// read off the linear law. Allocates (design-time use).
+    #[must_use]
+    pub fn fast_poles(&self, sf: &SlowFast<N, P>) -> Vec<Complex<f64>> {
+        let (mut acl, b) = sf.fast_system();
+        for j in 0..2 * P {
+            let eta = SVector::<f64, P>::from_fn(|i, _| if i == j { 1.0 } else { 0.0 });
+            let eta_dot = SVector::<f64, P>::from_fn(|i, _| if i + P == j { 1.0 } else { 0.0 });
+            let u = self.linear_command(sf, &eta, &eta_dot);
+            let bu = &b * DMatrix::from_column_slice(N, 1, u.as_slice());
+            for i in 0..2 * P {
+                acl[(i, j)] += bu[(i, 0)];
+            }
+        }
+        acl.complex_eigenvalues().iter().copied().collect()
+    }
+
+    /// The damping ratios `−Re λ / |λ|` of [`fast_poles`](Self::fast_poles), ascending
+    /// (1 for a real stable pole, 0 for a pole at the origin): what the law achieves at
+    /// `sf`, to compare with the ratio asked.
+    #[must_use]
+    pub fn achieved_damping_ratios(&self, sf: &SlowFast<N, P>) -> Vec<f64> {
+        let mut z: Vec<f64> = self
+            .fast_poles(sf)
+            .iter()
+            .map(|l| {
+                let r = l.norm();
+                if r > 0.0 { -l.re / r } else { 0.0 }
+            })
+            .collect();
+        z.sort_by(f64::total_cmp);
+        z
+    }
+
+    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v` with the posture-dependent `λ`.
     fn pseudo_inverse_apply(&self, sf: &SlowFast<N, P>, v: &SVector<f64, P>) -> SVector<f64, N> {
         let h = &sf.h_a;
-        let lambda = self.regularization * sf.authority_scale;
-        let lambda2 = lambda * lambda;
-        let g = h * h.transpose() + SMatrix::<f64, P, P>::identity() * lambda2;
+        let hht = h * h.transpose();
+        let lambda2 = self.damping_factor_squared(sf, &hht);
+        let g = hht + SMatrix::<f64, P, P>::identity() * lambda2;
         match ldlt(&g) {
             Some(c) => h.transpose() * c.solve(v),
             // Only when λ = 0 and H loses rank: no authority, no command.
