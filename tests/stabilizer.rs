@@ -116,7 +116,7 @@ fn requested_damping_is_met_at_ordinary_postures() {
         let sf = at_rest(&plant, &q);
         // Ordinary means σ_min(H̄^a) above the threshold 2 ρ · authority scale.
         assert!(
-            sigma_min(&sf) >= 2.0 * st.regularization * sf.authority_scale,
+            sigma_min(&sf) >= 2.0 * st.regularization * sf.authority_scale(),
             "{q}"
         );
         assert_eq!(st.damping_factor(&sf), 0.0);
@@ -132,7 +132,7 @@ fn requested_damping_is_met_at_ordinary_postures() {
             );
         }
         // A constant damping factor λ_max would have cost damping there.
-        let constant = st.regularization * sf.authority_scale;
+        let constant = st.regularization * sf.authority_scale();
         let s = sigma_min(&sf);
         assert!(0.7 * s * s / (s * s + constant * constant) < 0.7 - 1e-3);
     }
@@ -155,7 +155,7 @@ fn requested_damping_is_met_with_several_base_dof() {
     // At q = 0.4 the arm is close to losing authority (σ below λ_max): full damping factor,
     // which needs σ_min from the eigenvalues (the Gershgorin bound cannot decide).
     let sf = at_rest(&m, &SVector::<f64, 6>::repeat(0.4));
-    let lambda_max = st.regularization * sf.authority_scale;
+    let lambda_max = st.regularization * sf.authority_scale();
     assert!(sigma_min(&sf) < lambda_max);
     assert!((st.damping_factor(&sf) - lambda_max).abs() < 1e-15 * lambda_max);
     let z = st.achieved_damping_ratios(&sf);
@@ -166,7 +166,7 @@ fn requested_damping_is_met_with_several_base_dof() {
         let q = SVector::<f64, 6>::from_fn(|i, _| (1.3 * (k * 6 + i) as f64).sin() * 1.5);
         let sf = at_rest(&m, &q);
         let s = sigma_min(&sf);
-        let lambda_max = st.regularization * sf.authority_scale;
+        let lambda_max = st.regularization * sf.authority_scale();
         let lambda = st.damping_factor(&sf);
         let expected = if s <= lambda_max {
             lambda_max
@@ -190,7 +190,7 @@ fn requested_damping_is_met_with_several_base_dof() {
     let m = mixed_model::<1, 2>();
     let sf = at_rest(&m, &SVector::<f64, 1>::new(0.4));
     let st = Stabilizer::<1, 2>::damping(0.7);
-    assert!((st.damping_factor(&sf) - st.regularization * sf.authority_scale).abs() < 1e-15);
+    assert!((st.damping_factor(&sf) - st.regularization * sf.authority_scale()).abs() < 1e-15);
 }
 
 #[test]
@@ -205,7 +205,7 @@ fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     for k in -3000..=3000 {
         let q = Vector2::new(-std::f64::consts::FRAC_PI_2 + k as f64 * 2e-4, 0.0);
         let sf = at_rest(&plant, &q);
-        let lambda_max = st.regularization * sf.authority_scale;
+        let lambda_max = st.regularization * sf.authority_scale();
         let v = (sf.k_cl.map(f64::sqrt) * eta_d * 1.4).amax();
         let u = st.command(&sf, &eta, &eta_d);
         assert!(u.iter().all(|x| x.is_finite()));
@@ -235,7 +235,7 @@ fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     let sf = at_rest(&plant, &SeedPaper::hanging());
     assert_eq!(
         st.damping_factor(&sf),
-        st.regularization * sf.authority_scale
+        st.regularization * sf.authority_scale()
     );
     assert!(st.command(&sf, &eta, &eta_d).norm() < 1e-9);
 }
