@@ -510,3 +510,133 @@ fn runs_too_long_for_their_steps_are_refused() {
         "{r:?}"
     );
 }
+
+/// A free base (no spring, no damper) is the classic constant-velocity tracking model, whose
+/// steady-state Kalman gains have a closed form (the α–β filter of Kalata 1984, with the
+/// tracking index λ = σ_w T²/σ_v): the DARE-designed gains must be those.
+#[test]
+fn kalman_gains_on_a_free_base_are_the_alpha_beta_closed_form() {
+    use basedamp::control::{KalmanOptions, SteadyStateKalman};
+    use basedamp::model::{BaseJoint, Link, PlanarArmOnBase, PlanarBase};
+    use nalgebra::{Matrix1, Vector2 as V2};
+    let base = PlanarBase {
+        joints: [BaseJoint::Translation {
+            direction: V2::new(0.0, 1.0),
+        }],
+        inertia: Matrix1::new(3.0),
+        damping: Matrix1::new(0.0),
+        stiffness: Matrix1::new(1e-12),
+        own_weight: Vector1::zeros(),
+        mount: V2::zeros(),
+    };
+    let plant =
+        PlanarArmOnBase::new([Link::point_mass(0.2, 0.5)], base, V2::new(0.0, -9.81)).unwrap();
+    for (t, sv, sw) in [(1e-3, 1e-4, 0.5), (1e-2, 1e-3, 2.0), (1e-3, 1e-5, 10.0)] {
+        let options = KalmanOptions {
+            sample_time: t,
+            measurement_noise: sv,
+            process_noise: sw,
+        };
+        let kf = SteadyStateKalman::new(&plant, &SVector::<f64, 1>::new(0.3), &options).unwrap();
+        let [l1, l2] = kf.gain();
+        let lam: f64 = sw * t * t / sv;
+        let r = (lam * lam + 8.0 * lam).sqrt();
+        let alpha = -(lam * lam + 8.0 * lam - (lam + 4.0) * r) / 8.0;
+        let beta = (lam * lam + 4.0 * lam - lam * r) / 4.0;
+        assert!((l1[0] / alpha - 1.0).abs() < 1e-6, "α {} vs {alpha}", l1[0]);
+        assert!(
+            (l2[0] * t / beta - 1.0).abs() < 1e-6,
+            "β {} vs {beta}",
+            l2[0] * t
+        );
+    }
+    let bad = KalmanOptions {
+        sample_time: 1e-3,
+        measurement_noise: -1.0,
+        process_noise: 1.0,
+    };
+    assert!(SteadyStateKalman::new(&plant, &SVector::<f64, 1>::new(0.3), &bad).is_err());
+}
+
+/// A controller that records the base rate it is given, around another.
+struct Recorder<C> {
+    inner: C,
+    rates: Vec<f64>,
+}
+
+impl<C: Controller<2, 1>> Controller<2, 1> for Recorder<C> {
+    fn control(
+        &mut self,
+        t: f64,
+        m: &Measurement<2, 1>,
+        r: &Reference<2>,
+    ) -> Result<ControlOutput<2, 1>, ControlError> {
+        self.rates.push(m.xbd.map_or(f64::NAN, |v| v[0]));
+        self.inner.control(t, m, r)
+    }
+}
+
+/// In the loop, with a noisy displacement sensor and no rate sensor, the Kalman filter
+/// (which knows the arm's reaction) estimates the base rate better than the filtered
+/// difference of the displacement.
+#[test]
+fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
+    use basedamp::control::{Estimated, KalmanOptions, SteadyStateKalman};
+    let paper = SeedPaper::default();
+    let plant = paper.closed_form().unwrap();
+    let testbed = Testbed {
+        timing: timing(3.0),
+        sensors: Sensors {
+            base_noise: 1e-4,
+            base_rate: None,
+            ..Sensors::default()
+        },
+        ..Testbed::default()
+    };
+    let traj = StepPulse::paper(SVector::zeros());
+    let start = State::at_rest(Vector2::zeros(), Vector1::zeros());
+    let composite =
+        || CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+    let rms_error = |rates: &[f64], run: &[basedamp::sim::Sample<2, 1>]| {
+        let sq: f64 = rates
+            .iter()
+            .zip(run)
+            .skip(100)
+            .map(|(e, s)| (e - s.state.xbd[0]).powi(2))
+            .sum();
+        (sq / (rates.len() - 100) as f64).sqrt()
+    };
+    let mut difference = Estimated::new(
+        Recorder {
+            inner: composite(),
+            rates: Vec::new(),
+        },
+        FilteredDifference::<1>::new(60.0).unwrap(),
+    );
+    let run = simulate(
+        &plant,
+        &mut CarriedTrigRk4,
+        &mut difference,
+        &traj,
+        start,
+        &testbed,
+    );
+    let e_diff = rms_error(&difference.controller.rates, &run.unwrap());
+    let options = KalmanOptions {
+        sample_time: 1e-3,
+        measurement_noise: 1e-4,
+        process_noise: 0.5,
+    };
+    let kalman = SteadyStateKalman::new(&plant, &SeedPaper::hanging(), &options).unwrap();
+    let mut kf = Estimated::new(
+        Recorder {
+            inner: composite(),
+            rates: Vec::new(),
+        },
+        kalman,
+    );
+    let run = simulate(&plant, &mut CarriedTrigRk4, &mut kf, &traj, start, &testbed);
+    let e_kf = rms_error(&kf.controller.rates, &run.unwrap());
+    println!("base rate estimate rms error: difference {e_diff:.3e}, Kalman {e_kf:.3e} m/s");
+    assert!(e_kf < 0.5 * e_diff, "{e_kf} vs {e_diff}");
+}

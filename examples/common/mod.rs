@@ -21,9 +21,12 @@ options (defaults reproduce the paper's setting; each checked before the run):
                           relative to the slow manifold
   --structure KIND        composite | addon (composite)
   --mismatch F            controller believes m2 is (1+F) m2 (0)
-  --rate SOURCE           base rate for the stabilizer: measured | difference (measured);
-                          difference: filtered difference of the base displacement sensor
+  --rate SOURCE           base rate for the stabilizer: measured | difference | kalman
+                          (measured); difference: filtered difference of the base
+                          displacement sensor; kalman: steady-state Kalman filter on the base
+                          model (the arm's reaction as known input)
   --rate-cutoff W         cutoff of --rate difference (60 rad/s)
+  --process-noise A       unknown base acceleration for --rate kalman (0.5 m/s^2)
  sensors
   --encoder RES           encoder resolution (rad per count; none)
   --encoder-noise SIGMA   joint-angle noise (rad; 0)
@@ -92,6 +95,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
     let mut out = PathBuf::from("out").join(name);
     let (mut kind, mut zeta, mut omega, mut relative) = ("damping".to_string(), 0.3, None, true);
     let (mut rate, mut cutoff, mut noise) = (None::<String>, 60.0, None::<f64>);
+    let mut process_noise = 0.5;
     let (mut sine, mut sea) = (None, None);
     let mut it = args.peekable();
     while let Some(a) = it.next() {
@@ -114,6 +118,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
             "--mismatch" => e.payload = number(it.next(), &a)?,
             "--rate" => rate = Some(it.next().ok_or("--rate needs a value")?),
             "--rate-cutoff" => cutoff = number(it.next(), &a)?,
+            "--process-noise" => process_noise = number(it.next(), &a)?,
             "--encoder" => e.sensors.encoder_resolution = Some(number(it.next(), &a)?),
             "--encoder-noise" => e.sensors.encoder_noise = number(it.next(), &a)?,
             "--noise" => noise = Some(number(it.next(), &a)?),
@@ -163,7 +168,11 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
             e.base_rate = BaseRate::FilteredDifference { cutoff };
             e.sensors.base_rate = None;
         }
-        Some(k) => return Err(format!("--rate: measured or difference, not '{k}'")),
+        Some("kalman") => {
+            e.base_rate = BaseRate::Kalman { process_noise };
+            e.sensors.base_rate = None;
+        }
+        Some(k) => return Err(format!("--rate: measured, difference or kalman, not '{k}'")),
     }
     if let BaseRate::FilteredDifference { .. } = e.base_rate {
         e.base_rate = BaseRate::FilteredDifference { cutoff };

@@ -3,11 +3,16 @@
 //!
 //! An estimator turns the sampled measurements, and the joint acceleration the controller
 //! commanded at the previous sample (the arm's reaction on the base is a known input), into
-//! an estimate of `(x_b, ẋ_b)`. [`Estimated`] puts one in front of any [`Controller`].
+//! an estimate of `(x_b, ẋ_b)`: the [`FilteredDifference`] of the displacement, or a
+//! [`SteadyStateKalman`] filter on the base model. [`Estimated`] puts one in front of any
+//! [`Controller`].
 
 use super::{ControlOutput, Controller, Measurement, Reference};
 use crate::error::{ControlError, ParameterError, check};
-use nalgebra::SVector;
+use crate::linalg::{MatrixError, RiccatiError, dare, ldlt, zoh};
+use crate::model::{BaseManipulator, State};
+use nalgebra::{DMatrix, SMatrix, SVector};
+use std::fmt;
 
 /// An estimator of the base state `(x_b, ẋ_b)` from sampled measurements.
 pub trait BaseEstimator<const N: usize, const P: usize> {
@@ -126,5 +131,199 @@ where
         self.controller.reset();
         self.estimator.reset();
         self.qdd_command = SVector::zeros();
+    }
+}
+
+/// Why a base-state estimator could not be designed.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum EstimatorError {
+    /// An option is invalid.
+    Parameter(ParameterError),
+    /// The model's blocks at the nominal posture cannot be used (singular or not finite).
+    Model(ControlError),
+    /// The discretization failed.
+    Discretization(MatrixError),
+    /// The filter's Riccati equation has no stabilizing solution.
+    Design(RiccatiError),
+}
+
+impl fmt::Display for EstimatorError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Parameter(e) => write!(f, "{e}"),
+            Self::Model(e) => write!(f, "base model: {e}"),
+            Self::Discretization(e) => write!(f, "discretization: {e}"),
+            Self::Design(e) => write!(f, "Kalman design: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for EstimatorError {}
+
+impl From<ParameterError> for EstimatorError {
+    fn from(e: ParameterError) -> Self {
+        Self::Parameter(e)
+    }
+}
+
+/// The noise levels and sample time a [`SteadyStateKalman`] is designed for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KalmanOptions {
+    /// The controller's sample time (s).
+    pub sample_time: f64,
+    /// Standard deviation of the base displacement sensor's noise (m or rad, positive).
+    pub measurement_noise: f64,
+    /// Standard deviation of the unknown base acceleration (the excitation, the model's
+    /// errors), held over a sample (m/s² or rad/s², positive).
+    pub process_noise: f64,
+}
+
+/// A steady-state Kalman filter of the base state on the base rows of eq. (4): with the
+/// arm's reaction as known input,
+///
+/// ```text
+/// M_bb ẍ_b + C_b ẋ_b + K_b x_b = −M_rbᵀ q̈ − C̄_br(q, q̇) + w,
+/// ```
+///
+/// `q̈` the joint acceleration the controller commanded (exact under eq. 9's
+/// linearization), `C̄_br` the base-row bias at `x_b = ẋ_b = 0` (velocity coupling,
+/// gravity and spring preload) and `w` the unknown force. The base dynamics are discretized
+/// at the sample time by zero-order hold with `M_bb` at a nominal posture (exact for
+/// translational bases, whose `M_bb` does not depend on the posture); the known input uses
+/// the measured posture's blocks. The gain is the steady-state one, from the DARE of the
+/// discretized model ([`crate::linalg::dare`]), so a step costs a few `P × P` products.
+#[derive(Debug, Clone)]
+pub struct SteadyStateKalman<M, const N: usize, const P: usize> {
+    model: M,
+    /// `Φ = [Φ₁₁ Φ₁₂; Φ₂₁ Φ₂₂]`, `Γ = [Γ₁; Γ₂]` (per unit of base acceleration), the gain
+    /// `L = [L₁; L₂]` on the innovation.
+    phi: [[SMatrix<f64, P, P>; 2]; 2],
+    gamma: [SMatrix<f64, P, P>; 2],
+    gain: [SMatrix<f64, P, P>; 2],
+    /// The posterior estimate and the measured joint state of the last sample.
+    last: Option<(SVector<f64, P>, SVector<f64, P>, Measurement<N, P>)>,
+}
+
+impl<M, const N: usize, const P: usize> SteadyStateKalman<M, N, P>
+where
+    M: BaseManipulator<N, P>,
+{
+    /// Design the filter on `model` with `M_bb` at posture `q_nominal`.
+    pub fn new(
+        model: M,
+        q_nominal: &SVector<f64, N>,
+        options: &KalmanOptions,
+    ) -> Result<Self, EstimatorError> {
+        let t = check::positive("KalmanOptions::sample_time (s)", options.sample_time)?;
+        let sigma_v = check::positive(
+            "KalmanOptions::measurement_noise",
+            options.measurement_noise,
+        )?;
+        let sigma_w = check::positive("KalmanOptions::process_noise", options.process_noise)?;
+        ControlError::check_finite("nominal posture q", q_nominal.iter())
+            .map_err(EstimatorError::Model)?;
+        let m_bb = model.mass_blocks(q_nominal, &SVector::zeros()).m_bb;
+        let ldl = ldlt(&m_bb).ok_or(EstimatorError::Model(ControlError::Singular {
+            what: "base mass block M_bb",
+        }))?;
+        let k = ldl.solve(model.base_stiffness());
+        let c = ldl.solve(model.base_damping());
+        let n = 2 * P;
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, P);
+        for i in 0..P {
+            a[(i, P + i)] = 1.0;
+            b[(P + i, i)] = 1.0;
+            for j in 0..P {
+                a[(P + i, j)] = -k[(i, j)];
+                a[(P + i, P + j)] = -c[(i, j)];
+            }
+        }
+        let (phi, gamma) = zoh(&a, &b, t).map_err(EstimatorError::Discretization)?;
+        let q = &gamma * gamma.transpose() * (sigma_w * sigma_w);
+        let h = DMatrix::from_fn(P, n, |i, j| if i == j { 1.0 } else { 0.0 });
+        let r = DMatrix::identity(P, P) * (sigma_v * sigma_v);
+        let prior =
+            dare(&phi.transpose(), &h.transpose(), &q, &r).map_err(EstimatorError::Design)?;
+        let s = &h * &prior * h.transpose() + &r;
+        let s_inv = s
+            .try_inverse()
+            .ok_or(EstimatorError::Design(RiccatiError::NoStabilizingSolution))?;
+        let l = &prior * h.transpose() * s_inv;
+        let block = |m: &DMatrix<f64>, r0: usize, c0: usize| {
+            SMatrix::<f64, P, P>::from_fn(|i, j| m[(r0 + i, c0 + j)])
+        };
+        Ok(Self {
+            model,
+            phi: [
+                [block(&phi, 0, 0), block(&phi, 0, P)],
+                [block(&phi, P, 0), block(&phi, P, P)],
+            ],
+            gamma: [block(&gamma, 0, 0), block(&gamma, P, 0)],
+            gain: [block(&l, 0, 0), block(&l, P, 0)],
+            last: None,
+        })
+    }
+
+    /// The steady-state gain `[L₁; L₂]` on the innovation `y − x̂_b⁻`.
+    pub fn gain(&self) -> [SMatrix<f64, P, P>; 2] {
+        self.gain
+    }
+
+    /// The known base acceleration over the sample after `m` under joint acceleration
+    /// `qdd`: `M_bb⁻¹ (−M_rbᵀ q̈ − C̄_br)`, the base rows at `x_b = ẋ_b = 0`.
+    fn known_acceleration(
+        &self,
+        m: &Measurement<N, P>,
+        qdd: &SVector<f64, N>,
+    ) -> Result<SVector<f64, P>, ControlError> {
+        let slow = State {
+            q: m.q,
+            xb: SVector::zeros(),
+            qd: m.qd,
+            xbd: SVector::zeros(),
+        };
+        let terms = self.model.terms(&slow);
+        let ldl = ldlt(&terms.mass.m_bb).ok_or(ControlError::Singular {
+            what: "base mass block M_bb",
+        })?;
+        Ok(ldl.solve(&(-(terms.mass.m_rb.transpose() * qdd) - terms.base.total())))
+    }
+}
+
+impl<M, const N: usize, const P: usize> BaseEstimator<N, P> for SteadyStateKalman<M, N, P>
+where
+    M: BaseManipulator<N, P>,
+{
+    fn estimate(
+        &mut self,
+        _t: f64,
+        m: &Measurement<N, P>,
+        qdd_command: &SVector<f64, N>,
+    ) -> Result<(SVector<f64, P>, SVector<f64, P>), ControlError> {
+        ControlError::check_finite("measured base displacement x_b", m.xb.iter())?;
+        ControlError::check_finite("measured joint angle q", m.q.iter())?;
+        ControlError::check_finite("measured joint rate q̇", m.qd.iter())?;
+        let (x_prior, v_prior) = match &self.last {
+            None => (m.xb, SVector::zeros()),
+            Some((x, v, before)) => {
+                let a = self.known_acceleration(before, qdd_command)?;
+                let [[p11, p12], [p21, p22]] = &self.phi;
+                (
+                    p11 * x + p12 * v + self.gamma[0] * a,
+                    p21 * x + p22 * v + self.gamma[1] * a,
+                )
+            }
+        };
+        let innovation = m.xb - x_prior;
+        let x = x_prior + self.gain[0] * innovation;
+        let v = v_prior + self.gain[1] * innovation;
+        self.last = Some((x, v, *m));
+        Ok((x, v))
+    }
+
+    fn reset(&mut self) {
+        self.last = None;
     }
 }

@@ -12,7 +12,9 @@ mod stabilizer;
 pub use crate::error::ControlError;
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
-pub use estimate::{BaseEstimator, Estimated, FilteredDifference};
+pub use estimate::{
+    BaseEstimator, Estimated, EstimatorError, FilteredDifference, KalmanOptions, SteadyStateKalman,
+};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};

@@ -9,6 +9,7 @@ pub mod trajectory;
 pub use paper::{BaseRate, JointFriction, PaperExperiment, Report, Rocking, Structure};
 pub use trajectory::{JointSweep, StepPulse};
 
+use crate::control::EstimatorError;
 use crate::error::{ModelError, ParameterError, SimulationError};
 use crate::fuzzy::FuzzyError;
 use std::fmt;
@@ -25,6 +26,8 @@ pub enum ExperimentError {
     Simulation(SimulationError),
     /// An option is invalid.
     Parameter(ParameterError),
+    /// The base-state estimator could not be designed.
+    Estimator(EstimatorError),
 }
 
 impl fmt::Display for ExperimentError {
@@ -34,6 +37,7 @@ impl fmt::Display for ExperimentError {
             Self::Fuzzy(e) => write!(f, "fuzzy controller: {e}"),
             Self::Simulation(e) => write!(f, "simulation: {e}"),
             Self::Parameter(e) => write!(f, "{e}"),
+            Self::Estimator(e) => write!(f, "estimator: {e}"),
         }
     }
 }

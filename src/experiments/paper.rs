@@ -9,7 +9,8 @@ use super::metrics::{
 };
 use super::trajectory::{JointSweep, StepPulse};
 use crate::control::{
-    AddOnController, CompositeController, Controller, Estimated, FilteredDifference, Stabilizer,
+    AddOnController, CompositeController, Controller, Estimated, FilteredDifference, KalmanOptions,
+    Stabilizer, SteadyStateKalman,
 };
 use crate::error::{ParameterError, check};
 use crate::fuzzy::FuzzyTracking;
@@ -83,6 +84,13 @@ pub enum BaseRate {
     FilteredDifference {
         /// Cutoff (rad/s).
         cutoff: f64,
+    },
+    /// A steady-state Kalman filter on the controller's base model
+    /// ([`SteadyStateKalman`]), designed for the displacement sensor's noise (at least
+    /// 1 µm) and this unknown base acceleration (m/s²).
+    Kalman {
+        /// Standard deviation of the unknown base acceleration (m/s²).
+        process_noise: f64,
     },
 }
 
@@ -275,8 +283,14 @@ impl PaperExperiment {
         }
         check::positive("PaperExperiment::slow_omega (rad/s)", self.slow_omega)?;
         check::positive("PaperExperiment::slow_limit (rad/s²)", self.slow_limit)?;
-        if let BaseRate::FilteredDifference { cutoff } = self.base_rate {
-            check::positive("BaseRate::FilteredDifference cutoff (rad/s)", cutoff)?;
+        match self.base_rate {
+            BaseRate::Measured => {}
+            BaseRate::FilteredDifference { cutoff } => {
+                check::positive("BaseRate::FilteredDifference cutoff (rad/s)", cutoff)?;
+            }
+            BaseRate::Kalman { process_noise } => {
+                check::positive("BaseRate::Kalman process_noise (m/s²)", process_noise)?;
+            }
         }
         if let Some(f) = self.friction {
             check::non_negative("JointFriction::viscous (N m s/rad)", f.viscous)?;
@@ -418,6 +432,20 @@ impl PaperExperiment {
         }
     }
 
+    /// The Kalman filter of [`BaseRate::Kalman`] on the controller's model.
+    pub fn kalman(
+        &self,
+        process_noise: f64,
+    ) -> Result<SteadyStateKalman<AppendixA, 2, 1>, ExperimentError> {
+        let options = KalmanOptions {
+            sample_time: 1.0 / self.timing.sample_rate,
+            measurement_noise: self.sensors.base_noise.max(1e-6),
+            process_noise,
+        };
+        SteadyStateKalman::new(self.build_model()?, &SeedPaper::hanging(), &options)
+            .map_err(ExperimentError::Estimator)
+    }
+
     /// The controller fed by the configured base-rate source.
     fn run_with<C: Controller<2, 1>, T: Trajectory<2>>(
         &self,
@@ -437,6 +465,12 @@ impl PaperExperiment {
                     duration,
                 )
             }
+            BaseRate::Kalman { process_noise } => self.on_truth(
+                Estimated::new(controller, self.kalman(process_noise)?),
+                trajectory,
+                x0,
+                duration,
+            ),
         }
     }
 
