@@ -187,11 +187,12 @@ pub struct KalmanOptions {
 /// ```
 ///
 /// `q̈` the joint acceleration the controller commanded (exact under eq. 9's
-/// linearization), `C̄_br` the base-row bias at `x_b = ẋ_b = 0` (velocity coupling,
-/// gravity and spring preload) and `w` the unknown force. The base dynamics are discretized
-/// at the sample time by zero-order hold with `M_bb` at a nominal posture (exact for
-/// translational bases, whose `M_bb` does not depend on the posture); the known input uses
-/// the measured posture's blocks. The gain is the steady-state one, from the DARE of the
+/// linearization), `C̄_br` what the base rows hold beyond `C_b ẋ_b + K_b x_b` (velocity
+/// coupling, gravity, spring preload), evaluated at the last estimate and the measured
+/// joints, and `w` the unknown force. The linear part is discretized at the sample time by
+/// zero-order hold with `M_bb` at a nominal posture (exact for translational bases, whose
+/// `M_bb` does not depend on the posture); the known input uses the blocks at the last
+/// estimate. The gain is the steady-state one, from the DARE of the
 /// discretized model ([`crate::linalg::dare`]), so a step costs a few `P × P` products.
 #[derive(Debug, Clone)]
 pub struct SteadyStateKalman<M, const N: usize, const P: usize> {
@@ -271,24 +272,29 @@ where
         self.gain
     }
 
-    /// The known base acceleration over the sample after `m` under joint acceleration
-    /// `qdd`: `M_bb⁻¹ (−M_rbᵀ q̈ − C̄_br)`, the base rows at `x_b = ẋ_b = 0`.
+    /// The known base acceleration over the sample after `m`, from the estimate
+    /// `(x, v)`, under joint acceleration `qdd`: `M_bb⁻¹ (−M_rbᵀ q̈ − r)`, with `r` what the
+    /// base rows hold beyond the filter's linear `K_b x_b + C_b ẋ_b` (the velocity coupling,
+    /// gravity, the spring preload, and for rotational DOF gravity's dependence on `x_b`),
+    /// all at the estimate.
     fn known_acceleration(
         &self,
         m: &Measurement<N, P>,
+        (x, v): (&SVector<f64, P>, &SVector<f64, P>),
         qdd: &SVector<f64, N>,
     ) -> Result<SVector<f64, P>, ControlError> {
-        let slow = State {
+        let at = State {
             q: m.q,
-            xb: SVector::zeros(),
+            xb: *x,
             qd: m.qd,
-            xbd: SVector::zeros(),
+            xbd: *v,
         };
-        let terms = self.model.terms(&slow);
+        let terms = self.model.terms(&at);
+        let linear = self.model.base_stiffness() * x + self.model.base_damping() * v;
         let ldl = ldlt(&terms.mass.m_bb).ok_or(ControlError::Singular {
             what: "base mass block M_bb",
         })?;
-        Ok(ldl.solve(&(-(terms.mass.m_rb.transpose() * qdd) - terms.base.total())))
+        Ok(ldl.solve(&(-(terms.mass.m_rb.transpose() * qdd) - (terms.base.total() - linear))))
     }
 }
 
@@ -308,7 +314,7 @@ where
         let (x_prior, v_prior) = match &self.last {
             None => (m.xb, SVector::zeros()),
             Some((x, v, before)) => {
-                let a = self.known_acceleration(before, qdd_command)?;
+                let a = self.known_acceleration(before, (x, v), qdd_command)?;
                 let [[p11, p12], [p21, p22]] = &self.phi;
                 (
                     p11 * x + p12 * v + self.gamma[0] * a,

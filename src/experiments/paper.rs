@@ -531,7 +531,12 @@ impl PaperExperiment {
     /// The step-pulse experiment (Figs. 8–11): 1 rad pulses on both joints switching every
     /// 1 s over 10 s, from the horizontal arm.
     pub fn step(&self) -> Result<Report, ExperimentError> {
-        let tracking = self.fuzzy_tracking()?;
+        self.step_with(&self.fuzzy_tracking()?)
+    }
+
+    /// [`step`](Self::step) with tracking controllers trained beforehand (to compare
+    /// settings on the same controllers).
+    pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let without = self.run(&tracking, &traj, x0, 10.0, false)?;
@@ -574,7 +579,11 @@ impl PaperExperiment {
     /// The circle experiment (Fig. 12): joint 1 sweeps 2π in 3 s with joint 2 straight, so
     /// the tip draws a circle of radius `a₁ + a₂` = 30 cm; run for 4 s.
     pub fn circle(&self) -> Result<Report, ExperimentError> {
-        let tracking = self.fuzzy_tracking()?;
+        self.circle_with(&self.fuzzy_tracking()?)
+    }
+
+    /// [`circle`](Self::circle) with tracking controllers trained beforehand.
+    pub fn circle_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = JointSweep {
             start: Vector2::zeros(),
             sweep: std::f64::consts::TAU,

@@ -1,0 +1,228 @@
+//! A 3-link arm on a ship's deck that heaves and rolls, excited by a sea state, under the
+//! paper's composite controller with a Kalman estimate of the deck's motion. Written to be
+//! copied: every step a user's own study needs is here, in order.
+//!
+//! 1. the plant: the arm's links and the deck's two spring–damper DOF (heave, then roll
+//!    about a pivot below the deck);
+//! 2. the controller: a PD tracking law, the boundary-layer stabilizer, the composite
+//!    controller on the controller's own model, fed by a steady-state Kalman filter of the
+//!    deck from a noisy heave-and-roll sensor (no rate sensor);
+//! 3. the loop: a JONSWAP sea-state force on both DOF, actuators with a lag, and the run
+//!    with and without the stabilizer;
+//! 4. the measures and the output (CSV and SVG).
+//!
+//! `cargo run --release --example deck_arm [-- --out DIR]` (default `out/deck_arm`).
+
+use basedamp::control::{
+    CompositeController, Estimated, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
+};
+use basedamp::experiments::StepPulse;
+use basedamp::experiments::metrics::{reduction, rms};
+use basedamp::experiments::output::{Panel, Series, svg, write_csv};
+use basedamp::model::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State};
+use basedamp::sim::{
+    Actuators, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum, Testbed, simulate,
+};
+use nalgebra::{Matrix2, SVector, Vector2, Vector3};
+use std::error::Error;
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+
+const DURATION: f64 = 12.0;
+
+/// The deck: 20 kg (2 kg m² in roll) heaving at 2 Hz and rolling at 1.5 Hz with the arm at
+/// its start posture, 2% damping each; the arm's shoulder 0.1 m above the roll pivot.
+fn plant() -> Result<PlanarArmOnBase<3, 2>, Box<dyn Error>> {
+    let links = [
+        Link::uniform_rod(0.4, 3.0),
+        Link::uniform_rod(0.3, 2.0),
+        Link::uniform_rod(0.2, 1.0),
+    ];
+    let g = 9.81;
+    let (mass, roll_inertia) = (20.0, 2.0);
+    let (heave_hz, roll_hz, zeta) = (2.0, 1.5, 0.02);
+    let base = |stiffness: Matrix2<f64>, damping: Matrix2<f64>| PlanarBase {
+        joints: [
+            BaseJoint::Translation {
+                direction: Vector2::new(0.0, 1.0),
+            },
+            BaseJoint::Rotation {
+                pivot: Vector2::new(0.0, -0.1),
+            },
+        ],
+        inertia: Matrix2::new(mass, 0.0, 0.0, roll_inertia),
+        damping,
+        stiffness,
+        own_weight: SVector::<f64, 2>::new(mass * g, 0.0),
+        mount: Vector2::zeros(),
+    };
+    // Size the springs for the frequencies from the inertia the deck carries, arm included.
+    let probe = PlanarArmOnBase::new(
+        links,
+        base(Matrix2::identity(), Matrix2::zeros()),
+        Vector2::new(0.0, -g),
+    )?;
+    let m_bb =
+        basedamp::model::BaseManipulator::mass_blocks(&probe, &start(), &SVector::zeros()).m_bb;
+    let w = Vector2::new(TAU * heave_hz, TAU * roll_hz);
+    let k = Matrix2::from_diagonal(&Vector2::new(
+        w[0] * w[0] * m_bb[(0, 0)],
+        w[1] * w[1] * m_bb[(1, 1)],
+    ));
+    let c = Matrix2::from_diagonal(&Vector2::new(
+        2.0 * zeta * w[0] * m_bb[(0, 0)],
+        2.0 * zeta * w[1] * m_bb[(1, 1)],
+    ));
+    let deck = PlanarArmOnBase::new(links, base(k, c), Vector2::new(0.0, -g))?;
+    Ok(deck.with_origin(BaseOrigin::StaticEquilibrium { q: start() })?)
+}
+
+/// The arm's start posture (rad).
+fn start() -> Vector3<f64> {
+    Vector3::new(0.6, -0.9, 0.5)
+}
+
+fn series(
+    label: &str,
+    color: &'static str,
+    dash: &'static str,
+    run: &[Sample<3, 2>],
+    f: impl Fn(&Sample<3, 2>) -> f64,
+) -> Series {
+    Series {
+        label: label.into(),
+        color,
+        dash,
+        points: run.iter().map(|s| (s.t, f(s))).collect(),
+    }
+}
+
+fn panel(
+    title: &str,
+    y: &str,
+    without: &[Sample<3, 2>],
+    with: &[Sample<3, 2>],
+    f: impl Fn(&Sample<3, 2>) -> f64 + Copy,
+) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        x_range: None,
+        equal_aspect: false,
+        series: vec![
+            series("without stabilizer", "#1f5fbf", "6 3", without, f),
+            series("with stabilizer", "#c0392b", "", with, f),
+        ],
+    }
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let mut args = std::env::args().skip(1);
+    let out = match (args.next().as_deref(), args.next()) {
+        (None, _) => PathBuf::from("out/deck_arm"),
+        (Some("--out"), Some(dir)) => PathBuf::from(dir),
+        _ => return Err("usage: deck_arm [--out DIR]".into()),
+    };
+    std::fs::create_dir_all(&out)?;
+
+    // 1. The truth plant, and the controller's model (here the same structure; give the
+    //    model other parameters to study a mismatch).
+    let truth = plant()?;
+    let model = plant()?;
+
+    // 3. The loop: 1 kHz control, a short-period sea state (peak near the deck's modes) on
+    //    heave (2 kN per metre of wave) and roll (300 N m per metre), 5 ms actuator lag, a
+    //    heave-and-roll sensor with 0.2 mm and 0.2 mrad of noise and no rate sensor.
+    let sea = Spectrum::Jonswap {
+        hs: 0.02,
+        tp: 0.6,
+        gamma: 3.3,
+    };
+    let testbed = Testbed {
+        timing: LoopOptions {
+            duration: DURATION,
+            ..LoopOptions::default()
+        },
+        excitation: Excitation::random(&sea, SVector::<f64, 2>::new(2000.0, 300.0), 256, 42)?,
+        actuators: Actuators {
+            lag: SVector::repeat(0.005),
+            ..Actuators::default()
+        },
+        sensors: Sensors {
+            base_noise: 2e-4,
+            base_rate: None,
+            ..Sensors::default()
+        },
+    };
+    let reference = StepPulse {
+        amplitude: Vector3::new(0.4, -0.3, 0.3),
+        offset: start(),
+        half_period: 2.0,
+    };
+    let x0 = State::at_rest(start(), SVector::zeros());
+
+    // 2. The controller, built anew for each run: PD at 6 rad/s, the stabilizer adding
+    //    damping ratio 0.3 to both deck modes, fed by the Kalman filter.
+    let kalman = KalmanOptions {
+        sample_time: 1e-3,
+        measurement_noise: 2e-4,
+        process_noise: 2.0,
+    };
+    let run = |stabilizer: Stabilizer<3, 2>| -> Result<Vec<Sample<3, 2>>, Box<dyn Error>> {
+        let composite = CompositeController::new(&model, Pd::from_poles(6.0, 1.0), stabilizer);
+        let estimator = SteadyStateKalman::new(&model, &start(), &kalman)?;
+        let mut controller = Estimated::new(composite, estimator);
+        Ok(simulate(
+            &truth,
+            &mut Rk4Stepper,
+            &mut controller,
+            &reference,
+            x0,
+            &testbed,
+        )?)
+    };
+    let without = run(Stabilizer::off())?;
+    let with = run(Stabilizer::damping(0.3))?;
+
+    // 4. The measures: base motion over the run, joint tracking after the first second.
+    let base = |r: &[Sample<3, 2>], dof: usize| rms(r.iter().map(|s| s.state.xb[dof]));
+    let joint =
+        |r: &[Sample<3, 2>], j: usize| rms(r.iter().filter(|s| s.t >= 1.0).map(|s| s.error()[j]));
+    println!("3-link arm on a heaving and rolling deck, JONSWAP Hs 2 cm Tp 0.6 s, Kalman estimate");
+    println!(
+        "{:<34} {:>11} {:>11} {:>8}",
+        "measure", "without", "with", "reduct."
+    );
+    let line = |name: &str, a: f64, b: f64| {
+        println!("{name:<34} {a:>11.3e} {b:>11.3e} {:>7.1}%", reduction(a, b))
+    };
+    line("heave rms (m)", base(&without, 0), base(&with, 0));
+    line("roll rms (rad)", base(&without, 1), base(&with, 1));
+    for j in 0..3 {
+        line(
+            &format!("joint {} rms error (rad)", j + 1),
+            joint(&without, j),
+            joint(&with, j),
+        );
+    }
+    let tip = |r: &[Sample<3, 2>]| rms(r.iter().map(|s| (s.tip - s.tip_d).norm()));
+    line("tip rms error, world frame (m)", tip(&without), tip(&with));
+
+    write_csv(&out.join("without_stabilizer.csv"), &without)?;
+    write_csv(&out.join("with_stabilizer.csv"), &with)?;
+    let figure = svg(&[
+        panel("deck heave", "x_b1 (mm)", &without, &with, |s| {
+            1e3 * s.state.xb[0]
+        }),
+        panel("deck roll", "x_b2 (mrad)", &without, &with, |s| {
+            1e3 * s.state.xb[1]
+        }),
+        panel("joint 2 error", "e2 (rad)", &without, &with, |s| {
+            s.error()[1]
+        }),
+    ]);
+    std::fs::write(out.join("deck.svg"), figure)?;
+    println!("wrote CSV and SVG to {}/", out.display());
+    Ok(())
+}
