@@ -158,3 +158,193 @@ fn two_dof_modes_match_the_closed_form() {
         assert!((mode.shape[0] * sign - mode.shape[1]).abs() < 1e-10);
     }
 }
+
+mod shaping {
+    use basedamp::analysis::fast_subsystem_modes;
+    use basedamp::control::{
+        CompositeController, Pd, ShapedTrajectory, Shaper, ShaperKind, Stabilizer,
+    };
+    use basedamp::experiments::StepPulse;
+    use basedamp::model::{SeedPaper, State};
+    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, Trajectory, simulate};
+    use nalgebra::{SVector, Vector2};
+
+    /// Closed-form unit-step response of `ẍ + 2ζωẋ + ω²x = ω²u`.
+    fn step_response(omega: f64, zeta: f64, t: f64) -> f64 {
+        if t < 0.0 {
+            return 0.0;
+        }
+        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        1.0 - (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin())
+    }
+
+    /// The largest `|x − 1|` after the shaper's last impulse, over two periods, relative to
+    /// the decay envelope.
+    fn residual_after(s: &Shaper, omega: f64, zeta: f64) -> f64 {
+        let td = 2.0 * std::f64::consts::PI / omega;
+        (0..2000)
+            .map(|i| s.delay() + 2.0 * td * i as f64 / 2000.0)
+            .map(|t| {
+                let x: f64 = s
+                    .amplitudes()
+                    .iter()
+                    .zip(s.times())
+                    .map(|(a, ti)| a * step_response(omega, zeta, t - ti))
+                    .sum();
+                (x - 1.0).abs() / (-zeta * omega * t).exp()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn zv_and_zvd_leave_no_residual_vibration() {
+        for (omega, zeta) in [(15.0, 0.0), (15.046, 0.02), (3.0, 0.3)] {
+            for kind in [ShaperKind::Zv, ShaperKind::Zvd] {
+                let s = Shaper::design(kind, omega, zeta).unwrap();
+                assert!((s.amplitudes().iter().sum::<f64>() - 1.0).abs() < 1e-15);
+                assert!(
+                    residual_after(&s, omega, zeta) < 1e-12,
+                    "{kind:?} {omega} {zeta}"
+                );
+                assert!(s.residual(omega, zeta) < 1e-14);
+            }
+            // Unshaped, the same measure is at least 1 (the test can see vibration).
+            let td = 2.0 * std::f64::consts::PI / omega;
+            let unshaped = (0..2000)
+                .map(|i| 2.0 * td * i as f64 / 2000.0)
+                .map(|t| (step_response(omega, zeta, t) - 1.0).abs() / (-zeta * omega * t).exp())
+                .fold(0.0, f64::max);
+            assert!(unshaped >= 0.999, "{unshaped}");
+        }
+    }
+
+    #[test]
+    fn known_amplitudes_and_times() {
+        // ζ = 0: ZV [½, ½] at [0, π/ω]; ZVD [¼, ½, ¼] at [0, π/ω, 2π/ω].
+        let w = 10.0;
+        let zv = Shaper::design(ShaperKind::Zv, w, 0.0).unwrap();
+        assert_eq!(zv.amplitudes(), &[0.5, 0.5]);
+        assert!((zv.delay() - std::f64::consts::PI / w).abs() < 1e-15);
+        let zvd = Shaper::design(ShaperKind::Zvd, w, 0.0).unwrap();
+        assert_eq!(zvd.amplitudes(), &[0.25, 0.5, 0.25]);
+        assert!((zvd.delay() - 2.0 * std::f64::consts::PI / w).abs() < 1e-15);
+        let ei = Shaper::design(ShaperKind::Ei { tolerance: 0.05 }, w, 0.0).unwrap();
+        let expect = [1.05 / 4.0, 0.95 / 2.0, 1.05 / 4.0];
+        for (a, e) in ei.amplitudes().iter().zip(expect) {
+            assert!((a - e).abs() < 1e-15);
+        }
+        // ζ = 0.1: K = exp(−0.1π/√0.99).
+        let z: f64 = 0.1;
+        let k = (-z * std::f64::consts::PI / (1.0 - z * z).sqrt()).exp();
+        let zv = Shaper::design(ShaperKind::Zv, w, z).unwrap();
+        assert!((zv.amplitudes()[1] - k / (1.0 + k)).abs() < 1e-15);
+        assert!((zv.delay() - std::f64::consts::PI / (w * (1.0 - z * z).sqrt())).abs() < 1e-15);
+        // Bad arguments are typed errors naming them.
+        let e = Shaper::design(ShaperKind::Zv, -1.0, 0.0).unwrap_err();
+        assert!(e.name.contains("omega"));
+        assert!(Shaper::design(ShaperKind::Zv, 1.0, 1.0).is_err());
+        assert!(
+            Shaper::design(
+                ShaperKind::Ei {
+                    tolerance: f64::NAN
+                },
+                1.0,
+                0.0
+            )
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn ei_leaves_its_tolerance_and_is_insensitive() {
+        for zeta in [0.0, 0.02, 0.1] {
+            let w = 15.0;
+            let ei = Shaper::design(ShaperKind::Ei { tolerance: 0.05 }, w, zeta).unwrap();
+            assert!((ei.amplitudes().iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            assert!((residual_after(&ei, w, zeta) - 0.05).abs() < 1e-3, "{zeta}");
+            assert!((ei.residual(w, zeta) - 0.05).abs() < 1e-12);
+        }
+        // Undamped: within ±18% of the design frequency EI stays at or below V = 5%, where
+        // ZV already leaves more than 30%.
+        let (ei, zv) = (
+            Shaper::design(ShaperKind::Ei { tolerance: 0.05 }, 15.0, 0.0).unwrap(),
+            Shaper::design(ShaperKind::Zv, 15.0, 0.0).unwrap(),
+        );
+        for f in [0.82, 0.9, 1.0, 1.1, 1.18] {
+            assert!(ei.residual(15.0 * f, 0.0) <= 0.05 + 1e-12, "{f}");
+        }
+        assert!(zv.residual(15.0 * 0.8, 0.0) > 0.3);
+    }
+
+    #[test]
+    fn shaped_trajectory_is_the_weighted_sum() {
+        let s = Shaper::design(ShaperKind::Zvd, 15.0, 0.02).unwrap();
+        let step = StepPulse::paper(SVector::<f64, 2>::zeros());
+        let shaped = ShapedTrajectory::new(step, s, SVector::zeros());
+        let a = s.amplitudes();
+        assert!((shaped.at(0.01).q[0] - a[0]).abs() < 1e-15);
+        assert!((shaped.at(s.times()[1] + 1e-3).q[1] - (a[0] + a[1])).abs() < 1e-15);
+        assert!((shaped.at(s.delay() + 1e-3).q[0] - 1.0).abs() < 1e-15);
+        // After the switch at 1 s back down, again in stages.
+        assert!((shaped.at(1.0 + 1e-3).q[0] - (1.0 - a[0])).abs() < 1e-15);
+        assert_eq!(shaped.switch_times(3.0), vec![0.0, 1.0, 2.0, 3.0]);
+    }
+
+    /// RMS over every switch's window `[s + 0.75, s + 1.0]` of `x_b` minus the window's
+    /// mean (the residual base vibration after each pulse).
+    pub fn residual_vibration(run: &[Sample<2, 1>], switches: &[f64]) -> f64 {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for s in switches {
+            let w: Vec<f64> = run
+                .iter()
+                .filter(|x| x.t >= s + 0.75 - 1e-9 && x.t <= s + 1.0 - 1e-9)
+                .map(|x| x.state.xb[0])
+                .collect();
+            if w.is_empty() {
+                continue;
+            }
+            let mean = w.iter().sum::<f64>() / w.len() as f64;
+            sum += w.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>();
+            n += w.len();
+        }
+        (sum / n as f64).sqrt()
+    }
+
+    #[test]
+    fn zvd_cuts_the_steps_residual_base_vibration() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let step = StepPulse::paper(SVector::<f64, 2>::zeros());
+        let modes = fast_subsystem_modes(&plant, &Vector2::new(1.0, 1.0)).unwrap();
+        let (w, z) = (modes[0].natural_frequency, modes[0].damping_ratio);
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 6.0,
+            ..LoopOptions::default()
+        });
+        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
+        let run = |traj: &dyn Trajectory<2>| {
+            let mut ctrl =
+                CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::off());
+            simulate(&plant, &mut CarriedTrigRk4, &mut ctrl, traj, x0, &testbed).unwrap()
+        };
+        let switches = step.switch_times(5.0);
+        let plain = residual_vibration(&run(&step), &switches);
+        for kind in [
+            ShaperKind::Zv,
+            ShaperKind::Zvd,
+            ShaperKind::Ei { tolerance: 0.05 },
+        ] {
+            let shaper = Shaper::design(kind, w, z).unwrap();
+            let shaped = ShapedTrajectory::new(step, shaper, SVector::zeros());
+            let r = residual_vibration(&run(&shaped), &switches);
+            let cut = 1.0 - r / plain;
+            eprintln!(
+                "{kind:?}: delay {:.4} s, residual {r:.3e} m vs unshaped {plain:.3e} m: {:.1}% lower",
+                shaper.delay(),
+                100.0 * cut
+            );
+            if kind == ShaperKind::Zvd {
+                assert!(cut >= 0.9, "ZVD cut {cut}");
+            }
+        }
+    }
+}

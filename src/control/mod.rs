@@ -7,6 +7,7 @@ mod composite;
 mod estimate;
 mod pd;
 pub mod riccati;
+mod shaping;
 mod stabilizer;
 
 pub use addon::AddOnController;
@@ -14,6 +15,7 @@ pub use composite::{CompositeController, ControlOutput};
 pub use estimate::{BaseEstimator, Estimated, FilteredDifference};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
+pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 
 use crate::error::ControlError;
