@@ -348,3 +348,128 @@ mod shaping {
         }
     }
 }
+
+mod lqr {
+    use super::shaping::residual_vibration;
+    use basedamp::control::{
+        CompositeController, Controller, FullStateLqr, FullStateWeights, Pd, Stabilizer,
+    };
+    use basedamp::experiments::StepPulse;
+    use basedamp::experiments::metrics::{base_peak, normalized_base_rms, rms};
+    use basedamp::model::{SeedPaper, State};
+    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, Trajectory, simulate};
+    use nalgebra::{SVector, Vector2};
+
+    #[test]
+    fn without_base_weight_it_is_the_pd_and_leaves_the_base_alone() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 0.0, 0.0).unwrap()).unwrap();
+        let g = c.gain_at(&Vector2::new(0.3, 0.4)).unwrap();
+        for i in 0..2 {
+            for j in 0..2 {
+                let id = if i == j { 1.0 } else { 0.0 };
+                assert!((g.k_q[(i, j)] - 64.0 * id).abs() < 1e-6, "{}", g.k_q);
+                assert!((g.k_qd[(i, j)] - 16.0 * id).abs() < 1e-6, "{}", g.k_qd);
+            }
+        }
+        assert!(g.k_eta.norm() < 1e-6 && g.k_etad.norm() < 1e-6);
+        // With a base weight the base gains are not zero, and the closed loop is stable.
+        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e6, 0.0).unwrap()).unwrap();
+        let q = Vector2::new(0.3, 0.4);
+        let g = c.gain_at(&q).unwrap();
+        assert!(g.k_eta.norm() > 1.0);
+        let (a, b) = c.linear_model(&q).unwrap();
+        let k = nalgebra::DMatrix::from_fn(2, 6, |i, j| match j {
+            0 | 1 => g.k_q[(i, j)],
+            2 | 3 => g.k_qd[(i, j - 2)],
+            4 => g.k_eta[(i, 0)],
+            _ => g.k_etad[(i, 0)],
+        });
+        let cl = a - b * k;
+        assert!(cl.complex_eigenvalues().iter().all(|l| l.re < -1e-3));
+    }
+
+    #[test]
+    fn where_the_base_input_vanishes_it_still_has_a_gain_if_the_base_is_damped() {
+        // Arm straight up along the base's (vertical) motion: M_rb = 0, H̄^a = 0.
+        let up = Vector2::new(std::f64::consts::FRAC_PI_2, 0.0);
+        let w = FullStateWeights::new(8.0, 1e6, 10.0).unwrap();
+        let damped = SeedPaper::default().closed_form().unwrap();
+        let g = FullStateLqr::new(&damped, w).unwrap().gain_at(&up).unwrap();
+        assert!((g.k_q[(0, 0)] - 64.0).abs() < 1e-5);
+        assert!(g.k_eta.norm() < 1e-6);
+        let undamped = SeedPaper {
+            damping_ratio: 0.0,
+            ..SeedPaper::default()
+        }
+        .closed_form()
+        .unwrap();
+        assert!(
+            FullStateLqr::new(&undamped, w)
+                .unwrap()
+                .gain_at(&up)
+                .is_err()
+        );
+        assert!(FullStateWeights::new(8.0, -1.0, 0.0).is_err());
+    }
+
+    fn run<C: Controller<2, 1>>(mut c: C, traj: &dyn Trajectory<2>) -> Vec<Sample<2, 1>> {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 6.0,
+            ..LoopOptions::default()
+        });
+        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
+        simulate(&plant, &mut CarriedTrigRk4, &mut c, traj, x0, &testbed).unwrap()
+    }
+
+    #[test]
+    fn on_the_step_it_damps_the_base_more_than_the_stabilizer() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let step = StepPulse::paper(SVector::<f64, 2>::zeros());
+        let switches = step.switch_times(5.0);
+        let pd = || Pd::from_poles(8.0, 1.0);
+        let off = run(
+            CompositeController::new(&plant, pd(), Stabilizer::off()),
+            &step,
+        );
+        let stab = run(
+            CompositeController::new(&plant, pd(), Stabilizer::damping(0.3)),
+            &step,
+        );
+        let peak = base_peak(&off, 0);
+        let link2 = |r: &[Sample<2, 1>]| rms(r.iter().map(|s| s.error()[1]));
+        let report = |name: &str, r: &[Sample<2, 1>]| {
+            let n = normalized_base_rms(r, 0, peak);
+            eprintln!(
+                "{name}: normalized base rms {n:.4} ({:.1}% lower), residual {:.3e} m, link-2 rms error {:.4} rad",
+                100.0 * (1.0 - n / normalized_base_rms(&off, 0, peak)),
+                residual_vibration(r, &switches),
+                link2(r)
+            );
+            n
+        };
+        report("stabilizer off", &off);
+        let n_stab = report("stabilizer ζ=0.3", &stab);
+        // A sweep for the record; the assertion is on the heaviest base weights.
+        let mut last = (0.0, 0.0);
+        for (base, rate) in [(1e6, 0.0), (1e7, 1e4), (1e8, 1e5)] {
+            let w = FullStateWeights::new(8.0, base, rate).unwrap();
+            let lqr = run(FullStateLqr::new(&plant, w).unwrap(), &step);
+            let n = report(&format!("LQR base weight {base:e} rate {rate:e}"), &lqr);
+            last = (n, link2(&lqr));
+        }
+        // At no larger link-2 error, at most 0.6× the stabilizer's normalized base rms.
+        assert!(
+            last.1 <= link2(&stab),
+            "link-2 {} vs {}",
+            last.1,
+            link2(&stab)
+        );
+        assert!(
+            last.0 < 0.6 * n_stab,
+            "LQR {} vs stabilizer {n_stab}",
+            last.0
+        );
+    }
+}

@@ -5,6 +5,7 @@
 mod addon;
 mod composite;
 mod estimate;
+mod lqr;
 mod pd;
 pub mod riccati;
 mod shaping;
@@ -13,6 +14,7 @@ mod stabilizer;
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
 pub use estimate::{BaseEstimator, Estimated, FilteredDifference};
+pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};

@@ -1,0 +1,233 @@
+//! A full-state LQR on the coupled model linearized about the reference posture: the peer a
+//! control engineer would pick instead of the two-time-scale design.
+//!
+//! Through the linearizing torque of eq. (9) the joints obey `q̈ = u` exactly; with
+//! `u = q̈_d + v` and the base measured from the slow manifold of the reference,
+//! `η = x_b − x̄_b(q_d, q̇_d, q̈_d)` (eq. 22), the linear model about the reference is
+//!
+//! ```text
+//! d/dt [q̃; q̃̇; η; η̇] = [0 I 0 0; 0 0 0 0; 0 0 0 I; 0 0 −K̄^cl −M̄_bb⁻¹C_b] [q̃; q̃̇; η; η̇]
+//!                        + [0; I; 0; H̄^a] v,                 q̃ = q − q_d,
+//! ```
+//!
+//! (eqs. 12, 15 and 26 in physical time, with `C_b`). The joint block is a double
+//! integrator, stabilizable wherever the base's input matrix `H̄^a` vanishes (a straight arm
+//! along the base's motion); the base block is then left to its own damping `C_b`, which
+//! must be positive there for the Riccati equation to have a stabilizing solution.
+//! `v = −K z` with `K` from the CARE (`crate::control::riccati::lqr`); `η̇` is taken as the
+//! measured `ẋ_b` (the manifold's rate neglected, as the linearization about a fixed
+//! reference neglects it).
+
+use super::{ControlOutput, Controller, Measurement, Reference, check_state};
+use crate::error::{ControlError, ParameterError, check};
+use crate::inverse::FeedbackLinearization;
+use crate::model::{BaseManipulator, ldlt};
+use crate::perturbation::SlowFast;
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+/// The weights of [`FullStateLqr`]: `Q = diag(joint·I, joint_rate·I, base·I, base_rate·I)`
+/// on `[q̃, q̃̇, η, η̇]`, `R = input·I` on `v` (rad/s²).
+///
+/// With `base = base_rate = 0` the joint law is a PD with `ω = (joint/input)^{1/4}`,
+/// `2ζω = √(joint_rate/input + 2ω²)`: `joint = 4096`, `joint_rate = 128`, `input = 1` is
+/// `Pd::from_poles(8.0, 1.0)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullStateWeights {
+    /// Weight on the joint errors (1/rad²).
+    pub joint: f64,
+    /// Weight on the joint rate errors (s²/rad²).
+    pub joint_rate: f64,
+    /// Weight on the base's offset from the slow manifold (1/m² for a translation).
+    pub base: f64,
+    /// Weight on the base rate.
+    pub base_rate: f64,
+    /// Weight on the joint-acceleration input (s⁴/rad²).
+    pub input: f64,
+}
+
+impl FullStateWeights {
+    /// Joint weights as for a critically damped PD of bandwidth `omega` (rad/s), with base
+    /// weights `base` and `base_rate`, `input = 1`.
+    pub fn new(omega: f64, base: f64, base_rate: f64) -> Result<Self, ParameterError> {
+        check::positive("FullStateWeights::new omega (rad/s)", omega)?;
+        let w2 = omega * omega;
+        let w = Self {
+            joint: w2 * w2,
+            joint_rate: 2.0 * w2,
+            base,
+            base_rate,
+            input: 1.0,
+        };
+        w.validate()?;
+        Ok(w)
+    }
+
+    /// Check every weight (non-negative, the input weight positive).
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check::non_negative("FullStateWeights::joint", self.joint)?;
+        check::non_negative("FullStateWeights::joint_rate", self.joint_rate)?;
+        check::non_negative("FullStateWeights::base", self.base)?;
+        check::non_negative("FullStateWeights::base_rate", self.base_rate)?;
+        check::positive("FullStateWeights::input", self.input)?;
+        Ok(())
+    }
+}
+
+/// The LQR gain, split by state block: `v = −(K_q q̃ + K_v q̃̇ + K_η η + K_η̇ η̇)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullStateGain<const N: usize, const P: usize> {
+    /// On the joint errors.
+    pub k_q: SMatrix<f64, N, N>,
+    /// On the joint rate errors.
+    pub k_qd: SMatrix<f64, N, N>,
+    /// On `η`.
+    pub k_eta: SMatrix<f64, N, P>,
+    /// On `η̇`.
+    pub k_etad: SMatrix<f64, N, P>,
+}
+
+/// The full-state LQR controller with the eq. (9) feedforward, rescheduled when the
+/// reference posture changes (the CARE is re-solved only when `q_d` changes bit for bit).
+/// A step that reuses the gain allocates nothing; a re-solve allocates (dense matrices).
+#[derive(Debug, Clone)]
+pub struct FullStateLqr<M, const N: usize, const P: usize> {
+    /// The controller's model of the plant.
+    pub model: M,
+    weights: FullStateWeights,
+    scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
+}
+
+impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N, P> {
+    /// A controller on `model` with `weights` (errors name a bad weight).
+    pub fn new(model: M, weights: FullStateWeights) -> Result<Self, ParameterError> {
+        weights.validate()?;
+        Ok(Self {
+            model,
+            weights,
+            scheduled: None,
+        })
+    }
+
+    /// The weights.
+    pub fn weights(&self) -> &FullStateWeights {
+        &self.weights
+    }
+
+    /// The linear model `(A, B)` about posture `q_d` (the module docs' matrices).
+    pub fn linear_model(
+        &self,
+        q_d: &SVector<f64, N>,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), ControlError> {
+        ControlError::check_finite("reference q_d", q_d.iter())?;
+        let zero = SVector::<f64, N>::zeros();
+        let sf = SlowFast::new(&self.model, q_d, &zero, &zero)?;
+        let m_bb = self.model.mass_blocks(q_d, &SVector::zeros()).m_bb;
+        let c = ldlt(&m_bb)
+            .ok_or(ControlError::Singular {
+                what: "base mass block M_bb",
+            })?
+            .solve(self.model.base_damping());
+        let n = 2 * (N + P);
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, N);
+        for i in 0..N {
+            a[(i, N + i)] = 1.0;
+            b[(N + i, i)] = 1.0;
+        }
+        let (e, ed) = (2 * N, 2 * N + P);
+        for i in 0..P {
+            a[(e + i, ed + i)] = 1.0;
+            for j in 0..P {
+                a[(ed + i, e + j)] = -sf.k_cl[(i, j)];
+                a[(ed + i, ed + j)] = -c[(i, j)];
+            }
+            for j in 0..N {
+                b[(ed + i, j)] = sf.h_a[(i, j)];
+            }
+        }
+        Ok((a, b))
+    }
+
+    /// The LQR gain about posture `q_d`. Errors with [`ControlError::Singular`] if the
+    /// CARE has no stabilizing solution (an undamped base where `H̄^a` vanishes).
+    pub fn gain_at(&self, q_d: &SVector<f64, N>) -> Result<FullStateGain<N, P>, ControlError> {
+        let (a, b) = self.linear_model(q_d)?;
+        let w = &self.weights;
+        let n = 2 * (N + P);
+        let q = DMatrix::from_fn(n, n, |i, j| {
+            if i != j {
+                0.0
+            } else if i < N {
+                w.joint
+            } else if i < 2 * N {
+                w.joint_rate
+            } else if i < 2 * N + P {
+                w.base
+            } else {
+                w.base_rate
+            }
+        });
+        let r = DMatrix::identity(N, N) * w.input;
+        let (k, _) = super::riccati::lqr(&a, &b, &q, &r).map_err(|_| ControlError::Singular {
+            what: "full-state LQR Riccati equation (no stabilizing solution)",
+        })?;
+        ControlError::check_finite("full-state LQR gain", k.iter())?;
+        Ok(FullStateGain {
+            k_q: SMatrix::from_fn(|i, j| k[(i, j)]),
+            k_qd: SMatrix::from_fn(|i, j| k[(i, N + j)]),
+            k_eta: SMatrix::from_fn(|i, j| k[(i, 2 * N + j)]),
+            k_etad: SMatrix::from_fn(|i, j| k[(i, 2 * N + P + j)]),
+        })
+    }
+
+    /// The gain in use (after the first step).
+    pub fn gain(&self) -> Option<&FullStateGain<N, P>> {
+        self.scheduled.as_ref().map(|(_, g)| g)
+    }
+}
+
+impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
+    for FullStateLqr<M, N, P>
+{
+    fn control(
+        &mut self,
+        _t: f64,
+        measurement: &Measurement<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        let state = measurement.state()?;
+        check_state(&state)?;
+        reference.check()?;
+        let g = match &self.scheduled {
+            Some((q, g)) if same_bits(q, &reference.q) => *g,
+            _ => {
+                let g = self.gain_at(&reference.q)?;
+                self.scheduled = Some((reference.q, g));
+                g
+            }
+        };
+        let manifold = SlowFast::manifold(&self.model, &reference.q, &reference.qd, &reference.qdd);
+        let eta = state.xb - manifold;
+        let u_bar =
+            reference.qdd - g.k_q * (state.q - reference.q) - g.k_qd * (state.qd - reference.qd);
+        let u_f = -(g.k_eta * eta) - g.k_etad * state.xbd;
+        let terms = self.model.terms(&state);
+        let fl = FeedbackLinearization::from_terms(&terms)?;
+        let tau = fl.torque(&(u_bar + u_f));
+        ControlError::check_finite("full-state LQR torque", tau.iter())?;
+        Ok(ControlOutput {
+            tau,
+            u_bar,
+            u_f,
+            slow_manifold: manifold,
+            eta,
+        })
+    }
+}
+
+/// `a` and `b` hold the same numbers bit for bit.
+fn same_bits<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(u, v)| u.to_bits() == v.to_bits())
+}
