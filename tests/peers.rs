@@ -473,3 +473,111 @@ mod lqr {
         );
     }
 }
+
+mod world {
+    use basedamp::control::{
+        CompositeController, Controller, DampedLeastSquares, Pd, Reference, Stabilizer,
+        WorldTipTracking, tip_jacobian,
+    };
+    use basedamp::experiments::JointSweep;
+    use basedamp::experiments::metrics::normalized_tip_error;
+    use basedamp::model::{SeedPaper, State, TipKinematics};
+    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, simulate};
+    use nalgebra::{Matrix2, SVector, Vector2};
+
+    #[test]
+    fn variable_damping_and_jacobian() {
+        let d = DampedLeastSquares::default();
+        // Far from singular: no damping; at a singularity: λ_max².
+        assert_eq!(d.damping_squared(&Matrix2::new(0.04, 0.0, 0.0, 0.01)), 0.0);
+        let l2 = d.damping_squared(&Matrix2::new(0.04, 0.0, 0.0, 0.0));
+        assert!((l2 - d.lambda_max * d.lambda_max).abs() < 1e-18);
+        // Halfway in σ²: half of λ_max².
+        let s2 = 0.5 * d.sigma0 * d.sigma0;
+        let l2 = d.damping_squared(&Matrix2::new(0.09, 0.0, 0.0, s2));
+        assert!((l2 - 0.5 * d.lambda_max * d.lambda_max).abs() < 1e-15);
+        // Jacobian of the two-link arm against the textbook one.
+        let p = SeedPaper::default();
+        let plant = p.closed_form().unwrap();
+        let q = Vector2::new(0.4, 0.9);
+        let j = tip_jacobian(&plant, &q, &SVector::<f64, 1>::new(0.01));
+        let (s1, c1, s12, c12) = (
+            q[0].sin(),
+            q[0].cos(),
+            (q[0] + q[1]).sin(),
+            (q[0] + q[1]).cos(),
+        );
+        let expect = Matrix2::new(
+            -p.a1 * s1 - p.a2 * s12,
+            -p.a2 * s12,
+            p.a1 * c1 + p.a2 * c12,
+            p.a2 * c12,
+        );
+        assert!((j - expect).norm() < 1e-15);
+        assert!(DampedLeastSquares { sigma0: 0.0, ..d }.validate().is_err());
+    }
+
+    #[test]
+    fn the_world_reference_puts_the_tip_on_the_desired_point() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let c = WorldTipTracking::new(
+            plant,
+            Pd::from_poles(8.0, 1.0),
+            Stabilizer::off(),
+            DampedLeastSquares::default(),
+        )
+        .unwrap();
+        let r = Reference::hold(Vector2::new(0.3, 1.2));
+        let xb = SVector::<f64, 1>::new(-0.004);
+        let w = c.world_reference(&r, &xb, &SVector::zeros(), &r.q).unwrap();
+        let want = plant.tip(&State::at_rest(r.q, SVector::zeros())).position;
+        let got = plant.tip(&State::at_rest(w.q, xb)).position;
+        assert!((got - want).norm() < 1e-9, "{}", (got - want).norm());
+        assert!((w.q - r.q).norm() > 1e-3);
+    }
+
+    #[test]
+    fn on_the_circle_the_world_tip_error_is_at_most_0_6_of_joint_space() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let traj = JointSweep {
+            start: Vector2::zeros(),
+            sweep: std::f64::consts::TAU,
+            duration: 3.0,
+        };
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 4.0,
+            ..LoopOptions::default()
+        });
+        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
+        let run = |c: &mut dyn Controller<2, 1>| -> Vec<Sample<2, 1>> {
+            simulate(&plant, &mut CarriedTrigRk4, c, &traj, x0, &testbed).unwrap()
+        };
+        let radius = 0.3;
+        let joint = normalized_tip_error(
+            &run(&mut CompositeController::new(
+                &plant,
+                Pd::from_poles(8.0, 1.0),
+                Stabilizer::off(),
+            )),
+            radius,
+        );
+        let mut w = WorldTipTracking::new(
+            plant,
+            Pd::from_poles(8.0, 1.0),
+            Stabilizer::off(),
+            DampedLeastSquares::default(),
+        )
+        .unwrap();
+        let wr = run(&mut w);
+        // The elbow bends to pull the tip in where the base pushes it past full reach.
+        let q2 = wr.iter().map(|s| s.state.q[1].abs()).fold(0.0, f64::max);
+        eprintln!("world frame: largest elbow bend {q2:.3} rad");
+        assert!(q2 > 0.05);
+        let world = normalized_tip_error(&wr, radius);
+        eprintln!(
+            "circle tip error / radius: joint space {joint:.3e}, world frame {world:.3e} ({:.3}×)",
+            world / joint
+        );
+        assert!(world <= 0.6 * joint, "{world} vs {joint}");
+    }
+}

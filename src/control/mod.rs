@@ -10,6 +10,7 @@ mod pd;
 pub mod riccati;
 mod shaping;
 mod stabilizer;
+mod world;
 
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
@@ -19,6 +20,7 @@ pub use pd::Pd;
 pub use riccati::RiccatiError;
 pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
+pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::error::ControlError;
 use crate::model::State;

@@ -1,0 +1,246 @@
+//! World-frame tip tracking for planar arms: the tip follows the desired path in the world
+//! frame, using the measured base displacement, rather than following the desired joint
+//! angles on a base that moves.
+//!
+//! The desired tip is where the desired joint angles put it on a base at rest at `x_b = 0`
+//! (what the test bed scores against). Each sample, damped least squares (DLS) inverse
+//! kinematics on the measured base finds the joint reference that puts the tip there,
+//! `q_r = q_d + Δq`, with `Δq = Jᵀ(JJᵀ + λ²I)⁻¹ (p_d − p(q_r, x_b))` iterated from the last
+//! sample's `q_r` (shifted by the change of `q_d`; from `q_d` on the first sample), and
+//! the joint rate reference `q̇_r = q̇_d + Jᵀ(JJᵀ + λ²I)⁻¹ (ṗ_d − ṗ_base − J q̇_d)` (the tip
+//! velocity the base's motion gives subtracted, `J` at `(q_r, x_b)`): both references are
+//! corrections of the desired joint motion, to which they return as `λ` grows. The damping factor is variable (singularity robust):
+//! `λ² = λ_max² (1 − (σ_min/σ₀)²)` when the smallest singular value `σ_min` of the tip
+//! Jacobian `J` is below `σ₀`, else zero. The joints then track `(q_r, q̇_r, q̈_r)` through
+//! the composite controller (eq. 19 by the torque of eq. 9), `q̈_r` being `q̈_d` plus the
+//! backward difference of the rate correction over the sample.
+//!
+//! On a straight arm (the paper's circle, at full reach) the base pushes the tip past the
+//! reach: the solve then bends the elbow to pull it back, which only a warm start can find
+//! (at `q₂ = 0` the Jacobian has no radial direction).
+
+use super::{CompositeController, ControlOutput, Controller, Measurement, Reference};
+use super::{Stabilizer, TrackingController};
+use crate::error::{ControlError, ParameterError, check};
+use crate::model::{BaseManipulator, State, TipKinematics};
+use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
+
+/// The DLS options of [`WorldTipTracking`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedLeastSquares {
+    /// The largest damping factor `λ_max` (m), at a singularity.
+    pub lambda_max: f64,
+    /// The smallest singular value `σ₀` (m/rad) below which damping starts.
+    pub sigma0: f64,
+    /// Newton–DLS iterations per sample.
+    pub iterations: usize,
+}
+
+impl Default for DampedLeastSquares {
+    fn default() -> Self {
+        Self {
+            lambda_max: 0.005,
+            sigma0: 0.05,
+            iterations: 3,
+        }
+    }
+}
+
+impl DampedLeastSquares {
+    /// Check the options (errors name the field).
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check::positive("DampedLeastSquares::lambda_max (m)", self.lambda_max)?;
+        check::positive("DampedLeastSquares::sigma0 (m/rad)", self.sigma0)?;
+        if self.iterations == 0 {
+            return Err(ParameterError {
+                name: "DampedLeastSquares::iterations",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        }
+        Ok(())
+    }
+
+    /// `λ²` for a Jacobian whose `JJᵀ` is `jjt`.
+    pub fn damping_squared(&self, jjt: &Matrix2<f64>) -> f64 {
+        // Smallest eigenvalue of the symmetric 2×2 JJᵀ, σ_min².
+        let (a, b, d) = (jjt[(0, 0)], jjt[(0, 1)], jjt[(1, 1)]);
+        let mean = 0.5 * (a + d);
+        let s2 = (mean - (0.25 * (a - d) * (a - d) + b * b).sqrt()).max(0.0);
+        let r = s2 / (self.sigma0 * self.sigma0);
+        if r < 1.0 {
+            self.lambda_max * self.lambda_max * (1.0 - r)
+        } else {
+            0.0
+        }
+    }
+
+    /// `Jᵀ(JJᵀ + λ²I)⁻¹ v` with the variable `λ`.
+    pub fn solve<const N: usize>(
+        &self,
+        j: &SMatrix<f64, 2, N>,
+        v: &Vector2<f64>,
+    ) -> Result<SVector<f64, N>, ControlError> {
+        let jjt = j * j.transpose();
+        let l2 = self.damping_squared(&jjt);
+        let m = jjt + Matrix2::identity() * l2;
+        let inv = m.try_inverse().ok_or(ControlError::Singular {
+            what: "damped tip Jacobian JJᵀ + λ²I",
+        })?;
+        Ok(j.transpose() * (inv * v))
+    }
+}
+
+/// The tip Jacobian `∂p/∂q` (2×N) at `(q, x_b)`: column `j` is the tip velocity for a unit
+/// rate of joint `j` (exact, the tip velocity being linear in the rates).
+pub fn tip_jacobian<M, const N: usize, const P: usize>(
+    model: &M,
+    q: &SVector<f64, N>,
+    xb: &SVector<f64, P>,
+) -> SMatrix<f64, 2, N>
+where
+    M: TipKinematics<N, P> + ?Sized,
+{
+    let mut j = SMatrix::<f64, 2, N>::zeros();
+    for c in 0..N {
+        let mut s = State::at_rest(*q, *xb);
+        s.qd[c] = 1.0;
+        j.set_column(c, &model.tip(&s).velocity);
+    }
+    j
+}
+
+/// World-frame tip tracking (module docs): DLS inverse kinematics on the measured base,
+/// then the composite controller on the joint reference it gives. Its step allocates
+/// nothing.
+#[derive(Debug, Clone)]
+pub struct WorldTipTracking<M, T, const N: usize, const P: usize> {
+    /// The joint-space controller that tracks the world-frame joint reference.
+    pub inner: CompositeController<M, T, N, P>,
+    dls: DampedLeastSquares,
+    /// The last sample's `(q_d, q_r)`: the next solve starts from `q_r` shifted by the
+    /// reference's change, so that a bent elbow the solve found is kept (from a straight
+    /// arm, the Jacobian's missing direction cannot be found by Newton steps).
+    previous: Option<Previous<N>>,
+}
+
+/// What the next sample's solve starts from.
+#[derive(Debug, Clone, Copy)]
+struct Previous<const N: usize> {
+    t: f64,
+    q_d: SVector<f64, N>,
+    qd_d: SVector<f64, N>,
+    q_r: SVector<f64, N>,
+    qd_r: SVector<f64, N>,
+}
+
+impl<M, T, const N: usize, const P: usize> WorldTipTracking<M, T, N, P>
+where
+    M: BaseManipulator<N, P> + TipKinematics<N, P>,
+    T: TrackingController<N>,
+{
+    /// A controller on `model` with tracking law `tracking`, stabilizer `stabilizer` and
+    /// DLS options `dls` (errors name a bad option).
+    pub fn new(
+        model: M,
+        tracking: T,
+        stabilizer: Stabilizer<N, P>,
+        dls: DampedLeastSquares,
+    ) -> Result<Self, ParameterError> {
+        dls.validate()?;
+        Ok(Self {
+            inner: CompositeController::new(model, tracking, stabilizer),
+            dls,
+            previous: None,
+        })
+    }
+
+    /// The joint reference that puts the tip, on the base at `xb` moving at `xbd`, where
+    /// `reference` puts it on a base at rest at zero; the DLS iterations start from `start`
+    /// (`reference.q` for a cold start).
+    pub fn world_reference(
+        &self,
+        reference: &Reference<N>,
+        xb: &SVector<f64, P>,
+        xbd: &SVector<f64, P>,
+        start: &SVector<f64, N>,
+    ) -> Result<Reference<N>, ControlError> {
+        let model = &self.inner.model;
+        let desired = model.tip(&State {
+            q: reference.q,
+            xb: SVector::zeros(),
+            qd: reference.qd,
+            xbd: SVector::zeros(),
+        });
+        let mut q = *start;
+        for _ in 0..self.dls.iterations {
+            let j = tip_jacobian(model, &q, xb);
+            let p = model.tip(&State::at_rest(q, *xb)).position;
+            q += self.dls.solve(&j, &(desired.position - p))?;
+        }
+        let j = tip_jacobian(model, &q, xb);
+        let base_velocity = model
+            .tip(&State {
+                q,
+                xb: *xb,
+                qd: SVector::zeros(),
+                xbd: *xbd,
+            })
+            .velocity;
+        // The correction to the desired joint rates, not a least-norm rate: where the arm is
+        // redundant for the tip (a straight arm), the minimum-norm rate would move joints
+        // the position reference holds, and the two references would disagree.
+        let qd = reference.qd
+            + self
+                .dls
+                .solve(&j, &(desired.velocity - base_velocity - j * reference.qd))?;
+        let r = Reference {
+            q,
+            qd,
+            qdd: reference.qdd,
+        };
+        r.check()?;
+        Ok(r)
+    }
+}
+
+impl<M, T, const N: usize, const P: usize> Controller<N, P> for WorldTipTracking<M, T, N, P>
+where
+    M: BaseManipulator<N, P> + TipKinematics<N, P>,
+    T: TrackingController<N>,
+{
+    fn control(
+        &mut self,
+        t: f64,
+        measurement: &Measurement<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        let state = measurement.state()?;
+        reference.check()?;
+        let start = match &self.previous {
+            Some(p) => p.q_r + (reference.q - p.q_d),
+            None => reference.q,
+        };
+        let mut r = self.world_reference(reference, &state.xb, &state.xbd, &start)?;
+        // The correction's acceleration, by a backward difference of the rate correction
+        // over the sample (the DLS gives rates and positions only).
+        if let Some(p) = &self.previous {
+            let dt = t - p.t;
+            if dt > 0.0 {
+                r.qdd += ((r.qd - reference.qd) - (p.qd_r - p.qd_d)) / dt;
+            }
+        }
+        self.previous = Some(Previous {
+            t,
+            q_d: reference.q,
+            qd_d: reference.qd,
+            q_r: r.q,
+            qd_r: r.qd,
+        });
+        self.inner.step(&state, &r)
+    }
+
+    fn reset(&mut self) {
+        self.previous = None;
+    }
+}
