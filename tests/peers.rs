@@ -1,6 +1,89 @@
 //! The peers of the paper's controller: linear analysis, input shaping, full-state LQR,
 //! world-frame tip tracking (issue 15).
 
+#![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts this thread's allocations (tests run on parallel threads).
+struct Counting;
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+#[test]
+fn controller_steps_allocate_nothing_after_the_first() {
+    use basedamp::control::{
+        Controller, DampedLeastSquares, FullStateLqr, FullStateWeights, Measurement, Pd, Reference,
+        ShapedTrajectory, Shaper, ShaperKind, Stabilizer, WorldTipTracking,
+    };
+    use basedamp::experiments::StepPulse;
+    use basedamp::sim::Trajectory;
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let s = State {
+        q: Vector2::new(0.3, 0.4),
+        xb: SVector::<f64, 1>::new(0.01),
+        qd: Vector2::new(0.5, 0.3),
+        xbd: SVector::<f64, 1>::new(0.1),
+    };
+    let m = Measurement::exact(&s);
+    let r = Reference::hold(Vector2::new(0.5, 0.5));
+    let mut lqr = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e8, 1e5).unwrap()).unwrap();
+    let mut world = WorldTipTracking::new(
+        plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::damping(0.3),
+        DampedLeastSquares::default(),
+    )
+    .unwrap();
+    lqr.control(0.0, &m, &r).unwrap();
+    world.control(0.0, &m, &r).unwrap();
+    let n = allocations_in(|| {
+        for k in 1..4 {
+            lqr.control(k as f64 * 1e-3, &m, &r).unwrap();
+            world.control(k as f64 * 1e-3, &m, &r).unwrap();
+        }
+    });
+    assert_eq!(n, 0);
+    let shaped = ShapedTrajectory::new(
+        StepPulse::paper(SVector::<f64, 2>::zeros()),
+        Shaper::design(ShaperKind::Zvd, 15.0, 0.02).unwrap(),
+        SVector::zeros(),
+    );
+    assert_eq!(
+        allocations_in(|| {
+            std::hint::black_box(shaped.at(0.3));
+        }),
+        0
+    );
+}
+
 use basedamp::analysis::{base_modes, fast_subsystem_modes, linearize, modes_of};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use nalgebra::{DMatrix, Matrix3, SVector, Vector2, Vector3};
