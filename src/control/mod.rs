@@ -5,9 +5,12 @@
 mod addon;
 mod composite;
 mod estimate;
+mod lqr;
 mod pd;
 pub mod riccati;
+mod shaping;
 mod stabilizer;
+mod world;
 
 pub use crate::error::ControlError;
 pub use addon::AddOnController;
@@ -15,9 +18,12 @@ pub use composite::{CompositeController, ControlOutput};
 pub use estimate::{
     BaseEstimator, Estimated, EstimatorError, FilteredDifference, KalmanOptions, SteadyStateKalman,
 };
+pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
+pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
+pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::model::State;
 use nalgebra::SVector;

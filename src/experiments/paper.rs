@@ -539,8 +539,8 @@ impl PaperExperiment {
     pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let without = self.run(&tracking, &traj, x0, 10.0, false)?;
-        let with = self.run(&tracking, &traj, x0, 10.0, true)?;
+        let without = self.run(tracking, &traj, x0, 10.0, false)?;
+        let with = self.run(tracking, &traj, x0, 10.0, true)?;
         let switches = traj.switch_times(10.0);
         let peak = base_peak(&without, 0);
         let rows = vec![
@@ -590,8 +590,8 @@ impl PaperExperiment {
             duration: 3.0,
         };
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let without = self.run(&tracking, &traj, x0, 4.0, false)?;
-        let with = self.run(&tracking, &traj, x0, 4.0, true)?;
+        let without = self.run(tracking, &traj, x0, 4.0, false)?;
+        let with = self.run(tracking, &traj, x0, 4.0, true)?;
         let radius = self.plant.a1 + self.plant.a2;
         let travel = (0.0, traj.duration);
         let rows = vec![

@@ -146,3 +146,14 @@ pub(crate) fn check_finite(what: &'static str, m: &DMatrix<f64>) -> Result<(), M
 pub(crate) fn symmetrize(m: &DMatrix<f64>) -> DMatrix<f64> {
     (m + m.transpose()) * 0.5
 }
+
+/// `a` and `b` hold the same numbers bit for bit (what a cache keyed on a vector compares:
+/// no tolerance, and NaN equal to itself).
+pub(crate) fn same_bits<const N: usize>(
+    a: &nalgebra::SVector<f64, N>,
+    b: &nalgebra::SVector<f64, N>,
+) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(u, v)| u.to_bits() == v.to_bits())
+}

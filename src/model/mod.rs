@@ -142,6 +142,12 @@ pub trait TipKinematics<const N: usize, const P: usize> {
     fn tip(&self, state: &State<N, P>) -> TipMotion;
 }
 
+impl<T: TipKinematics<N, P> + ?Sized, const N: usize, const P: usize> TipKinematics<N, P> for &T {
+    fn tip(&self, state: &State<N, P>) -> TipMotion {
+        (**self).tip(state)
+    }
+}
+
 /// The dynamics terms of an arm of `N` joints on a base of `P` spring–damper DOF (eq. 4).
 ///
 /// Implementors provide the mass blocks, the split bias and the base spring data; the

@@ -195,7 +195,7 @@ where
             .map_err(|error| SimulationError::Control { time: t, error })?;
         let target = actuators.command(&out.tau);
         let tip_d = match desired {
-            Some((q_d, tip)) if same_bits(&q_d, &reference.q) => tip,
+            Some((q_d, tip)) if crate::linalg::same_bits(&q_d, &reference.q) => tip,
             _ => {
                 let tip = plant
                     .tip(&State::at_rest(reference.q, SVector::zeros()))
@@ -237,13 +237,6 @@ where
         }
     }
     Ok(samples)
-}
-
-/// `a` and `b` hold the same numbers bit for bit.
-fn same_bits<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>) -> bool {
-    a.iter()
-        .zip(b.iter())
-        .all(|(u, v)| u.to_bits() == v.to_bits())
 }
 
 fn diverged<const N: usize, const P: usize>(
