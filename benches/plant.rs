@@ -104,7 +104,7 @@ fn plant(c: &mut Criterion) {
     bench_model(c, "table1", &general);
     bench_model(c, "appendix_a", &closed);
     bench_chained(c, "table1", &general, Rk4Stepper);
-    bench_chained(c, "appendix_a", &closed, CarriedTrigRk4);
+    bench_chained(c, "appendix_a", &closed, CarriedTrigRk4::new());
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
 

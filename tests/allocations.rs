@@ -116,7 +116,7 @@ fn hot_paths_allocate_nothing() {
             rk.step(&sys, 0.0, &mut x, 1e-4);
             rk.step(&sys_closed, 0.0, &mut y, 1e-4);
             let (tau, f_d) = (Vector2::new(0.1, 0.2), |_t: f64| Vector1::zeros());
-            let carried = CarriedTrigRk4.steps(&closed, &mut z, 0.0, &tau, &f_d, 1e-4, 10);
+            let carried = CarriedTrigRk4::new().steps(&closed, &mut z, 0.0, &tau, &f_d, 1e-4, 10);
             std::hint::black_box(carried.is_ok());
             let classical = Rk4Stepper.steps(&plant, &mut x, 0.0, &tau, &f_d, 1e-4, 2);
             std::hint::black_box(classical.is_ok());

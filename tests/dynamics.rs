@@ -231,6 +231,7 @@ proptest! {
             damping_ratio: d.damping_ratio * scale[6],
             g: d.g * scale[7],
             static_equilibrium_origin: origin,
+            friction: (0.01 * scale[0], 0.02 * scale[1], 100.0 * scale[2]),
         };
         appendix_matches_general(&paper, &raw, &tau)?;
     }
@@ -286,7 +287,7 @@ fn rk4_steps_agree(raw: &[f64], inputs: &[f64], speed: f64, h: f64) -> Result<()
     };
     let want = generic(&closed);
     let mut got = x0;
-    CarriedTrigRk4
+    CarriedTrigRk4::new()
         .steps(&closed, &mut got, 0.0, &tau, &held, h, 1)
         .unwrap();
     let (a, b) = (got.to_vec(), want.to_vec());
@@ -334,7 +335,7 @@ fn repeated_steps_agree(
         Rk4::new(h).step(&plant, t0 + i as f64 * h, &mut want, h);
     }
     let mut got = x0;
-    CarriedTrigRk4
+    CarriedTrigRk4::new()
         .steps(&closed, &mut got, t0, &tau, &moving, h, n)
         .unwrap();
     let worst = got
@@ -344,6 +345,15 @@ fn repeated_steps_agree(
         .map(|(u, v)| (u - v).abs() / (1.0 + v.abs()))
         .fold(0.0, f64::max);
     prop_assert!(worst <= 1e-13, "{n} steps: {got:?} vs {want:?}");
+    // The stepper carries its functions from call to call: n calls of one step each are
+    // one call of n steps, bit for bit.
+    let (mut single, mut stepper) = (x0, CarriedTrigRk4::new());
+    for i in 0..n {
+        stepper
+            .steps(&closed, &mut single, t0 + i as f64 * h, &tau, &moving, h, 1)
+            .unwrap();
+    }
+    prop_assert_eq!(single, got);
     let (mut chain, mut one_by_one) = (x0, x0);
     Rk4Stepper
         .steps(&general, &mut chain, t0, &tau, &moving, h, n)
@@ -376,7 +386,7 @@ fn steppers_report_the_first_non_finite_step() {
     type Run<'a> =
         Box<dyn Fn(&mut State<2, 1>, &Vector2<f64>, usize) -> Result<(), NonFiniteStep<2, 1>> + 'a>;
     let runs: [Run; 3] = [
-        Box::new(|x, tau, n| CarriedTrigRk4.steps(&closed, x, 0.0, tau, &f_d, 1e-4, n)),
+        Box::new(|x, tau, n| CarriedTrigRk4::new().steps(&closed, x, 0.0, tau, &f_d, 1e-4, n)),
         Box::new(|x, tau, n| Rk4Stepper.steps(&closed, x, 0.0, tau, &f_d, 1e-4, n)),
         Box::new(|x, tau, n| Rk4Stepper.steps(&general, x, 0.0, tau, &f_d, 1e-4, n)),
     ];

@@ -407,7 +407,15 @@ mod shaping {
         let run = |traj: &dyn Trajectory<2>| {
             let mut ctrl =
                 CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::off());
-            simulate(&plant, &mut CarriedTrigRk4, &mut ctrl, traj, x0, &testbed).unwrap()
+            simulate(
+                &plant,
+                &mut CarriedTrigRk4::new(),
+                &mut ctrl,
+                traj,
+                x0,
+                &testbed,
+            )
+            .unwrap()
         };
         let switches = step.switch_times(5.0);
         let plain = residual_vibration(&run(&step), &switches);
@@ -503,7 +511,15 @@ mod lqr {
             ..LoopOptions::default()
         });
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        simulate(&plant, &mut CarriedTrigRk4, &mut c, traj, x0, &testbed).unwrap()
+        simulate(
+            &plant,
+            &mut CarriedTrigRk4::new(),
+            &mut c,
+            traj,
+            x0,
+            &testbed,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -633,7 +649,7 @@ mod world {
         });
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let run = |c: &mut dyn Controller<2, 1>| -> Vec<Sample<2, 1>> {
-            simulate(&plant, &mut CarriedTrigRk4, c, &traj, x0, &testbed).unwrap()
+            simulate(&plant, &mut CarriedTrigRk4::new(), c, &traj, x0, &testbed).unwrap()
         };
         let radius = 0.3;
         let joint = normalized_tip_error(

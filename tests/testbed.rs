@@ -73,7 +73,7 @@ fn lag_gives_the_first_order_step_response() {
     });
     let run = simulate(
         &plant,
-        &mut CarriedTrigRk4,
+        &mut CarriedTrigRk4::new(),
         &mut step,
         &hold(),
         x0(),
@@ -112,7 +112,7 @@ fn delay_shifts_the_command_by_whole_samples() {
     let mut ramp = Open(|t: f64| Vector2::new(0.5 + t, 0.2));
     let run = simulate(
         &plant,
-        &mut CarriedTrigRk4,
+        &mut CarriedTrigRk4::new(),
         &mut ramp,
         &hold(),
         x0(),
@@ -182,7 +182,7 @@ fn a_constant_base_force_deflects_the_base_by_force_over_stiffness() {
         CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.5));
     let run = simulate(
         &plant,
-        &mut CarriedTrigRk4,
+        &mut CarriedTrigRk4::new(),
         &mut ctrl,
         &hold(),
         x0(),
@@ -298,7 +298,7 @@ fn unmeasured_rate_without_an_estimator_is_a_typed_error() {
     };
     let r = simulate(
         &plant,
-        &mut CarriedTrigRk4,
+        &mut CarriedTrigRk4::new(),
         &mut ctrl,
         &hold(),
         x0(),
@@ -454,7 +454,7 @@ fn bad_options_are_typed_errors_before_the_run() {
         let mut ctrl = Open(|_t: f64| -> Vector2<f64> { panic!("the run must not start") });
         match simulate(
             &plant,
-            &mut CarriedTrigRk4,
+            &mut CarriedTrigRk4::new(),
             &mut ctrl,
             &hold(),
             x0(),
@@ -495,7 +495,14 @@ fn runs_too_long_for_their_steps_are_refused() {
         plant_step: 1e-12,
         ..timing(10.0)
     });
-    let r = simulate(&plant, &mut CarriedTrigRk4, &mut ctrl, &hold(), x0(), &tiny);
+    let r = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut ctrl,
+        &hold(),
+        x0(),
+        &tiny,
+    );
     assert!(
         matches!(r, Err(SimulationError::TooManySteps { .. })),
         "{r:?}"
@@ -504,7 +511,14 @@ fn runs_too_long_for_their_steps_are_refused() {
         sample_rate: 1e9,
         ..timing(10.0)
     });
-    let r = simulate(&plant, &mut CarriedTrigRk4, &mut ctrl, &hold(), x0(), &fast);
+    let r = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut ctrl,
+        &hold(),
+        x0(),
+        &fast,
+    );
     assert!(
         matches!(r, Err(SimulationError::TooManySamples { .. })),
         "{r:?}"
@@ -615,7 +629,7 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
     );
     let run = simulate(
         &plant,
-        &mut CarriedTrigRk4,
+        &mut CarriedTrigRk4::new(),
         &mut difference,
         &traj,
         start,
@@ -635,7 +649,14 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
         },
         kalman,
     );
-    let run = simulate(&plant, &mut CarriedTrigRk4, &mut kf, &traj, start, &testbed);
+    let run = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut kf,
+        &traj,
+        start,
+        &testbed,
+    );
     let e_kf = rms_error(&kf.controller.rates, &run.unwrap());
     println!("base rate estimate rms error: difference {e_diff:.3e}, Kalman {e_kf:.3e} m/s");
     assert!(e_kf < 0.5 * e_diff, "{e_kf} vs {e_diff}");

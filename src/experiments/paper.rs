@@ -126,7 +126,7 @@ pub struct PaperExperiment {
     pub sensors: Sensors,
     /// Where the stabilizer's base rate comes from.
     pub base_rate: BaseRate,
-    /// Joint friction in the truth plant (then simulated as the general chain).
+    /// Joint friction in the truth plant (the controller's model has none).
     pub friction: Option<JointFriction>,
     /// An unmodelled rocking DOF in the truth plant (then simulated as the general chain).
     pub rocking: Option<Rocking>,
@@ -328,29 +328,27 @@ impl PaperExperiment {
             (Some(_), _) => {
                 "general planar chain, base translating and rocking (2 base DOF), classical RK4"
             }
-            (None, Some(_)) => "general planar chain with joint friction, classical RK4",
+            (None, Some(_)) => {
+                "closed form of Appendix A with joint friction, carried-trigonometry RK4"
+            }
             (None, None) => "closed form of Appendix A, carried-trigonometry RK4",
         }
     }
 
     /// The truth plant's links: Table 1's point masses with the configured friction.
-    fn truth_links(&self) -> [Link; 2] {
-        let p = &self.plant;
-        let links = [Link::point_mass(p.a1, p.m1), Link::point_mass(p.a2, p.m2)];
-        match self.friction {
-            Some(f) => links.map(|l| l.with_friction(f.viscous, f.coulomb, f.sharpness)),
-            None => links,
-        }
+    fn truth_links(&self) -> Result<[Link; 2], ExperimentError> {
+        Ok(*self.truth_paper().build()?.links())
     }
 
-    /// The general chain of the truth plant with a 1-DOF base (used with friction).
-    pub fn truth_chain(&self) -> Result<PlanarArmOnBase<2, 1>, ExperimentError> {
-        let general = self.plant.build()?;
-        let plant = PlanarArmOnBase::new(self.truth_links(), *general.base(), general.gravity())?
-            .with_origin(BaseOrigin::StaticEquilibrium {
-            q: SeedPaper::hanging(),
-        })?;
-        Ok(plant)
+    /// The truth plant's parameters: Table 1 with the configured joint friction.
+    pub fn truth_paper(&self) -> SeedPaper {
+        let friction = self
+            .friction
+            .map_or(self.plant.friction, |f| (f.viscous, f.coulomb, f.sharpness));
+        SeedPaper {
+            friction,
+            ..self.plant
+        }
     }
 
     /// The truth plant with the base's unmodelled rocking: the translation of Table 1,
@@ -359,6 +357,7 @@ impl PaperExperiment {
     pub fn rocking_plant(&self, r: &Rocking) -> Result<PlanarArmOnBase<2, 2>, ExperimentError> {
         let p = &self.plant;
         let pivot = Vector2::new(0.0, -r.pivot_depth);
+        let links = self.truth_links()?;
         let probe = |stiffness: Matrix2<f64>, damping: Matrix2<f64>| {
             let base = PlanarBase {
                 joints: [
@@ -373,7 +372,7 @@ impl PaperExperiment {
                 own_weight: SVector::<f64, 2>::new(p.mb * p.g, 0.0),
                 mount: Vector2::zeros(),
             };
-            PlanarArmOnBase::new(self.truth_links(), base, Vector2::new(0.0, -p.g))
+            PlanarArmOnBase::new(links, base, Vector2::new(0.0, -p.g))
         };
         let kb = p.kb;
         let cb = p.base_damping();
@@ -506,21 +505,10 @@ impl PaperExperiment {
             return Ok(run.iter().map(translation_only).collect());
         }
         let testbed = self.testbed(timing, self.excitation.clone());
-        if self.friction.is_some() {
-            let truth = self.truth_chain()?;
-            return loop_on(
-                &truth,
-                Rk4Stepper,
-                &mut controller,
-                trajectory,
-                x0,
-                &testbed,
-            );
-        }
-        let truth = self.build_plant()?;
+        let truth = self.truth_paper().closed_form()?;
         loop_on(
             &truth,
-            CarriedTrigRk4,
+            CarriedTrigRk4::new(),
             &mut controller,
             trajectory,
             x0,

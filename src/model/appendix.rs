@@ -49,6 +49,8 @@ pub struct AppendixA {
     spring_rest: f64,
     /// The total weight on the base row, `(M_b + m₁ + m₂) g`.
     weight: f64,
+    /// Joint friction `(F_v, F_d, k)`: `F_v q̇ + F_d tanh(k q̇)` on each joint.
+    friction: (f64, f64, f64),
 }
 
 /// The trigonometric functions of one posture of the two-link arm: `cos`, `sin` of `θ₁`,
@@ -110,6 +112,7 @@ impl SeedPaper {
             compliance: Matrix1::new(1.0 / self.kb),
             spring_rest: general.spring_rest()[0],
             weight: m_bb * self.g,
+            friction: self.friction,
         })
     }
 }
@@ -135,9 +138,9 @@ impl AppendixA {
     /// the closed form's terms are written, which [`bias`](BaseManipulator::bias),
     /// [`terms`](BaseManipulator::terms) and the forward dynamics all read.
     ///
-    /// Arm rows: `V(q, q̇)` with the corrected `K₁, K₂` and the gravity torques; no coupling
-    /// (zero for a translating base, misprint 2 of Appendix A) and no friction (Table 1 has
-    /// none). Base row: minus the links' centripetal forces along the base axis
+    /// Arm rows: `V(q, q̇)` with the corrected `K₁, K₂`, the gravity torques and the joint
+    /// friction (none in Table 1); no coupling (zero for a translating base, misprint 2 of
+    /// Appendix A). Base row: minus the links' centripetal forces along the base axis
     /// (`k₁ s₁ θ̇₁²`, `k₂ s₁₂ (θ̇₁ + θ̇₂)²`), damping, spring and the total weight.
     #[inline(always)]
     pub fn bias_at(&self, t: &PostureTrig, s: &State<2, 1>) -> Bias<2, 1> {
@@ -152,12 +155,18 @@ impl AppendixA {
         let w12 = w[0] + w[1];
         let lift1 = (self.k1 * t.s1) * (w[0] * w[0]);
         let lift2 = (self.k2 * t.s12) * (w12 * w12);
+        let (viscous, coulomb, sharpness) = self.friction;
+        let friction = if coulomb == 0.0 {
+            w * viscous
+        } else {
+            w.map(|v| viscous * v + coulomb * (sharpness * v).tanh())
+        };
         Bias {
             arm: ArmBias {
                 coriolis,
                 coupling: Vector2::zeros(),
                 gravity,
-                friction: Vector2::zeros(),
+                friction,
             },
             base: BaseBias {
                 coupling: Vector1::new(-lift1 - lift2),

@@ -61,6 +61,10 @@ pub struct SeedPaper {
     pub g: f64,
     /// Whether `x_b = 0` is the static equilibrium (default) or the unstretched spring.
     pub static_equilibrium_origin: bool,
+    /// Joint friction, the same on both joints (Table 1 has none): viscous `F_v`
+    /// (N m s/rad), dynamic level `F_d` (N m) and the sharpness of its smooth sign
+    /// (s/rad), as [`Link::with_friction`] defines them.
+    pub friction: (f64, f64, f64),
 }
 
 impl Default for SeedPaper {
@@ -75,6 +79,7 @@ impl Default for SeedPaper {
             damping_ratio: 0.02,
             g: 9.81,
             static_equilibrium_origin: true,
+            friction: (0.0, 0.0, 100.0),
         }
     }
 }
@@ -102,9 +107,10 @@ impl SeedPaper {
             own_weight: SVector::<f64, 1>::new(self.mb * self.g),
             mount: Vector2::zeros(),
         };
+        let (viscous, coulomb, sharpness) = self.friction;
         let links = [
-            Link::point_mass(self.a1, self.m1),
-            Link::point_mass(self.a2, self.m2),
+            Link::point_mass(self.a1, self.m1).with_friction(viscous, coulomb, sharpness),
+            Link::point_mass(self.a2, self.m2).with_friction(viscous, coulomb, sharpness),
         ];
         let plant = PlanarArmOnBase::new(links, base, Vector2::new(0.0, -self.g))?;
         let origin = if self.static_equilibrium_origin {

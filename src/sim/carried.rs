@@ -15,8 +15,39 @@ use nalgebra::{SVector, Vector2};
 /// The stages' postures are `q + h q̇/2` and `q + h q̇` (turned from `q`'s functions when
 /// the step is taken) plus the small corrections `h² q̈₁/4`, `h² q̈₂/2` and, for the next
 /// step, `h²(q̈₁ + q̈₂ + q̈₃)/6`, which each wait on one acceleration only.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct CarriedTrigRk4;
+///
+/// It keeps the functions it ended a call with, and the posture they belong to: a call
+/// that starts where the last one ended (the same angles, bit for bit) carries on from
+/// them, so that calls of one step each (a loop whose torque changes every plant step)
+/// compute exactly what one call of many steps would.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CarriedTrigRk4 {
+    carried: Option<Carried>,
+}
+
+/// The functions a call ended with: the posture's angles (bits), the functions, and the
+/// steps taken since they were last computed afresh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Carried {
+    q: [u64; 2],
+    trig: PostureTrig,
+    since_anchor: usize,
+}
+
+impl CarriedTrigRk4 {
+    /// A stepper with nothing carried yet.
+    pub const fn new() -> Self {
+        Self { carried: None }
+    }
+
+    /// The functions to start from at `q`: the carried ones if they belong to `q`.
+    fn start(&self, q: &Vector2<f64>) -> (PostureTrig, usize) {
+        match self.carried {
+            Some(c) if c.q == [q[0].to_bits(), q[1].to_bits()] => (c.trig, c.since_anchor),
+            _ => (PostureTrig::new(q), 0),
+        }
+    }
+}
 
 /// Steps after which the functions are computed afresh: the carried ones move off the
 /// rounded angles by about an ulp a step.
@@ -37,13 +68,20 @@ impl PlantStepper<AppendixA, 2, 1> for CarriedTrigRk4 {
         // so: checking the end suffices, and only a failed run is replayed, step by step,
         // to find the first bad step (the replay repeats the same arithmetic exactly).
         let start = *x;
+        let from = self.start(&x.q);
         let run = Run { plant, tau, f_d, h };
-        run.steps::<false>(x, t, n)?;
+        let (trig, since_anchor) = run.steps::<false>(x, t, n, from)?;
         if x.is_finite() {
+            self.carried = Some(Carried {
+                q: [x.q[0].to_bits(), x.q[1].to_bits()],
+                trig,
+                since_anchor,
+            });
             return Ok(());
         }
+        self.carried = None;
         *x = start;
-        run.steps::<true>(x, t, n)
+        run.steps::<true>(x, t, n, from).map(|_| ())
     }
 }
 
@@ -56,27 +94,30 @@ struct Run<'a, F> {
 }
 
 impl<F: Fn(f64) -> SVector<f64, 1>> Run<'_, F> {
-    /// `n` carried steps from time `t`; with `CHECK`, stopping at the first whose result
-    /// is not finite.
+    /// `n` carried steps from time `t`, from the functions `trig` at `x.q` computed
+    /// afresh `since` steps ago; with `CHECK`, stopping at the first whose result is not
+    /// finite. Returns the functions at the end and the steps since they were fresh.
     #[inline(always)]
     fn steps<const CHECK: bool>(
         &self,
         x: &mut State<2, 1>,
         t: f64,
         n: usize,
-    ) -> Result<(), NonFiniteStep<2, 1>> {
-        let mut trig = PostureTrig::new(&x.q);
+        (mut trig, mut since): (PostureTrig, usize),
+    ) -> Result<(PostureTrig, usize), NonFiniteStep<2, 1>> {
         for step in 0..n {
             let last_finite = *x;
             trig = self.step(x, t + step as f64 * self.h, trig);
             if CHECK && !x.is_finite() {
                 return Err(NonFiniteStep { step, last_finite });
             }
-            if (step + 1) % REANCHOR == 0 {
+            since += 1;
+            if since == REANCHOR {
                 trig = PostureTrig::new(&x.q);
+                since = 0;
             }
         }
-        Ok(())
+        Ok((trig, since))
     }
 
     /// One RK4 step from `trig`, the functions at `x.q`; returns those at the new `x.q`.

@@ -2,7 +2,7 @@
 //!
 //! A model says what its dynamics are ([`BaseManipulator`]); a stepper says how they are
 //! integrated. [`Rk4Stepper`] is classical RK4 on any model's forward dynamics;
-//! [`CarriedTrigRk4`](super::CarriedTrigRk4) is the same method specialized to the closed
+//! [`CarriedTrigRk4`](super::CarriedTrigRk4::new()) is the same method specialized to the closed
 //! form of Appendix A, built from that model's public terms.
 
 use crate::integrate::{OdeState, Rk4};
