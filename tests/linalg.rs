@@ -453,3 +453,25 @@ fn definiteness_check() {
         Err(DefinitenessError::NotSquare { .. })
     ));
 }
+
+#[test]
+fn kalman_filter_of_a_lightly_damped_base_sampled_fast() {
+    // The base mode of the Table 1 plant (ω ≈ 15 rad/s, ζ = 0.02) sampled at 1 kHz: the
+    // pencil's eigenvalues sit within 3e-4 of the unit circle, where the Cayley transform
+    // puts them near the imaginary axis; Hewer's steps must still deliver full accuracy.
+    let (w, z, t) = (15.0, 0.02, 1e-3);
+    let a = m(2, 2, &[0.0, 1.0, -w * w, -2.0 * z * w]);
+    let (phi, _) = zoh(&a, &DMatrix::zeros(2, 1), t).unwrap();
+    let h = m(1, 2, &[1.0, 0.0]);
+    let q = m(2, 2, &[0.0, 0.0, 0.0, 1e-2 * t]);
+    let v = s(1e-8);
+    let p = dare(&phi.transpose(), &h.transpose(), &q, &v).unwrap();
+    assert!(dare_residual(&phi.transpose(), &h.transpose(), &q, &v, &p).amax() <= 1e-12 * p.amax());
+    let mut pk = DMatrix::<f64>::identity(2, 2) * 1e-6;
+    for _ in 0..200_000 {
+        let g = &phi * &pk * h.transpose() * (&h * &pk * h.transpose() + &v).try_inverse().unwrap();
+        pk = &phi * &pk * phi.transpose() + &q - &g * &h * &pk * phi.transpose();
+        pk = (&pk + pk.transpose()) * 0.5;
+    }
+    assert!((&p - &pk).amax() <= 1e-8 * p.amax(), "{p} vs {pk}");
+}

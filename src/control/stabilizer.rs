@@ -183,6 +183,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
 
     /// The fast control `u_f` for the base's offset `eta` from the slow manifold and rate
     /// `eta_dot`. Allocates nothing.
+    #[must_use]
     pub fn command(
         &self,
         sf: &SlowFast<N, P>,
@@ -328,6 +329,7 @@ impl LqrWeights {
     /// `S = √K^cl`, or the clamped symmetric part) overdamp coupled modes to real poles.
     /// Falls back to `R_v = 1e6 I` where `H Hᵀ` is singular (then [`Stabilizer::lqr`]
     /// reports the lost authority).
+    #[must_use]
     pub fn damping<const N: usize, const P: usize>(sf: &SlowFast<N, P>, zeta: f64) -> Self {
         let hht = sf.h_a * sf.h_a.transpose();
         let r_v = hht
