@@ -149,11 +149,11 @@ fn requested_damping_is_met_at_ordinary_postures() {
 
 #[test]
 fn requested_damping_is_met_with_several_base_dof() {
-    // (6, 3): P = 3 goes through the Gershgorin shortcut or the Jacobi eigenvalues.
+    // (6, 3): P = 3 goes through the LDLᵀ test of σ_min ≥ 2λ_max or the Jacobi eigenvalues.
     let m = mixed_model::<6, 3>();
     let st = Stabilizer::<6, 3>::damping(0.7);
     // At q = 0.4 the arm is close to losing authority (σ below λ_max): full damping factor,
-    // which needs σ_min from the eigenvalues (the Gershgorin bound cannot decide).
+    // which needs σ_min from the eigenvalues (the LDLᵀ test only says it is below 2λ_max).
     let sf = at_rest(&m, &SVector::<f64, 6>::repeat(0.4));
     let lambda_max = st.regularization * sf.authority_scale;
     assert!(sigma_min(&sf) < lambda_max);

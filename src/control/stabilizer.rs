@@ -234,16 +234,10 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         if lambda_max == 0.0 {
             return 0.0;
         }
-        // Gershgorin: every eigenvalue of H Hᵀ is at least min_i (g_ii − Σ_j≠i |g_ij|); when
-        // that already exceeds (2λ_max)², no eigenvalue is needed (the common case, P ≥ 3).
+        // σ_min ≥ 2λ_max exactly when H Hᵀ − 4λ_max² I is positive definite, which one LDLᵀ
+        // decides (Sylvester); only near a singular posture is σ_min itself needed.
         let threshold = 4.0 * lambda_max * lambda_max;
-        let gershgorin = (0..P)
-            .map(|i| {
-                let off: f64 = (0..P).filter(|&j| j != i).map(|j| hht[(i, j)].abs()).sum();
-                hht[(i, i)] - off
-            })
-            .fold(f64::INFINITY, f64::min);
-        if gershgorin >= threshold {
+        if ldlt(&(hht - SMatrix::<f64, P, P>::identity() * threshold)).is_some() {
             return 0.0;
         }
         // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding.
