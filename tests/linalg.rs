@@ -475,3 +475,43 @@ fn kalman_filter_of_a_lightly_damped_base_sampled_fast() {
     }
     assert!((&p - &pk).amax() <= 1e-8 * p.amax(), "{p} vs {pk}");
 }
+
+#[test]
+fn extreme_magnitudes_give_errors_or_finite_results() {
+    // nalgebra's decompositions panic on the NaN an overflow leaves and the squaring count
+    // of expm grows with log ‖A‖: entries up to f64::MAX must neither panic nor hang.
+    for big in [1e100, 1e200, 1e300, f64::MAX] {
+        let a = m(2, 2, &[big, big, -big, 1e-300]);
+        let b = m(2, 1, &[0.0, big]);
+        let q = m(2, 2, &[big, big / 10.0, big / 10.0, big]);
+        let i1 = DMatrix::identity(1, 1);
+        let finite = |x: &DMatrix<f64>| x.iter().all(|v| v.is_finite());
+        for x in [
+            care(&a, &b, &q, &(&i1 * big)),
+            dare(&a, &b, &q, &(&i1 * big)),
+            care(&(&a / big), &b, &q, &i1),
+            dare(&(&a / big), &(&b / big), &q, &i1),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            assert!(finite(&x));
+        }
+        assert!(
+            symmetric_definite(&q, Definiteness::Semidefinite).is_ok(),
+            "{big}"
+        );
+        if let Ok(e) = expm(&a) {
+            assert!(finite(&e));
+        }
+        if let Ok(x) = lyap(&a, &q) {
+            assert!(finite(&x));
+        }
+    }
+    assert_eq!(
+        expm(&s(f64::MAX)).unwrap_err(),
+        MatrixError::Overflow { what: "expm" }
+    );
+    let e = expm(&m(2, 2, &[f64::MAX, f64::MAX, 0.0, 0.0])).unwrap_err();
+    assert_eq!(e, MatrixError::Overflow { what: "expm" });
+}

@@ -4,7 +4,9 @@
 
 use crate::error::{ParameterError, check};
 use crate::linalg::care_internal::{care_gain, care_with_authority};
-use crate::linalg::{RiccatiError, ldlt, sqrtm_positive, symmetric_eigenvalues};
+use crate::linalg::{
+    RiccatiError, eigenvalues, ldlt, sqrtm_positive, symmetric_eigen, symmetric_eigenvalues,
+};
 use crate::perturbation::SlowFast;
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
@@ -162,7 +164,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         // (Only for valid R; the CARE names what is wrong with any other.)
         let r = &weights.r;
         let r_min = if r.is_square() && r.nrows() > 0 && r.iter().all(|v| v.is_finite()) {
-            r.clone().symmetric_eigenvalues().min()
+            symmetric_eigen(r).0.min()
         } else {
             1.0
         };
@@ -267,7 +269,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
                 acl[(i, j)] += bu[(i, 0)];
             }
         }
-        acl.complex_eigenvalues().iter().copied().collect()
+        eigenvalues(&acl)
     }
 
     /// The damping ratios `−Re λ / |λ|` of [`fast_poles`](Self::fast_poles), ascending

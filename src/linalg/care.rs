@@ -12,7 +12,7 @@ use super::riccati::{
     Domain, Problem, RiccatiError, check_modes, prepare, refine, stable_graph, verify_solution,
 };
 use super::sign::matrix_sign;
-use super::symmetrize;
+use super::{eigenvalues, symmetrize};
 use nalgebra::DMatrix;
 
 /// Solve the CARE for its stabilizing solution `X` (symmetric positive semidefinite, with
@@ -85,8 +85,7 @@ fn solve_checked(
         },
     );
     verify_solution(&x, residual, p)?;
-    let abscissa = (a - g * &x)
-        .complex_eigenvalues()
+    let abscissa = eigenvalues(&(a - g * &x))
         .iter()
         .map(|l| l.re)
         .fold(f64::NEG_INFINITY, f64::max);

@@ -14,7 +14,7 @@ use super::riccati::{
     Domain, Problem, RiccatiError, check_modes, prepare, refine, stable_graph, verify_solution,
 };
 use super::sign::matrix_sign;
-use super::symmetrize;
+use super::{eigenvalues, singular_values, symmetrize};
 use nalgebra::DMatrix;
 
 /// Solve the DARE for its stabilizing solution `X` (symmetric positive semidefinite, with
@@ -55,8 +55,7 @@ pub fn dare(
     );
     verify_solution(&x, residual, &p)?;
     let k = gain(a, b, r, &x).ok_or(RiccatiError::NoStabilizingSolution)?;
-    let radius = (a - b * k)
-        .complex_eigenvalues()
+    let radius = eigenvalues(&(a - b * k))
         .iter()
         .map(|l| l.norm())
         .fold(0.0, f64::max);
@@ -178,7 +177,7 @@ fn initial_solution(
 }
 
 fn reciprocal_condition(m: &DMatrix<f64>) -> f64 {
-    let s = m.singular_values();
+    let s = singular_values(m);
     let max = s.max();
     if max > 0.0 { s.min() / max } else { 0.0 }
 }

@@ -97,7 +97,7 @@ pub fn symmetric_definite<R: Dim, C: Dim, S: Storage<f64, R, C>>(
     if asymmetry > 1e-12 * scale {
         return Err(DefinitenessError::NotSymmetric { asymmetry });
     }
-    let min_eigenvalue = super::symmetrize(&d).symmetric_eigenvalues().min();
+    let min_eigenvalue = super::symmetric_eigen(&super::symmetrize(&d)).0.min();
     let ok = match kind {
         Definiteness::Positive => min_eigenvalue > 0.0,
         Definiteness::Semidefinite => min_eigenvalue >= -1e-12 * scale,

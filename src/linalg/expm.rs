@@ -23,6 +23,10 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, MatrixError> {
     check_square_finite("A", a)?;
     let n = a.nrows();
     let norm = a.column_iter().map(|c| c.abs().sum()).fold(0.0, f64::max);
+    if !norm.is_finite() {
+        // Beyond f64 already (the squaring count would be unbounded).
+        return Err(MatrixError::Overflow { what: "expm" });
+    }
     let (degree, squarings) = match DEGREES.iter().find(|(_, theta)| norm <= *theta) {
         Some(&(m, _)) => (m, 0),
         None => {

@@ -142,7 +142,51 @@ pub(crate) fn check_finite(what: &'static str, m: &DMatrix<f64>) -> Result<(), M
     }
 }
 
-/// `(m + mᵀ) / 2`.
+/// `(m + mᵀ) / 2`, halved first so that it cannot overflow.
 pub(crate) fn symmetrize(m: &DMatrix<f64>) -> DMatrix<f64> {
-    (m + m.transpose()) * 0.5
+    m * 0.5 + m.transpose() * 0.5
+}
+
+/// `m / s` with `s = max |mᵢⱼ|` (1 for a zero matrix). nalgebra's decompositions form sums
+/// of squares unscaled and panic on the NaN an overflow leaves (`"Singular value was NaN"`),
+/// or iterate without bound; on a matrix scaled to unit size they cannot overflow.
+fn unit_scaled(m: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
+    let s = m.amax();
+    let s = if s > 0.0 { s } else { 1.0 };
+    (m / s, s)
+}
+
+/// The eigenvalues of `m`, overflow-safe; NaN for a non-finite `m` (never passed to
+/// nalgebra).
+pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Vec<nalgebra::Complex<f64>> {
+    if first_non_finite(m).is_some() {
+        return vec![nalgebra::Complex::new(f64::NAN, f64::NAN); m.nrows()];
+    }
+    let (u, s) = unit_scaled(m);
+    u.complex_eigenvalues().iter().map(|l| l * s).collect()
+}
+
+/// The symmetric eigendecomposition of the finite symmetric `m` (its lower triangle),
+/// overflow-safe: `(eigenvalues, eigenvectors)`; NaN eigenvalues for a non-finite `m`.
+pub(crate) fn symmetric_eigen(m: &DMatrix<f64>) -> (nalgebra::DVector<f64>, DMatrix<f64>) {
+    let n = m.nrows();
+    if first_non_finite(m).is_some() {
+        return (
+            nalgebra::DVector::from_element(n, f64::NAN),
+            DMatrix::identity(n, n),
+        );
+    }
+    let (u, s) = unit_scaled(m);
+    let e = u.symmetric_eigen();
+    (e.eigenvalues * s, e.eigenvectors)
+}
+
+/// The singular values of `m`, overflow-safe; NaN for a non-finite `m`.
+pub(crate) fn singular_values(m: &DMatrix<f64>) -> nalgebra::DVector<f64> {
+    let k = m.nrows().min(m.ncols());
+    if first_non_finite(m).is_some() {
+        return nalgebra::DVector::from_element(k, f64::NAN);
+    }
+    let (u, s) = unit_scaled(m);
+    u.singular_values() * s
 }

@@ -4,7 +4,7 @@
 
 use super::definite::{Definiteness, DefinitenessError, symmetric_definite};
 use super::pbh::{RANK_TOL, structural_scale, weakest_mode};
-use super::{first_non_finite, symmetrize};
+use super::{first_non_finite, symmetric_eigen, symmetrize};
 use nalgebra::{Complex, DMatrix};
 use std::fmt;
 
@@ -225,11 +225,9 @@ pub(crate) fn prepare(
             .transpose();
         (symmetrize(&(&b_r * b_r.transpose())), b_r)
     };
-    let eig = symmetrize(q).symmetric_eigen();
-    let root = eig.eigenvalues.map(|l| l.max(0.0).sqrt());
-    let q_half = symmetrize(
-        &(&eig.eigenvectors * DMatrix::from_diagonal(&root) * eig.eigenvectors.transpose()),
-    );
+    let (values, vectors) = symmetric_eigen(&symmetrize(q));
+    let root = values.map(|l| l.max(0.0).sqrt());
+    let q_half = symmetrize(&(&vectors * DMatrix::from_diagonal(&root) * vectors.transpose()));
     Ok(Problem {
         g,
         b_r,
@@ -294,7 +292,13 @@ pub(crate) fn stable_graph(w: &DMatrix<f64>) -> Option<DMatrix<f64>> {
         .copy_from(&(-(w.view((0, 0), (n, n)) + &ident)));
     rhs.view_mut((n, 0), (n, n))
         .copy_from(&(-w.view((n, 0), (n, n))));
-    let x = lhs.svd(true, true).solve(&rhs, 1e-14).ok()?;
+    // Scaled to unit size (the same factor on both sides leaves X unchanged), so that the
+    // SVD cannot overflow and its rank cut-off is relative.
+    let s = lhs.amax();
+    if !(s.is_finite() && s > 0.0) {
+        return None;
+    }
+    let x = (lhs / s).svd(true, true).solve(&(rhs / s), 1e-14).ok()?;
     x.iter().all(|v| v.is_finite()).then(|| symmetrize(&x))
 }
 
@@ -339,7 +343,7 @@ pub(crate) fn verify_solution(
     if !p.q_psd {
         return Ok(());
     }
-    let eig = x.clone().symmetric_eigenvalues();
+    let eig = symmetric_eigen(x).0;
     let size = eig.amax();
     let min = if size > 0.0 { eig.min() / size } else { 0.0 };
     let limit = -RESIDUAL_TOL;
