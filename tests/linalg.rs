@@ -515,3 +515,26 @@ fn extreme_magnitudes_give_errors_or_finite_results() {
     let e = expm(&m(2, 2, &[f64::MAX, f64::MAX, 0.0, 0.0])).unwrap_err();
     assert_eq!(e, MatrixError::Overflow { what: "expm" });
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+    #[test]
+    fn linearization_sized_dare_and_care_are_verified(
+        av in prop::collection::vec(-1.0..1.0f64, 100),
+        bv in prop::collection::vec(-1.0..1.0f64, 30),
+    ) {
+        // n = 10, m = 3: the size of a (3, 2) arm-on-base linearization (2N + 2P states).
+        let a = DMatrix::from_column_slice(10, 10, &av) * 0.4;
+        let b = DMatrix::from_column_slice(10, 3, &bv);
+        let q = DMatrix::identity(10, 10);
+        let r = DMatrix::identity(3, 3) * 0.5;
+        let (k, x) = dlqr(&a, &b, &q, &r).unwrap();
+        prop_assert!(spectral_radius(&(&a - &b * &k)) < 1.0);
+        prop_assert!(dare_residual(&a, &b, &q, &r, &x).amax() <= 1e-11 * x.amax());
+        let reference = value_iteration(&a, &b, &q, &r);
+        prop_assert!((&x - &reference).amax() <= 1e-8 * x.amax());
+        let (kc, xc) = basedamp::linalg::lqr(&a, &b, &q, &r).unwrap();
+        prop_assert!(basedamp::linalg::care_residual(&a, &b, &q, &r, &xc).amax() <= 1e-10 * xc.amax().powi(2).max(1.0));
+        prop_assert!((&a - &b * &kc).complex_eigenvalues().iter().all(|l| l.re < 0.0));
+    }
+}
