@@ -453,3 +453,88 @@ fn definiteness_check() {
         Err(DefinitenessError::NotSquare { .. })
     ));
 }
+
+#[test]
+fn kalman_filter_of_a_lightly_damped_base_sampled_fast() {
+    // The base mode of the Table 1 plant (ω ≈ 15 rad/s, ζ = 0.02) sampled at 1 kHz: the
+    // pencil's eigenvalues sit within 3e-4 of the unit circle, where the Cayley transform
+    // puts them near the imaginary axis; Hewer's steps must still deliver full accuracy.
+    let (w, z, t) = (15.0, 0.02, 1e-3);
+    let a = m(2, 2, &[0.0, 1.0, -w * w, -2.0 * z * w]);
+    let (phi, _) = zoh(&a, &DMatrix::zeros(2, 1), t).unwrap();
+    let h = m(1, 2, &[1.0, 0.0]);
+    let q = m(2, 2, &[0.0, 0.0, 0.0, 1e-2 * t]);
+    let v = s(1e-8);
+    let p = dare(&phi.transpose(), &h.transpose(), &q, &v).unwrap();
+    assert!(dare_residual(&phi.transpose(), &h.transpose(), &q, &v, &p).amax() <= 1e-12 * p.amax());
+    let mut pk = DMatrix::<f64>::identity(2, 2) * 1e-6;
+    for _ in 0..200_000 {
+        let g = &phi * &pk * h.transpose() * (&h * &pk * h.transpose() + &v).try_inverse().unwrap();
+        pk = &phi * &pk * phi.transpose() + &q - &g * &h * &pk * phi.transpose();
+        pk = (&pk + pk.transpose()) * 0.5;
+    }
+    assert!((&p - &pk).amax() <= 1e-8 * p.amax(), "{p} vs {pk}");
+}
+
+#[test]
+fn extreme_magnitudes_give_errors_or_finite_results() {
+    // nalgebra's decompositions panic on the NaN an overflow leaves and the squaring count
+    // of expm grows with log ‖A‖: entries up to f64::MAX must neither panic nor hang.
+    for big in [1e100, 1e200, 1e300, f64::MAX] {
+        let a = m(2, 2, &[big, big, -big, 1e-300]);
+        let b = m(2, 1, &[0.0, big]);
+        let q = m(2, 2, &[big, big / 10.0, big / 10.0, big]);
+        let i1 = DMatrix::identity(1, 1);
+        let finite = |x: &DMatrix<f64>| x.iter().all(|v| v.is_finite());
+        for x in [
+            care(&a, &b, &q, &(&i1 * big)),
+            dare(&a, &b, &q, &(&i1 * big)),
+            care(&(&a / big), &b, &q, &i1),
+            dare(&(&a / big), &(&b / big), &q, &i1),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            assert!(finite(&x));
+        }
+        assert!(
+            symmetric_definite(&q, Definiteness::Semidefinite).is_ok(),
+            "{big}"
+        );
+        if let Ok(e) = expm(&a) {
+            assert!(finite(&e));
+        }
+        if let Ok(x) = lyap(&a, &q) {
+            assert!(finite(&x));
+        }
+    }
+    assert_eq!(
+        expm(&s(f64::MAX)).unwrap_err(),
+        MatrixError::Overflow { what: "expm" }
+    );
+    let e = expm(&m(2, 2, &[f64::MAX, f64::MAX, 0.0, 0.0])).unwrap_err();
+    assert_eq!(e, MatrixError::Overflow { what: "expm" });
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+    #[test]
+    fn linearization_sized_dare_and_care_are_verified(
+        av in prop::collection::vec(-1.0..1.0f64, 100),
+        bv in prop::collection::vec(-1.0..1.0f64, 30),
+    ) {
+        // n = 10, m = 3: the size of a (3, 2) arm-on-base linearization (2N + 2P states).
+        let a = DMatrix::from_column_slice(10, 10, &av) * 0.4;
+        let b = DMatrix::from_column_slice(10, 3, &bv);
+        let q = DMatrix::identity(10, 10);
+        let r = DMatrix::identity(3, 3) * 0.5;
+        let (k, x) = dlqr(&a, &b, &q, &r).unwrap();
+        prop_assert!(spectral_radius(&(&a - &b * &k)) < 1.0);
+        prop_assert!(dare_residual(&a, &b, &q, &r, &x).amax() <= 1e-11 * x.amax());
+        let reference = value_iteration(&a, &b, &q, &r);
+        prop_assert!((&x - &reference).amax() <= 1e-8 * x.amax());
+        let (kc, xc) = basedamp::linalg::lqr(&a, &b, &q, &r).unwrap();
+        prop_assert!(basedamp::linalg::care_residual(&a, &b, &q, &r, &xc).amax() <= 1e-10 * xc.amax().powi(2).max(1.0));
+        prop_assert!((&a - &b * &kc).complex_eigenvalues().iter().all(|l| l.re < 0.0));
+    }
+}

@@ -4,7 +4,9 @@
 
 use crate::error::{ParameterError, check};
 use crate::linalg::care_internal::{care_gain, care_with_authority};
-use crate::linalg::{RiccatiError, ldlt, sqrtm_positive, symmetric_eigenvalues};
+use crate::linalg::{
+    RiccatiError, eigenvalues, ldlt, sqrtm_positive, symmetric_eigen, symmetric_eigenvalues,
+};
 use crate::perturbation::SlowFast;
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
@@ -162,7 +164,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         // (Only for valid R; the CARE names what is wrong with any other.)
         let r = &weights.r;
         let r_min = if r.is_square() && r.nrows() > 0 && r.iter().all(|v| v.is_finite()) {
-            r.clone().symmetric_eigenvalues().min()
+            symmetric_eigen(r).0.min()
         } else {
             1.0
         };
@@ -183,6 +185,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
 
     /// The fast control `u_f` for the base's offset `eta` from the slow manifold and rate
     /// `eta_dot`. Allocates nothing.
+    #[must_use]
     pub fn command(
         &self,
         sf: &SlowFast<N, P>,
@@ -233,16 +236,10 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         if lambda_max == 0.0 {
             return 0.0;
         }
-        // Gershgorin: every eigenvalue of H Hᵀ is at least min_i (g_ii − Σ_j≠i |g_ij|); when
-        // that already exceeds (2λ_max)², no eigenvalue is needed (the common case, P ≥ 3).
+        // σ_min ≥ 2λ_max exactly when H Hᵀ − 4λ_max² I is positive definite, which one LDLᵀ
+        // decides (Sylvester); only near a singular posture is σ_min itself needed.
         let threshold = 4.0 * lambda_max * lambda_max;
-        let gershgorin = (0..P)
-            .map(|i| {
-                let off: f64 = (0..P).filter(|&j| j != i).map(|j| hht[(i, j)].abs()).sum();
-                hht[(i, i)] - off
-            })
-            .fold(f64::INFINITY, f64::min);
-        if gershgorin >= threshold {
+        if ldlt(&(hht - SMatrix::<f64, P, P>::identity() * threshold)).is_some() {
             return 0.0;
         }
         // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding.
@@ -272,7 +269,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
                 acl[(i, j)] += bu[(i, 0)];
             }
         }
-        acl.complex_eigenvalues().iter().copied().collect()
+        eigenvalues(&acl)
     }
 
     /// The damping ratios `−Re λ / |λ|` of [`fast_poles`](Self::fast_poles), ascending
@@ -328,6 +325,7 @@ impl LqrWeights {
     /// `S = √K^cl`, or the clamped symmetric part) overdamp coupled modes to real poles.
     /// Falls back to `R_v = 1e6 I` where `H Hᵀ` is singular (then [`Stabilizer::lqr`]
     /// reports the lost authority).
+    #[must_use]
     pub fn damping<const N: usize, const P: usize>(sf: &SlowFast<N, P>, zeta: f64) -> Self {
         let hht = sf.h_a * sf.h_a.transpose();
         let r_v = hht
