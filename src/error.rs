@@ -30,6 +30,8 @@ pub enum ModelError {
         what: &'static str,
         /// Which link, DOF or matrix entry (row-major for matrices).
         index: usize,
+        /// The offending value.
+        value: f64,
     },
     /// A matrix that must be symmetric is not.
     NotSymmetric {
@@ -61,8 +63,8 @@ impl fmt::Display for ModelError {
             Self::Negative { what, index, value } => {
                 write!(f, "{what} [{index}] must be non-negative, got {value}")
             }
-            Self::NotFinite { what, index } => {
-                write!(f, "{what} [{index}] is not a finite number")
+            Self::NotFinite { what, index, value } => {
+                write!(f, "{what} [{index}] = {value} is not a finite number")
             }
             Self::NotSymmetric { what, asymmetry } => {
                 write!(
@@ -286,6 +288,9 @@ pub enum ControlError {
         /// Which, e.g. `"mass matrix M"`.
         what: &'static str,
     },
+    /// A setting of the controller is invalid (its fields are public, so it is checked
+    /// when it is used).
+    Parameter(ParameterError),
 }
 
 impl fmt::Display for ControlError {
@@ -299,6 +304,7 @@ impl fmt::Display for ControlError {
                 "the {what} is not measured: configure its sensor or give the controller an estimator"
             ),
             Self::Singular { what } => write!(f, "the {what} is singular at this state"),
+            Self::Parameter(e) => write!(f, "{e}"),
         }
     }
 }

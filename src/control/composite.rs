@@ -114,6 +114,7 @@ where
 {
     check_state(state)?;
     reference.check()?;
+    stabilizer.validate().map_err(ControlError::Parameter)?;
     let e = reference.q - state.q;
     let e_dot = reference.qd - state.qd;
     let relative = stabilizer.relative_rate && !matches!(stabilizer.gain, super::FastGain::Off);

@@ -53,17 +53,28 @@ impl<const N: usize, const P: usize> MassBlocks<N, P> {
 #[derive(Debug, Clone)]
 pub struct MassFactor<const N: usize, const P: usize> {
     /// LDLᵀ factorization of `M_bb`.
-    pub ldl_bb: Ldlt<P>,
+    pub(crate) ldl_bb: Ldlt<P>,
     /// LDLᵀ factorization of the Schur complement `S`.
-    pub ldl_schur: Ldlt<N>,
+    pub(crate) ldl_schur: Ldlt<N>,
     /// The Schur complement `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (equal to `H11⁻¹`).
-    pub schur: SMatrix<f64, N, N>,
+    pub(crate) schur: SMatrix<f64, N, N>,
     /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a` of eq. (12).
-    pub bb_inv_rbt: SMatrix<f64, P, N>,
+    pub(crate) bb_inv_rbt: SMatrix<f64, P, N>,
 }
 
 impl<const N: usize, const P: usize> MassFactor<N, P> {
+    /// The Schur complement `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (equal to `H11⁻¹`).
+    pub fn schur(&self) -> &SMatrix<f64, N, N> {
+        &self.schur
+    }
+
+    /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a` of eq. (12).
+    pub fn bb_inv_rbt(&self) -> &SMatrix<f64, P, N> {
+        &self.bb_inv_rbt
+    }
+
     /// Solve `M [a; b] = [r_arm; r_base]`.
+    #[must_use]
     pub fn solve(
         &self,
         r_arm: &SVector<f64, N>,

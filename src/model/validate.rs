@@ -1,13 +1,18 @@
 //! Parameter checks shared by the model constructors.
 
 use crate::error::ModelError;
+use crate::linalg::{Definiteness, DefinitenessError};
 use nalgebra::SMatrix;
 
 pub(crate) fn finite(what: &'static str, index: usize, v: f64) -> Result<f64, ModelError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ModelError::NotFinite { what, index })
+        Err(ModelError::NotFinite {
+            what,
+            index,
+            value: v,
+        })
     }
 }
 
@@ -37,37 +42,38 @@ pub(crate) fn non_negative(what: &'static str, index: usize, v: f64) -> Result<f
     }
 }
 
-/// Check that `a` is finite, symmetric and positive definite (`strict`) or semidefinite.
+/// Check that `a` is finite, symmetric and positive definite (`strict`) or semidefinite
+/// (the linear algebra's check, its errors named for the model).
 pub(crate) fn symmetric_definite<const P: usize>(
     what: &'static str,
     a: &SMatrix<f64, P, P>,
     strict: bool,
 ) -> Result<(), ModelError> {
-    for (index, v) in a.iter().enumerate() {
-        finite(what, index, *v)?;
-    }
-    let scale = a.amax().max(f64::MIN_POSITIVE);
-    let asymmetry = (a - a.transpose()).amax();
-    if asymmetry > 1e-12 * scale {
-        return Err(ModelError::NotSymmetric { what, asymmetry });
-    }
-    // Dynamic storage here: eigenvalues of a generic const size need bounds that stable
-    // Rust cannot state, and construction is not a hot path.
-    let min_eigenvalue = nalgebra::DMatrix::from_iterator(P, P, a.iter().copied())
-        .symmetric_eigenvalues()
-        .min();
-    // Semidefinite allows rounding-level negative eigenvalues.
-    let ok = if strict {
-        min_eigenvalue > 0.0
+    let kind = if strict {
+        Definiteness::Positive
     } else {
-        min_eigenvalue >= -1e-12 * scale
+        Definiteness::Semidefinite
     };
-    if ok {
-        Ok(())
-    } else {
-        Err(ModelError::NotPositiveDefinite {
+    match crate::linalg::symmetric_definite(a, kind) {
+        Ok(_) => Ok(()),
+        Err(DefinitenessError::NotFinite { row, col, value }) => Err(ModelError::NotFinite {
             what,
-            min_eigenvalue,
-        })
+            index: row * P + col,
+            value,
+        }),
+        Err(DefinitenessError::NotSymmetric { asymmetry }) => {
+            Err(ModelError::NotSymmetric { what, asymmetry })
+        }
+        Err(DefinitenessError::NotDefinite { min_eigenvalue }) => {
+            Err(ModelError::NotPositiveDefinite {
+                what,
+                min_eigenvalue,
+            })
+        }
+        // A fixed-size square matrix.
+        Err(_) => Err(ModelError::NotPositiveDefinite {
+            what,
+            min_eigenvalue: f64::NAN,
+        }),
     }
 }
