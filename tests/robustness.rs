@@ -310,10 +310,11 @@ proptest! {
             let mut ctrl = CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
             let r = Reference::hold(Vector2::new(0.3, 0.4));
             let x0 = State::at_rest(Vector2::new(0.3, 0.4), Vector1::zeros());
-            if testbed.timing.plan().map(|(n, s, _)| n * s < 200_000).unwrap_or(false) {
-                if let Ok(run) = simulate(&plant, &mut CarriedTrigRk4::new(), &mut ctrl, &r, x0, &testbed) {
-                    prop_assert!(run.iter().all(|s| s.tau.iter().all(|t| t.is_finite())));
-                }
+            let short = testbed.timing.plan().map(|(n, s, _)| n * s < 200_000).unwrap_or(false);
+            if short
+                && let Ok(run) = simulate(&plant, &mut CarriedTrigRk4::new(), &mut ctrl, &r, x0, &testbed)
+            {
+                prop_assert!(run.iter().all(|s| s.tau.iter().all(|t| t.is_finite())));
             }
         }
     }
