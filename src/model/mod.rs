@@ -18,6 +18,7 @@ mod appendix;
 mod mass;
 mod paper;
 mod planar;
+pub mod spatial;
 mod validate;
 
 pub use appendix::AppendixA;
