@@ -194,6 +194,35 @@ pub struct SpatialBase<const P: usize> {
     pub mount: Isometry3<f64>,
 }
 
+impl SpatialBase<6> {
+    /// A deck (a ship's, a platform's) with 6 DOF: translations along x, y, z, then
+    /// rotations about x, y, z, each in the frame of the one before and all at the origin at
+    /// zero; the body rides on the last. The arm's root sits at `mount` on it.
+    pub fn six_dof(
+        body: RigidBody,
+        stiffness: nalgebra::SMatrix<f64, 6, 6>,
+        damping: nalgebra::SMatrix<f64, 6, 6>,
+        mount: Isometry3<f64>,
+    ) -> Self {
+        let id = Isometry3::identity();
+        let joints = std::array::from_fn(|j| {
+            let axis = Vector3::ith(j % 3, 1.0);
+            if j < 3 {
+                Joint::prismatic(id, axis)
+            } else {
+                Joint::revolute(id, axis)
+            }
+        });
+        Self {
+            joints,
+            body,
+            stiffness,
+            damping,
+            mount,
+        }
+    }
+}
+
 /// Which joint an error is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointId {

@@ -14,6 +14,8 @@ mod algebra;
 mod chain;
 mod crba;
 mod rnea;
+#[cfg(feature = "urdf")]
+pub mod urdf;
 
 pub use chain::{
     BodyId, Joint, JointFriction, JointId, JointKind, RigidBody, SpatialArm, SpatialBase,
