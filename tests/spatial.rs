@@ -618,3 +618,56 @@ fn invalid_models_are_rejected_with_the_joint_or_body_named() {
     let a = good.forward_dynamics(&s, &SVector::zeros(), &SVector::zeros());
     assert!(a.qdd.iter().all(|v| v.is_nan()));
 }
+
+fn planar_aba_equals_blocks<const N: usize, const P: usize>(
+    raw: &[f64],
+    seed: u64,
+    friction: bool,
+) -> Result<(), TestCaseError> {
+    let mixed = mixed_model::<N, P>();
+    let mut links = *mixed.links();
+    if friction {
+        let mut r = Stream(seed);
+        for l in links.iter_mut() {
+            *l = l.with_friction(r.range(0.0, 1.0), r.range(0.0, 1.0), r.range(1.0, 30.0));
+        }
+    }
+    let m = PlanarArmOnBase::new(links, *mixed.base(), mixed.gravity())
+        .unwrap()
+        .with_origin(BaseOrigin::StaticEquilibrium {
+            q: SVector::repeat(0.3),
+        })
+        .unwrap();
+    let s: State<N, P> = state_from(raw);
+    let tau = SVector::<f64, N>::from_fn(|i, _| raw[i] * 3.0 - 1.0);
+    let fd = SVector::<f64, P>::from_fn(|i, _| raw[N + i] * 20.0);
+    let aba = m.forward_dynamics(&s, &tau, &fd);
+    let blocks = m.forward_dynamics_blocks(&s, &tau, &fd);
+    close("planar ABA qdd", &aba.qdd, &blocks.qdd, 1e-10)?;
+    close("planar ABA xbdd", &aba.xbdd, &blocks.xbdd, 1e-10)?;
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn planar_aba_equals_block_elimination(raw in states(40), seed in any::<u64>(), friction in any::<bool>()) {
+        planar_aba_equals_blocks::<1, 1>(&raw, seed, friction)?;
+        planar_aba_equals_blocks::<2, 1>(&raw, seed, friction)?;
+        planar_aba_equals_blocks::<3, 2>(&raw, seed, friction)?;
+        planar_aba_equals_blocks::<6, 3>(&raw, seed, friction)?;
+        planar_aba_equals_blocks::<16, 1>(&raw, seed, friction)?;
+    }
+}
+
+#[test]
+fn planar_aba_gives_nan_at_a_non_finite_state() {
+    let m = mixed_model::<3, 2>();
+    let mut s = State::<3, 2>::zeros();
+    s.qd[1] = f64::INFINITY;
+    let a = m.forward_dynamics(&s, &SVector::zeros(), &SVector::zeros());
+    assert!(
+        a.qdd.iter().chain(a.xbdd.iter()).all(|v| v.is_nan()),
+        "{a:?}"
+    );
+}

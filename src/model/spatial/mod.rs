@@ -109,6 +109,27 @@ impl fmt::Display for SpatialError {
 
 impl std::error::Error for SpatialError {}
 
+/// Forward dynamics by block elimination of eq. (4) on [`BaseManipulator::terms`] (what the
+/// trait's default `forward_dynamics` does), for models whose own is articulated-body.
+pub(crate) fn solve_blocks<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
+    model: &M,
+    state: &State<N, P>,
+    tau: &SVector<f64, N>,
+    f_d: &SVector<f64, P>,
+) -> Accelerations<N, P> {
+    let t = model.terms(state);
+    match t.mass.factor() {
+        Some(f) => {
+            let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
+            Accelerations { qdd, xbdd }
+        }
+        None => Accelerations {
+            qdd: SVector::repeat(f64::NAN),
+            xbdd: SVector::repeat(f64::NAN),
+        },
+    }
+}
+
 /// Per-joint values of the whole chain: base DOF `0..P`, then arm joints `P..P+N`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Split<T, const N: usize, const P: usize> {
@@ -450,17 +471,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        let t = self.terms(state);
-        match t.mass.factor() {
-            Some(f) => {
-                let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
-                Accelerations { qdd, xbdd }
-            }
-            None => Accelerations {
-                qdd: SVector::repeat(f64::NAN),
-                xbdd: SVector::repeat(f64::NAN),
-            },
-        }
+        solve_blocks(self, state, tau, f_d)
     }
 
     /// The tip frame ([`SpatialArm::tip`] on the last link) and its motion at `state`.
