@@ -105,8 +105,18 @@ impl std::ops::AddAssign for Inertia {
     }
 }
 
-/// `R` rotated into `rot` axes: `rot · ic · rotᵀ`.
+/// A symmetric tensor in `rot` axes: `rot · ic · rotᵀ`, the upper triangle computed and
+/// mirrored (symmetric by construction, 45 multiplications instead of 54).
 #[inline]
 pub(crate) fn rotate_inertia(rot: &M3, ic: &M3) -> M3 {
-    rot * ic * rot.transpose()
+    let a = rot * ic;
+    let mut out = M3::zeros();
+    for i in 0..3 {
+        for j in i..3 {
+            let v = a[(i, 0)] * rot[(j, 0)] + a[(i, 1)] * rot[(j, 1)] + a[(i, 2)] * rot[(j, 2)];
+            out[(i, j)] = v;
+            out[(j, i)] = v;
+        }
+    }
+    out
 }

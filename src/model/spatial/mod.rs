@@ -191,13 +191,17 @@ impl<T, const N: usize, const P: usize> IndexMut<usize> for Split<T, N, P> {
 /// A joint and the body after it, prepared for the recursions.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct JointData {
+    /// The placement's rotation `R_p`, and for a revolute joint `R_p [a]×` and `R_p [a]×²`,
+    /// so that the joint's whole local rotation `R_p (I + sin q [a]× + (1 − cos q) [a]×²)`
+    /// (Rodrigues) costs no matrix product.
     rot: M3,
+    rot_k1: M3,
+    rot_k2: M3,
+    /// Whether `R_p` is the identity (then a prismatic joint needs no rotation at all).
+    plain: bool,
     trans: V3,
     prismatic: bool,
     axis: V3,
-    /// `[axis]×` and its square, for Rodrigues' formula.
-    k1: M3,
-    k2: M3,
     mass: f64,
     com: V3,
     ic: M3,
@@ -206,13 +210,15 @@ pub(crate) struct JointData {
 impl JointData {
     fn new(joint: &Joint, axis: V3, body: &RigidBody) -> Self {
         let k1 = skew(&axis);
+        let rot = joint.placement.rotation.to_rotation_matrix().into_inner();
         Self {
-            rot: joint.placement.rotation.to_rotation_matrix().into_inner(),
+            rot,
+            rot_k1: rot * k1,
+            rot_k2: rot * k1 * k1,
+            plain: rot == M3::identity(),
             trans: joint.placement.translation.vector,
             prismatic: joint.kind == JointKind::Prismatic,
             axis,
-            k1,
-            k2: k1 * k1,
             mass: body.mass,
             com: body.com,
             ic: body.inertia,
@@ -391,17 +397,20 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         let (mut rot, mut trans) = (M3::identity(), V3::zeros());
         for k in 0..N + P {
             let jd = &self.joints[k];
-            let r0 = rot * jd.rot;
             let t0 = trans + rot * jd.trans;
-            let e = r0 * jd.axis;
             if jd.prismatic {
+                if !jd.plain {
+                    rot *= jd.rot;
+                }
+                let e = rot * jd.axis;
                 s[k] = join(V3::zeros(), e);
-                rot = r0;
                 trans = t0 + e * coords[k];
             } else {
+                // The axis is fixed by the joint's own rotation: R_p a is the world axis.
+                let e = rot * (jd.rot * jd.axis);
                 s[k] = join(e, t0.cross(&e));
                 let (sin, cos) = coords[k].sin_cos();
-                rot = r0 * (M3::identity() + jd.k1 * sin + jd.k2 * (1.0 - cos));
+                rot *= jd.rot + jd.rot_k1 * sin + jd.rot_k2 * (1.0 - cos);
                 trans = t0;
             }
             if jd.mass > 0.0 {
