@@ -4,9 +4,9 @@
 //! The `P` base DOF and the `N` arm joints form one chain of `N + P` joints: base DOF
 //! `0..P` (massless, except that the last carries the base body), then the arm, mounted on
 //! the base body at a fixed transform. The mass blocks come from the composite-rigid-body
-//! algorithm ([`crba`]), the bias from recursive Newton–Euler ([`rnea`], its parts as
+//! algorithm (`crba`), the bias from recursive Newton–Euler (`rnea`, its parts as
 //! [`PlanarArmOnBase`](crate::model::PlanarArmOnBase) splits them), and forward dynamics
-//! from the articulated-body algorithm ([`aba`]) in `O(N + P)`. All of it runs on stack
+//! from the articulated-body algorithm (`aba`) in `O(N + P)`. All of it runs on stack
 //! arrays in world coordinates and allocates nothing.
 
 mod aba;
