@@ -9,7 +9,7 @@ use basedamp::model::{SeedPaper, State, TipKinematics};
 use basedamp::sim::{
     Actuators, LoopOptions, Rk4Stepper, Sample, Sensors, Testbed, Trajectory, simulate,
 };
-use nalgebra::{SVector, Vector1, Vector2};
+use nalgebra::{SVector, Vector1, Vector2, Vector3};
 
 fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
     Sample {
@@ -23,8 +23,8 @@ fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
         tau: Vector2::zeros(),
         u_f: Vector2::zeros(),
         f_d: Vector1::zeros(),
-        tip: Vector2::new(tip_err, 0.0),
-        tip_d: Vector2::zeros(),
+        tip: Vector3::new(tip_err, 0.0, 0.0),
+        tip_d: Vector3::zeros(),
     }
 }
 
@@ -216,8 +216,9 @@ fn recorded_tips_are_the_plants_tips() {
         assert!(switches >= 2, "{switches} changes of the desired angles");
         for s in &run {
             let at_rest = State::at_rest(s.q_d, Vector1::zeros());
-            assert_eq!(s.tip_d, plant.tip(&at_rest).position, "t = {}", s.t);
-            assert_eq!(s.tip, plant.tip(&s.state).position, "t = {}", s.t);
+            let (want_d, want) = (plant.tip(&at_rest).position, plant.tip(&s.state).position);
+            assert_eq!(s.tip_d, Vector3::new(want_d.x, want_d.y, 0.0), "t = {}", s.t);
+            assert_eq!(s.tip, Vector3::new(want.x, want.y, 0.0), "t = {}", s.t);
         }
     }
 }

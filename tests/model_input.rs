@@ -65,7 +65,9 @@ fn closed_form_validates_like_the_general_model() {
             ..p
         },
     ] {
-        assert_eq!(bad.closed_form().unwrap_err(), bad.build().unwrap_err());
+        // Compared as text: the errors carry the value, and NaN is not equal to itself.
+        let (a, b) = (bad.closed_form().unwrap_err(), bad.build().unwrap_err());
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
     }
 }
 

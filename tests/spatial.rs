@@ -5,7 +5,8 @@
 
 mod common;
 
-use basedamp::integrate::{DrivenPlant, Flow, integrate};
+use basedamp::integrate::{Flow, integrate};
+use basedamp::sim::DrivenPlant;
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError,
     SpatialLink,

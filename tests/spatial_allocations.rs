@@ -4,7 +4,8 @@
 
 #![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
 
-use basedamp::integrate::{DrivenPlant, Rk4};
+use basedamp::integrate::Rk4;
+use basedamp::sim::DrivenPlant;
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialLink,
 };

@@ -35,7 +35,7 @@ pub fn csv<const N: usize, const P: usize>(samples: &[Sample<N, P>]) -> String {
     columns(&mut s, "tau", N, "N m");
     columns(&mut s, "u_f", N, "rad/s^2");
     columns(&mut s, "f_d", P, "N|N m");
-    s.push_str(",tip_x (m),tip_y (m),tip_d_x (m),tip_d_y (m)\n");
+    s.push_str(",tip_x (m),tip_y (m),tip_z (m),tip_d_x (m),tip_d_y (m),tip_d_z (m)\n");
     for x in samples {
         let _ = write!(s, "{}", x.t);
         let e = x.error();
@@ -56,8 +56,8 @@ pub fn csv<const N: usize, const P: usize>(samples: &[Sample<N, P>]) -> String {
         }
         let _ = writeln!(
             s,
-            ",{:e},{:e},{:e},{:e}",
-            x.tip.x, x.tip.y, x.tip_d.x, x.tip_d.y
+            ",{:e},{:e},{:e},{:e},{:e},{:e}",
+            x.tip.x, x.tip.y, x.tip.z, x.tip_d.x, x.tip_d.y, x.tip_d.z
         );
     }
     s

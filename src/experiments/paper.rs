@@ -17,7 +17,7 @@ use crate::fuzzy::FuzzyTracking;
 use crate::fuzzy::anfis::AnfisOptions;
 use crate::model::{
     AppendixA, BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase,
-    SeedPaper, State, TipKinematics,
+    SeedPaper, State, TipPosition,
 };
 use crate::sim::{
     Actuators, CarriedTrigRk4, Excitation, LoopOptions, PlantStepper, Rk4Stepper, Sample, Sensors,
@@ -614,7 +614,7 @@ fn loop_on<M, S, C, T, const P: usize>(
     testbed: &Testbed<2, P>,
 ) -> Result<Vec<Sample<2, P>>, ExperimentError>
 where
-    M: BaseManipulator<2, P> + TipKinematics<2, P>,
+    M: BaseManipulator<2, P> + TipPosition<2, P>,
     S: PlantStepper<M, 2, P>,
     C: Controller<2, 1>,
     T: Trajectory<2>,

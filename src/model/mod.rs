@@ -26,7 +26,7 @@ pub use mass::{Ldlt, MassBlocks, MassFactor, ldlt};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 /// The state `(q, x_b, q̇, ẋ_b)` of the arm on its base.
 ///
@@ -141,6 +141,20 @@ pub struct Accelerations<const N: usize, const P: usize> {
 pub trait TipKinematics<const N: usize, const P: usize> {
     /// The tip's world position and velocity at `state` (base motion included).
     fn tip(&self, state: &State<N, P>) -> TipMotion;
+}
+
+/// The tip's world position in three dimensions (base motion included): what the test-bed
+/// loop records. Planar models have it through [`TipKinematics`], in their plane (`z = 0`).
+pub trait TipPosition<const N: usize, const P: usize> {
+    /// The tip's world position (m).
+    fn tip_position(&self, state: &State<N, P>) -> Vector3<f64>;
+}
+
+impl<T: TipKinematics<N, P> + ?Sized, const N: usize, const P: usize> TipPosition<N, P> for T {
+    fn tip_position(&self, state: &State<N, P>) -> Vector3<f64> {
+        let p = self.tip(state).position;
+        Vector3::new(p.x, p.y, 0.0)
+    }
 }
 
 impl<T: TipKinematics<N, P> + ?Sized, const N: usize, const P: usize> TipKinematics<N, P> for &T {

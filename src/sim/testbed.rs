@@ -11,8 +11,8 @@ use super::trajectory::Trajectory;
 use crate::control::Controller;
 use crate::error::{ParameterError, SimulationError, check};
 use crate::integrate::{MAX_STEPS, OdeState};
-use crate::model::{BaseManipulator, State, TipKinematics};
-use nalgebra::{SVector, Vector2};
+use crate::model::{BaseManipulator, State, TipPosition};
+use nalgebra::{SVector, Vector3};
 
 /// Sampling and integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,10 +122,10 @@ pub struct Sample<const N: usize, const P: usize> {
     pub u_f: SVector<f64, N>,
     /// The base excitation `f_d(t)`.
     pub f_d: SVector<f64, P>,
-    /// Tip position (world frame, base motion included; m).
-    pub tip: Vector2<f64>,
+    /// Tip position (world frame, base motion included; m; `z = 0` for planar arms).
+    pub tip: Vector3<f64>,
     /// Desired tip position (desired angles on a base at rest at `x_b = 0`; m).
-    pub tip_d: Vector2<f64>,
+    pub tip_d: Vector3<f64>,
 }
 
 impl<const N: usize, const P: usize> Sample<N, P> {
@@ -153,7 +153,7 @@ pub fn simulate<M, S, C, T, const N: usize, const PT: usize, const PC: usize>(
     testbed: &Testbed<N, PT>,
 ) -> Result<Vec<Sample<N, PT>>, SimulationError>
 where
-    M: BaseManipulator<N, PT> + TipKinematics<N, PT>,
+    M: BaseManipulator<N, PT> + TipPosition<N, PT>,
     S: PlantStepper<M, N, PT>,
     C: Controller<N, PC> + ?Sized,
     T: Trajectory<N> + ?Sized,
@@ -180,7 +180,7 @@ where
     let mut x = x0;
     // The desired tip is redone only when the desired angles change, bit for bit (between
     // the switches of a step reference they do not).
-    let mut desired: Option<(SVector<f64, N>, Vector2<f64>)> = None;
+    let mut desired: Option<(SVector<f64, N>, Vector3<f64>)> = None;
     for k in 0..=n_samples {
         let t = k as f64 * period;
         let force = f_d(t);
@@ -197,9 +197,7 @@ where
         let tip_d = match desired {
             Some((q_d, tip)) if crate::linalg::same_bits(&q_d, &reference.q) => tip,
             _ => {
-                let tip = plant
-                    .tip(&State::at_rest(reference.q, SVector::zeros()))
-                    .position;
+                let tip = plant.tip_position(&State::at_rest(reference.q, SVector::zeros()));
                 desired = Some((reference.q, tip));
                 tip
             }
@@ -213,7 +211,7 @@ where
             tau: applied,
             u_f: out.u_f,
             f_d: force,
-            tip: plant.tip(&x).position,
+            tip: plant.tip_position(&x),
             tip_d,
         });
         if k == n_samples {

@@ -595,3 +595,9 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         Accelerations { qdd, xbdd }
     }
 }
+
+impl<const N: usize, const P: usize> super::TipPosition<N, P> for SpatialArmOnBase<N, P> {
+    fn tip_position(&self, state: &State<N, P>) -> Vector3<f64> {
+        self.tip(state).pose.translation.vector
+    }
+}
