@@ -3,8 +3,9 @@
 
 mod support;
 
+use basedamp::fuzzy::Tsk;
 use basedamp::fuzzy::anfis::{AnfisOptions, train};
-use basedamp::fuzzy::{Tsk, pow_abs_grid};
+use basedamp::fuzzy::kernels::pow_abs_grid;
 use basedamp::integrate::Flow;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

@@ -6,14 +6,22 @@
 //! ```
 //!
 //! Supports 1 to 4 inputs with 2 to 9 membership functions each (the same number per input).
+//! An input that is not a finite number (NaN, inf) is an error, exit status 1: a failed
+//! sensor value must not pass for a plausible output.
 
-use basedamp::fuzzy::{Tsk, fis};
+use basedamp::fuzzy::Tsk;
+use basedamp::fuzzy::fis::{self, FisFile};
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
-fn run<const I: usize, const M: usize>(text: &str, args: &[String]) -> Result<(), String> {
-    let sys = Tsk::<I, M>::from_fis(text).map_err(|e| e.to_string())?;
-    let parse = |fields: &[&str], line: usize| -> Result<[f64; I], String> {
+fn run<const I: usize, const M: usize>(
+    file: &FisFile,
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    let sys = Tsk::<I, M>::from_fis_file(file).map_err(|e| e.to_string())?;
+    let eval = |fields: &[&str], line: usize| -> Result<f64, String> {
         let place = if line == 0 {
             "arguments".to_string()
         } else {
@@ -31,70 +39,90 @@ fn run<const I: usize, const M: usize>(text: &str, args: &[String]) -> Result<()
                 .parse()
                 .map_err(|_| format!("{place}: '{f}' is not a number"))?;
         }
-        Ok(x)
+        sys.checked_eval(&x).map_err(|e| format!("{place}: {e}"))
     };
+    let io = |e: std::io::Error| e.to_string();
     if !args.is_empty() {
         let fields: Vec<&str> = args.iter().map(String::as_str).collect();
-        println!("{}", sys.eval(&parse(&fields, 0)?));
-        return Ok(());
+        return writeln!(out, "{}", eval(&fields, 0)?).map_err(io);
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    for (k, line) in std::io::stdin().lock().lines().enumerate() {
-        let line = line.map_err(|e| e.to_string())?;
+    for (k, line) in input.lines().enumerate() {
+        let line = line.map_err(|e| format!("line {}: {e}", k + 1))?;
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.is_empty() {
             continue;
         }
-        writeln!(out, "{}", sys.eval(&parse(&fields, k + 1)?)).map_err(|e| e.to_string())?;
+        writeln!(out, "{}", eval(&fields, k + 1)?).map_err(io)?;
     }
     Ok(())
 }
 
 macro_rules! dispatch {
-    ($inputs:expr, $mfs:expr, $text:expr, $args:expr; $($i:literal),*; $($m:literal),*) => {
-        dispatch!(@outer $inputs, $mfs, $text, $args; [$($i),*]; [$($m),*])
+    ($inputs:expr, $mfs:expr, $rest:tt; $($i:literal),*; $($m:literal),*) => {
+        dispatch!(@outer $inputs, $mfs, $rest; [$($i),*]; [$($m),*])
     };
-    (@outer $inputs:expr, $mfs:expr, $text:expr, $args:expr; [$($i:literal),*]; $ms:tt) => {
+    (@outer $inputs:expr, $mfs:expr, $rest:tt; [$($i:literal),*]; $ms:tt) => {
         match $inputs {
-            $( $i => dispatch!(@inner $i, $mfs, $text, $args; $ms), )*
+            $( $i => dispatch!(@inner $i, $mfs, $rest; $ms), )*
             n => Err(format!("{n} inputs: this tool supports 1 to 4")),
         }
     };
-    (@inner $i:literal, $mfs:expr, $text:expr, $args:expr; [$($m:literal),*]) => {
+    (@inner $i:literal, $mfs:expr, $rest:tt; [$($m:literal),*]) => {
         match $mfs {
-            $( $m => run::<$i, $m>($text, $args), )*
+            $( $m => run::<$i, $m> $rest, )*
             n => Err(format!("{n} membership functions per input: this tool supports 2 to 9")),
         }
     };
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+/// The command: `args` without the program name, rows of inputs from `input`; the exit
+/// status (0 success, 1 error, 2 usage).
+pub fn cli(
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
     let Some(path) = args.first() else {
-        eprintln!(
+        let _ = writeln!(
+            err,
             "usage: fis_eval FILE.fis [x1 x2 ...]  (without inputs: rows from standard input)"
         );
-        return ExitCode::from(2);
+        return 2;
     };
-    let result = std::fs::read_to_string(path)
+    let result = std::fs::read(path)
         .map_err(|e| format!("{path}: {e}"))
-        .and_then(|text| {
-            let file = fis::parse(&text).map_err(|e| format!("{path}: {e}"))?;
+        .and_then(|bytes| {
+            let file = fis::parse_bytes(&bytes).map_err(|e| format!("{path}: {e}"))?;
             let mfs = file.inputs.first().map_or(0, |v| v.mfs.len());
-            if file.inputs.iter().any(|v| v.mfs.len() != mfs) {
-                return Err(
-                    "inputs with different numbers of membership functions are not supported"
-                        .into(),
-                );
+            if let Some((i, v)) = file.inputs.iter().enumerate().find(|(_, v)| v.mfs.len() != mfs) {
+                return Err(format!(
+                    "{path}: input {} has {} membership functions and input 1 has {mfs}: \
+                     different numbers per input are not supported",
+                    i + 1,
+                    v.mfs.len()
+                ));
             }
-            dispatch!(file.inputs.len(), mfs, &text, &args[1..]; 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+            dispatch!(file.inputs.len(), mfs, (&file, &args[1..], input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+                .map_err(|e| format!("{path}: {e}"))
         });
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => 0,
         Err(e) => {
-            eprintln!("fis_eval: {e}");
-            ExitCode::FAILURE
+            let _ = writeln!(err, "fis_eval: {e}");
+            1
         }
     }
+}
+
+#[allow(dead_code)] // the tests include this file as a module and call `cli`
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let code = cli(
+        &args,
+        &mut std::io::stdin().lock(),
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
+    ExitCode::from(code)
 }

@@ -16,24 +16,33 @@ use nalgebra::Vector2;
 use proptest::prelude::*;
 use std::path::PathBuf;
 
-fn shared(name: &str) -> String {
-    let p: PathBuf = [
-        env!("CARGO_MANIFEST_DIR"),
-        "..",
-        "shared",
-        "data",
-        "fis",
-        name,
-    ]
-    .iter()
-    .collect();
+/// The environment variable naming the folder of the real MATLAB `.fis` files and
+/// fuzzylite's reference outputs (`../shared/data/fis` in the project's workspace; they are
+/// not part of the crate). The cross-checks against them skip, saying so, without it.
+const FIS_DIR: &str = "BASEDAMP_FIS_DIR";
+
+/// A real reference file from `$BASEDAMP_FIS_DIR`, or `None` (with a note) when the
+/// variable is not set.
+fn reference(name: &str) -> Option<String> {
+    let Some(dir) = std::env::var_os(FIS_DIR) else {
+        println!("skipped: set {FIS_DIR} to the folder of the MATLAB .fis reference files");
+        return None;
+    };
+    let p = PathBuf::from(dir).join(name);
+    Some(std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+}
+
+/// A fixture the project wrote itself (tests/fixtures).
+fn fixture(name: &str) -> String {
+    let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "tests", "fixtures", name]
+        .iter()
+        .collect();
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// fuzzylite's `.fld`: a header, then `x1 x2 y` rows.
-fn fld(name: &str) -> Vec<[f64; 3]> {
-    shared(name)
-        .lines()
+fn fld(text: &str) -> Vec<[f64; 3]> {
+    text.lines()
         .skip(1)
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
@@ -41,6 +50,82 @@ fn fld(name: &str) -> Vec<[f64; 3]> {
             [v[0], v[1], v[2]]
         })
         .collect()
+}
+
+/// The 1-based line of the first line of `text` that contains `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    1 + text.lines().position(|l| l.contains(needle)).unwrap()
+}
+
+/// A `.fis` system evaluated from the parsed file the plain way MATLAB defines it (each
+/// function by its formula with `powf`, product AND, weighted average), independently of
+/// `Tsk`: the reference for the fixtures.
+fn matlab_eval(file: &fis::FisFile, x: &[f64]) -> f64 {
+    let mu = |i: usize, m: usize| {
+        let f = &file.inputs[i].mfs[m];
+        let (p, v) = (&f.params, x[i]);
+        match f.kind.as_str() {
+            "gbellmf" => 1.0 / (1.0 + ((v - p[2]) / p[0]).abs().powf(2.0 * p[1])),
+            "gaussmf" => (-(v - p[1]).powi(2) / (2.0 * p[0] * p[0])).exp(),
+            "trimf" => ((v - p[0]) / (p[1] - p[0]))
+                .min((p[2] - v) / (p[2] - p[1]))
+                .max(0.0),
+            "trapmf" => ((v - p[0]) / (p[1] - p[0]))
+                .min(1.0)
+                .min((p[3] - v) / (p[3] - p[2]))
+                .max(0.0),
+            k => panic!("{k}"),
+        }
+    };
+    let (mut sw, mut swf) = (0.0, 0.0);
+    for r in &file.rules {
+        let mut w = r.weight;
+        for (i, &a) in r.antecedent.iter().enumerate() {
+            if a > 0 {
+                w *= mu(i, a as usize - 1);
+            }
+        }
+        let out = &file.outputs[0].mfs[r.consequent[0] as usize - 1];
+        let f = match out.kind.as_str() {
+            "constant" => out.params[0],
+            _ => x.iter().zip(&out.params).map(|(v, p)| v * p).sum::<f64>() + out.params[x.len()],
+        };
+        sw += w;
+        swf += w * f;
+    }
+    swf / sw
+}
+
+/// The fixture `name` read as `Tsk<I, M>` evaluates as [`matlab_eval`] at 500 points of
+/// the box `[lo, hi]`.
+fn check_fixture<const I: usize, const M: usize>(
+    name: &str,
+    lo: [f64; I],
+    hi: [f64; I],
+) -> Tsk<I, M> {
+    let mut seed = 0xf1c5_u64;
+    let text = fixture(name);
+    let file = fis::parse(&text).unwrap();
+    let sys = Tsk::<I, M>::from_fis(&text).unwrap();
+    for _ in 0..500 {
+        let x: [f64; I] = std::array::from_fn(|i| lo[i] + (hi[i] - lo[i]) * uniform(&mut seed));
+        let (y, want) = (sys.eval(&x), matlab_eval(&file, &x));
+        assert!(
+            (y - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{name} at {x:?}: {y} vs {want}"
+        );
+    }
+    sys
+}
+
+#[test]
+fn fixtures_evaluate_as_matlab_defines_them() {
+    check_fixture::<2, 2>("two_by_two.fis", [-3.0, -1.0], [4.0, 11.0]);
+    let mixed = check_fixture::<2, 3>("mixed.fis", [-1.8, -1.8], [1.8, 1.8]);
+    assert_eq!(mixed.rules()[1].antecedent, [Some(1), None]);
+    assert_eq!(mixed.rules()[4].weight, 0.75);
+    assert_eq!(mixed.consequents()[3].coeffs, [0.0, 0.0]);
+    check_fixture::<3, 2>("three_inputs.fis", [0.0, -1.0, 0.0], [1.0, 1.0, 4.0]);
 }
 
 #[test]
@@ -140,9 +225,10 @@ fn check_against_fuzzylite<const M: usize>(
     fld_name: &str,
     tol: impl Fn(f64) -> f64,
 ) -> f64 {
-    let sys = Tsk::<2, M>::from_fis_file(&rounded_like_fuzzylite(&shared(fis_name))).unwrap();
+    let text = reference(fis_name).unwrap();
+    let sys = Tsk::<2, M>::from_fis_file(&rounded_like_fuzzylite(&text)).unwrap();
     let mut worst: f64 = 0.0;
-    for [x1, x2, y] in fld(fld_name) {
+    for [x1, x2, y] in fld(&reference(fld_name).unwrap()) {
         let out = sys.eval(&[x1, x2]);
         let err = (out - y).abs();
         assert!(
@@ -156,6 +242,9 @@ fn check_against_fuzzylite<const M: usize>(
 
 #[test]
 fn evaluation_reproduces_fuzzylite_on_real_matlab_files() {
+    if reference("membrn1.original.fis").is_none() {
+        return;
+    }
     // membrn1: exact to the 9 printed decimals.
     let w = check_against_fuzzylite::<2>("membrn1.original.fis", "membrn1.fuzzylite.fld", |_| 2e-9);
     println!("membrn1 worst {w:e}");
@@ -167,61 +256,73 @@ fn evaluation_reproduces_fuzzylite_on_real_matlab_files() {
     });
     println!("invkine1 worst {w:e}");
     // The 3x3 MATLAB 2002 file reads and evaluates.
-    let s = Tsk::<2, 3>::from_fis(&shared("invkine1.matlab2002-3x3.fis")).unwrap();
+    let s = Tsk::<2, 3>::from_fis(&reference("invkine1.matlab2002-3x3.fis").unwrap()).unwrap();
     assert!(s.eval(&[8.0, 8.0]).is_finite());
     assert_eq!(s.rules().len(), 9);
 }
 
+/// `text` read as `Tsk<I, M>`, written, read again: equal.
+fn round_trip<const I: usize, const M: usize>(text: &str) {
+    let a = Tsk::<I, M>::from_fis(text).unwrap();
+    assert_eq!(Tsk::<I, M>::from_fis(&a.to_fis().unwrap()).unwrap(), a);
+}
+
 #[test]
 fn write_then_read_is_exact() {
-    for text in [
-        shared("membrn1.original.fis"),
-        shared("invkine1.matlab2002-3x3.fis"),
-    ] {
-        let file = fis::parse(&text).unwrap();
-        let m = file.inputs[0].mfs.len();
-        if m == 2 {
-            let a = Tsk::<2, 2>::from_fis(&text).unwrap();
-            assert_eq!(Tsk::<2, 2>::from_fis(&a.to_fis()).unwrap(), a);
-        } else {
-            let a = Tsk::<2, 3>::from_fis(&text).unwrap();
-            assert_eq!(Tsk::<2, 3>::from_fis(&a.to_fis()).unwrap(), a);
-        }
-    }
-    let a = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
-    let b = Tsk::<2, 7>::from_fis(&a.to_fis()).unwrap();
-    assert_eq!(a, b);
+    round_trip::<2, 2>(&fixture("two_by_two.fis"));
+    round_trip::<2, 3>(&fixture("mixed.fis"));
+    round_trip::<3, 2>(&fixture("three_inputs.fis"));
+    round_trip::<2, 5>(&support::trained_fis().to_fis().unwrap());
+    round_trip::<2, 7>(&shaped_grid::<7>().to_fis().unwrap());
+}
+
+#[test]
+fn write_then_read_is_exact_on_real_matlab_files() {
+    let Some(membrn1) = reference("membrn1.original.fis") else {
+        return;
+    };
+    round_trip::<2, 2>(&membrn1);
+    round_trip::<2, 3>(&reference("invkine1.matlab2002-3x3.fis").unwrap());
+    round_trip::<2, 7>(&reference("invkine1.original.fis").unwrap());
 }
 
 #[test]
 fn malformed_files_name_the_line() {
-    let good = shared("membrn1.original.fis");
+    let good = fixture("two_by_two.fis");
     let bad = good.replace(
-        "MF2='in1mf2':'gbellmf',[15.0210593527954 1.84261943614387 31.259908325848]",
-        "MF2='in1mf2':'gbellmf',[15.02 x 31.2]",
+        "MF2='high':'gbellmf',[2.6 2.35 3]",
+        "MF2='high':'gbellmf',[2.6 x 3]",
     );
     match fis::parse(&bad) {
         Err(FuzzyError::Parse { line, found, .. }) => {
-            assert_eq!(line, 19);
+            assert_eq!(line, line_of(&good, "MF2='high'"));
             assert_eq!(found, "x");
         }
         other => panic!("{other:?}"),
     }
     let bad = good.replace("1 2, 2 (1) : 1", "1 2, 2 (1) 1");
-    assert!(matches!(
-        fis::parse(&bad),
-        Err(FuzzyError::Parse { line: 39, .. })
-    ));
+    let want = line_of(&good, "1 2, 2 (1) : 1");
+    assert!(
+        matches!(fis::parse(&bad), Err(FuzzyError::Parse { line, .. }) if line == want),
+        "{:?}",
+        fis::parse(&bad)
+    );
     // Structure that does not fit the layout is a clear error too.
     let e = Tsk::<2, 5>::from_fis(&good).unwrap_err();
-    assert!(e.to_string().contains("membership functions"), "{e}");
-    let bad = good.replace(
-        "'gbellmf',[16.2199055462293 5.05020338286727",
-        "'gbellmf',[0 5.05020338286727",
+    assert_eq!(
+        e,
+        FuzzyError::Layout {
+            what: "membership functions of input 1".into(),
+            found: 2,
+            expected: 5
+        }
     );
+    assert!(e.to_string().contains("membership functions"), "{e}");
+    let bad = good.replace("[4.8 2 0.5]", "[0 2 0.5]");
+    let want = line_of(&good, "[4.8 2 0.5]");
     assert!(matches!(
         Tsk::<2, 2>::from_fis(&bad),
-        Err(FuzzyError::Parse { line: 18, .. })
+        Err(FuzzyError::Parse { line, .. }) if line == want
     ));
 }
 
@@ -235,7 +336,7 @@ proptest! {
 
     #[test]
     fn reader_never_panics_on_mutated_files(pos in 0usize..1200, len in 0usize..8, insert in "[\\[\\]=',:() 0-9a-zA-Z.\\-\\n]{0,6}") {
-        let good = shared("membrn1.original.fis");
+        let good = fixture("two_by_two.fis");
         let mut chars: Vec<char> = good.chars().collect();
         let p = pos.min(chars.len());
         let end = (p + len).min(chars.len());
@@ -296,7 +397,7 @@ fn premise_gradient_matches_finite_differences() {
     let jitter: Vec<f64> = (0..n)
         .map(|k| 0.01 * ((k * 37 % 11) as f64 - 5.0))
         .collect();
-    apply_premise_step(&mut sys, &jitter);
+    apply_premise_step(&mut sys, &jitter).unwrap();
     let _ = train(
         &sys,
         &data,
@@ -319,10 +420,10 @@ fn premise_gradient_matches_finite_differences() {
         let mut d = vec![0.0; n];
         d[k] = h;
         let mut plus = sys.clone();
-        apply_premise_step(&mut plus, &d);
+        apply_premise_step(&mut plus, &d).unwrap();
         d[k] = -h;
         let mut minus = sys.clone();
-        apply_premise_step(&mut minus, &d);
+        apply_premise_step(&mut minus, &d).unwrap();
         let fd = (sum_squared_error(&plus, &data) - sum_squared_error(&minus, &data)) / (2.0 * h);
         assert!(
             (g[k] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
@@ -465,16 +566,14 @@ fn reversed<const M: usize>(sys: &Tsk<2, M>) -> Tsk<2, M> {
     .unwrap()
 }
 
-/// MATLAB's invkine1 (a 7 × 7 grid, the separated path) and the same system with its rules
-/// listed in reverse order (the rule-by-rule path).
-fn invkine1_and_reversed() -> (Tsk<2, 7>, Tsk<2, 7>) {
-    let sys = Tsk::<2, 7>::from_fis(&shared("invkine1.original.fis")).unwrap();
-    let rev = reversed(&sys);
-    (sys, rev)
+/// MATLAB's invkine1 (a 7 × 7 grid, the separated path), when the reference files are
+/// there.
+fn invkine1() -> Option<Tsk<2, 7>> {
+    Some(Tsk::<2, 7>::from_fis(&reference("invkine1.original.fis")?).unwrap())
 }
 
-/// The separated grid's value and gradient against the rule-by-rule path's at `n` points
-/// of `[lo, hi]²`.
+/// The separated grid's value and gradient against the rule-by-rule path's (of the rules
+/// reversed, and [`Tsk::eval_rule_by_rule`]) at `n` points of `[lo, hi]²`.
 fn check_separated<const M: usize>(sys: &Tsk<2, M>, lo: [f64; 2], hi: [f64; 2], n: usize) {
     let rev = reversed(sys);
     let mut seed = 0x9e37_u64 + M as u64;
@@ -485,19 +584,22 @@ fn check_separated<const M: usize>(sys: &Tsk<2, M>, lo: [f64; 2], hi: [f64; 2], 
             (a - b).abs() <= 1e-12 * a.abs().max(1.0),
             "M = {M}, {x:?}: {a} vs {b}"
         );
-        let ((ya, ga), (yb, gb)) = (sys.eval_with_gradient(&x), rev.eval_with_gradient(&x));
-        assert!(
-            (ya - yb).abs() <= 1e-12 * ya.abs().max(1.0),
-            "M = {M}, {x:?}"
-        );
-        for k in 0..2 {
-            let scale = ga[k].abs().max(ya.abs()).max(1.0);
+        let (ya, ga) = sys.eval_with_gradient(&x);
+        // The rule-by-rule path of the reversed rules, and the plain evaluation itself.
+        for (yb, gb) in [rev.eval_with_gradient(&x), sys.eval_rule_by_rule(&x)] {
             assert!(
-                (ga[k] - gb[k]).abs() <= 1e-12 * scale,
-                "M = {M}, ∂y/∂x{k} at {x:?}: {} vs {}",
-                ga[k],
-                gb[k]
+                (ya - yb).abs() <= 1e-12 * ya.abs().max(1.0),
+                "M = {M}, {x:?}"
             );
+            for k in 0..2 {
+                let scale = ga[k].abs().max(ya.abs()).max(1.0);
+                assert!(
+                    (ga[k] - gb[k]).abs() <= 1e-12 * scale,
+                    "M = {M}, ∂y/∂x{k} at {x:?}: {} vs {}",
+                    ga[k],
+                    gb[k]
+                );
+            }
         }
     }
 }
@@ -527,8 +629,10 @@ fn shaped_grid<const M: usize>() -> Tsk<2, M> {
 
 #[test]
 fn separated_grid_sums_equal_the_rule_by_rule_sums() {
-    let (sys, _) = invkine1_and_reversed();
-    check_separated(&sys, [-6.0, 0.0], [17.0, 17.0], 400);
+    if let Some(sys) = invkine1() {
+        check_separated(&sys, [-6.0, 0.0], [17.0, 17.0], 400);
+    }
+    check_separated(&shaped_grid::<7>(), [-1.5, -2.5], [1.5, 2.5], 400);
     // Even and odd label counts: the packed pairs of the separated sums, with and without
     // a padded last pair.
     check_separated(&shaped_grid::<2>(), [-1.5, -2.5], [1.5, 2.5], 200);
@@ -568,7 +672,7 @@ fn pow_abs_meets_its_error_bound_against_the_platform_pow() {
         if !(1e-300..1e300).contains(&reference) {
             continue;
         }
-        let err = (basedamp::fuzzy::pow_abs(x, y) / reference - 1.0).abs();
+        let err = (basedamp::fuzzy::kernels::pow_abs(x, y) / reference - 1.0).abs();
         worst = worst.max(err / pow_bound(x, y));
         checked += 1;
     }
@@ -581,7 +685,7 @@ fn pow_abs_meets_its_error_bound_against_the_platform_pow() {
 
 #[test]
 fn pow_abs_special_cases_follow_the_platform_pow() {
-    use basedamp::fuzzy::pow_abs;
+    use basedamp::fuzzy::kernels::pow_abs;
     let cases = [
         (0.0, 2.5),
         (-0.0, 2.5),
@@ -643,7 +747,7 @@ fn trained_bells_evaluate_within_1e_12_of_the_powf_evaluation() {
 
 #[test]
 fn pow_abs_grid_redoes_only_the_lanes_outside_the_fast_path() {
-    use basedamp::fuzzy::{pow_abs, pow_abs_grid};
+    use basedamp::fuzzy::kernels::{pow_abs, pow_abs_grid};
     // One row of ordinary lanes, one mixing every fallback case among ordinary ones.
     let x = [
         [0.3, 1.7, 2.5, 0.01, 9.0],
@@ -666,7 +770,7 @@ fn pow_abs_grid_redoes_only_the_lanes_outside_the_fast_path() {
 
 #[test]
 fn large_and_odd_grids_take_the_same_powers() {
-    use basedamp::fuzzy::{pow_abs, pow_abs_grid};
+    use basedamp::fuzzy::kernels::{pow_abs, pow_abs_grid};
     // 3 × 45 = 135 elements: more than one block of the kernel, an odd count, and slow
     // lanes (zero, subnormal, infinite, NaN, beyond e^±700) in each block.
     let mut seed = 0x0dd_u64;
@@ -749,11 +853,15 @@ fn tsk_gradient_matches_finite_differences() {
     })
     .unwrap();
     check_gradient(&grid, [-1.5, -2.5], [1.5, 2.5], &[]);
-    // A real MATLAB file, 7 bells an input, as given (separated) and with its rules reversed
-    // (rule by rule).
-    let (sys, reversed) = invkine1_and_reversed();
-    check_gradient(&sys, [-6.0, 0.0], [17.0, 17.0], &[]);
-    check_gradient(&reversed, [-6.0, 0.0], [17.0, 17.0], &[]);
+    // 7 fractional bells an input, as a grid (separated) and with its rules reversed (rule
+    // by rule); the real MATLAB file with 7 bells an input when it is there.
+    let sys = shaped_grid::<7>();
+    check_gradient(&sys, [-1.5, -2.5], [1.5, 2.5], &[]);
+    check_gradient(&reversed(&sys), [-1.5, -2.5], [1.5, 2.5], &[]);
+    if let Some(sys) = invkine1() {
+        check_gradient(&sys, [-6.0, 0.0], [17.0, 17.0], &[]);
+        check_gradient(&reversed(&sys), [-6.0, 0.0], [17.0, 17.0], &[]);
+    }
     // Gaussians, triangles and trapezoids, a rule weight and a don't-care antecedent.
     let mfs0 = [
         MembershipFn::gaussian(0.4, -0.5).unwrap(),

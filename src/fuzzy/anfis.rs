@@ -11,15 +11,21 @@
 //! is given. Only bell and gaussian premises are trained; others are held fixed.
 
 use super::{FuzzyError, Tsk};
+use crate::error::check;
 use crate::integrate::Flow;
 use nalgebra::{DMatrix, DVector};
+use std::io::BufRead;
 
-/// Input–output training patterns.
+/// Input–output training patterns, with the column names of the CSV they came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dataset<const I: usize> {
     inputs: Vec<[f64; I]>,
     targets: Vec<f64>,
+    names: Option<Vec<String>>,
 }
+
+/// Rows (lines) between two calls of [`EpochObserver::progress`].
+pub const PROGRESS_ROWS: usize = 1 << 16;
 
 impl<const I: usize> Dataset<I> {
     /// Patterns from inputs and targets of equal length, all finite.
@@ -38,77 +44,138 @@ impl<const I: usize> Dataset<I> {
                 });
             }
         }
-        Ok(Self { inputs, targets })
+        Ok(Self {
+            inputs,
+            targets,
+            names: None,
+        })
     }
 
     /// Rows `x₁,…,x_I,y` of comma- (or whitespace-) separated numbers, with an optional
-    /// header line. Errors name the line: ragged rows, non-numbers, NaN or infinities.
+    /// header line of column names. Errors name the line: ragged rows, non-numbers, NaN or
+    /// infinities, bytes that are not UTF-8.
     pub fn from_csv(text: &str) -> Result<Self, FuzzyError> {
+        Self::from_reader(text.as_bytes())
+    }
+
+    /// [`from_csv`](Self::from_csv) line by line from a reader, holding only the parsed
+    /// samples (`8 (I + 1)` bytes a row) and one line: for files larger than memory would
+    /// hold as text. A leading UTF-8 byte-order mark is skipped; a first line that is not
+    /// numeric is the header, and must name `I + 1` columns.
+    pub fn from_reader(mut reader: impl BufRead) -> Result<Self, FuzzyError> {
         let (mut inputs, mut targets) = (Vec::new(), Vec::new());
-        for (k, line) in text.lines().enumerate() {
+        let mut names = None;
+        let mut buf = Vec::new();
+        for row in 1.. {
+            buf.clear();
+            let read = reader
+                .read_until(b'\n', &mut buf)
+                .map_err(|e| FuzzyError::Data {
+                    row,
+                    reason: format!("read error: {e}"),
+                })?;
+            if read == 0 {
+                break;
+            }
+            let bad = |reason: String| FuzzyError::Data { row, reason };
+            let line = std::str::from_utf8(&buf).map_err(|e| {
+                bad(format!(
+                    "byte {} of the line is not UTF-8",
+                    e.valid_up_to() + 1
+                ))
+            })?;
+            let line = if row == 1 {
+                line.strip_prefix('\u{feff}').unwrap_or(line)
+            } else {
+                line
+            };
             let t = line.trim();
             if t.is_empty() {
                 continue;
             }
-            let fields: Vec<&str> = t
-                .split(|c: char| c == ',' || c.is_whitespace())
-                .filter(|f| !f.is_empty())
-                .collect();
-            let parsed: Result<Vec<f64>, _> = fields.iter().map(|f| f.parse::<f64>()).collect();
-            let values = match parsed {
-                Ok(v) => v,
-                // A first line that is not numeric is the header.
-                Err(_) if inputs.is_empty() && k == 0 => continue,
-                Err(_) => {
-                    return Err(FuzzyError::Data {
-                        row: k + 1,
-                        reason: format!("'{t}' is not a row of numbers"),
-                    });
+            let mut x = [0.0; I];
+            let mut y = 0.0;
+            let mut count = 0;
+            let mut numeric = true;
+            for field in fields(t) {
+                let Ok(v) = field.parse::<f64>() else {
+                    numeric = false;
+                    break;
+                };
+                if count < I {
+                    x[count] = v;
+                } else if count == I {
+                    y = v;
                 }
-            };
-            if values.len() != I + 1 {
-                return Err(FuzzyError::Data {
-                    row: k + 1,
-                    reason: format!(
-                        "{} columns; expected {} inputs and 1 output",
-                        values.len(),
-                        I
-                    ),
-                });
+                count += 1;
             }
-            if values.iter().any(|v| !v.is_finite()) {
-                return Err(FuzzyError::Data {
-                    row: k + 1,
-                    reason: "NaN or infinite value".into(),
-                });
+            if !numeric {
+                if row == 1 {
+                    let header: Vec<String> = fields(t).map(str::to_string).collect();
+                    if header.len() != I + 1 {
+                        return Err(bad(format!(
+                            "a header of {} names; expected {} ({I} inputs and 1 output)",
+                            header.len(),
+                            I + 1
+                        )));
+                    }
+                    names = Some(header);
+                    continue;
+                }
+                return Err(bad(format!("'{}' is not a row of numbers", clip(t))));
             }
-            inputs.push(std::array::from_fn(|i| values[i]));
-            targets.push(values[I]);
+            if count != I + 1 {
+                return Err(bad(format!(
+                    "{count} columns; expected {I} inputs and 1 output"
+                )));
+            }
+            if !(y.is_finite() && x.iter().all(|v| v.is_finite())) {
+                return Err(bad("NaN or infinite value".into()));
+            }
+            inputs.push(x);
+            targets.push(y);
         }
-        Self::new(inputs, targets)
+        // Growth by doubling leaves up to half the capacity unused.
+        inputs.shrink_to_fit();
+        targets.shrink_to_fit();
+        Ok(Self {
+            names,
+            ..Self::new(inputs, targets)?
+        })
+    }
+
+    /// The header's column names (`I` inputs, then the output), if the CSV had one.
+    #[must_use]
+    pub fn names(&self) -> Option<&[String]> {
+        self.names.as_deref()
     }
 
     /// Number of patterns.
+    #[must_use]
     pub fn len(&self) -> usize {
         self.targets.len()
     }
 
     /// Whether there are none.
+    #[must_use]
     pub fn is_empty(&self) -> bool {
         self.targets.is_empty()
     }
 
     /// The input rows.
+    #[must_use]
     pub fn inputs(&self) -> &[[f64; I]] {
         &self.inputs
     }
 
     /// The targets.
+    #[must_use]
     pub fn targets(&self) -> &[f64] {
         &self.targets
     }
 
     /// The range `[min, max]` of each input.
+    #[must_use]
     pub fn ranges(&self) -> [[f64; 2]; I] {
         let mut r = [[f64::INFINITY, f64::NEG_INFINITY]; I];
         for x in &self.inputs {
@@ -118,6 +185,20 @@ impl<const I: usize> Dataset<I> {
             }
         }
         r
+    }
+}
+
+/// A CSV line's fields: separated by commas or whitespace.
+fn fields(line: &str) -> impl Iterator<Item = &str> {
+    line.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|f| !f.is_empty())
+}
+
+/// At most 80 characters of `s` (a message quoting a line of unknown length).
+fn clip(s: &str) -> String {
+    match s.char_indices().nth(80) {
+        Some((k, _)) => format!("{}...", &s[..k]),
+        None => s.to_string(),
     }
 }
 
@@ -134,6 +215,47 @@ pub struct AnfisOptions {
     pub step_decrease: f64,
     /// Step-size increase rate (MATLAB: 1.1).
     pub step_increase: f64,
+}
+
+/// The most epochs [`AnfisOptions::epochs`] may ask for.
+pub const MAX_EPOCHS: usize = 1_000_000;
+
+impl AnfisOptions {
+    /// Check the options: `1 ≤ epochs ≤` [`MAX_EPOCHS`], `error_goal ≥ 0`, `initial_step > 0`,
+    /// `0 < step_decrease ≤ 1 ≤ step_increase`, all finite; the error names the option.
+    ///
+    /// ```
+    /// use basedamp::fuzzy::anfis::AnfisOptions;
+    /// let bad = AnfisOptions { step_decrease: 5.0, ..Default::default() };
+    /// assert!(bad.validate().unwrap_err().to_string().contains("step_decrease = 5"));
+    /// ```
+    pub fn validate(&self) -> Result<(), FuzzyError> {
+        use crate::error::ParameterError;
+        let fail = |name, value, expected| ParameterError {
+            name,
+            value,
+            expected,
+        };
+        if !(1..=MAX_EPOCHS).contains(&self.epochs) {
+            return Err(fail(
+                "AnfisOptions::epochs",
+                self.epochs as f64,
+                "a whole number from 1 to 1000000",
+            )
+            .into());
+        }
+        check::non_negative("AnfisOptions::error_goal", self.error_goal)?;
+        check::positive("AnfisOptions::initial_step", self.initial_step)?;
+        let d = check::positive("AnfisOptions::step_decrease", self.step_decrease)?;
+        if d > 1.0 {
+            return Err(fail("AnfisOptions::step_decrease", d, "in (0, 1]").into());
+        }
+        let i = check::finite("AnfisOptions::step_increase", self.step_increase)?;
+        if i < 1.0 {
+            return Err(fail("AnfisOptions::step_increase", i, "finite and at least 1").into());
+        }
+        Ok(())
+    }
 }
 
 impl Default for AnfisOptions {
@@ -161,10 +283,38 @@ pub struct EpochReport {
     pub step_size: f64,
 }
 
+/// One of the passes over the training data an epoch makes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pass {
+    /// Building the least-squares problem of the consequents.
+    LeastSquares,
+    /// The training (and checking) error.
+    Error,
+    /// The premise gradient.
+    Gradient,
+}
+
+/// Where a long epoch is, for [`EpochObserver::progress`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// 1-based epoch.
+    pub epoch: usize,
+    /// The pass over the data.
+    pub pass: Pass,
+    /// Rows of the pass done.
+    pub done: usize,
+    /// Rows of the pass in all.
+    pub total: usize,
+}
+
 /// Looks at each epoch; may stop the run.
 pub trait EpochObserver {
     /// Called after every epoch.
     fn observe(&mut self, report: &EpochReport) -> Flow;
+
+    /// Called within an epoch every [`PROGRESS_ROWS`] rows of a pass (never for smaller
+    /// data sets); does nothing unless implemented.
+    fn progress(&mut self, _progress: &Progress) {}
 }
 
 impl<F: FnMut(&EpochReport) -> Flow> EpochObserver for F {
@@ -219,8 +369,13 @@ pub struct Training<const I: usize, const M: usize> {
 
 /// Train `initial` on `data` by hybrid learning.
 ///
-/// Errors: fewer patterns than consequent parameters, invalid options, or checking data
+/// Errors: invalid options ([`FuzzyError::InvalidOption`], see
+/// [`AnfisOptions::validate`]), fewer patterns than consequent parameters, or checking data
 /// that is empty.
+///
+/// Memory: the data set, the system, and the least-squares factor of the consequents
+/// (`(p + 1)²` numbers for `p = rules · (I + 1)` parameters) and one block of rows of it;
+/// no copy of the data set's size.
 pub fn train<const I: usize, const M: usize>(
     initial: &Tsk<I, M>,
     data: &Dataset<I>,
@@ -228,6 +383,7 @@ pub fn train<const I: usize, const M: usize>(
     options: &AnfisOptions,
     mut observer: impl EpochObserver,
 ) -> Result<Training<I, M>, FuzzyError> {
+    options.validate()?;
     let n_params = initial.consequents().len() * (I + 1);
     if data.len() < n_params {
         return Err(FuzzyError::Data {
@@ -245,30 +401,26 @@ pub fn train<const I: usize, const M: usize>(
         });
     }
     let o = options;
-    if !(o.initial_step > 0.0
-        && o.initial_step.is_finite()
-        && o.step_decrease > 0.0
-        && o.step_increase > 0.0
-        && o.error_goal >= 0.0
-        && o.epochs > 0)
-    {
-        return Err(FuzzyError::Data {
-            row: 0,
-            reason: format!("invalid training options {o:?}"),
-        });
-    }
     let mut sys = initial.clone();
     let mut step = o.initial_step;
-    // Capacity bounded so that an absurd epoch count cannot abort on allocation.
-    let mut history: Vec<EpochReport> = Vec::with_capacity(o.epochs.min(100_000));
-    let mut errors = Vec::with_capacity(o.epochs.min(100_000));
+    // Capacity bounded so that a large epoch count does not allocate up front.
+    let mut history: Vec<EpochReport> = Vec::with_capacity(o.epochs.min(1024));
+    let mut errors = Vec::with_capacity(o.epochs.min(1024));
     let (mut last_inc, mut last_dec) = (0usize, 0usize);
     let mut best: Option<(f64, usize, Tsk<I, M>)> = None;
     let mut termination = Termination::EpochLimit;
     for epoch in 0..o.epochs {
-        fit_consequents(&mut sys, data)?;
-        let training_rmse = rmse(&sys, data);
-        let checking_rmse = checking.map(|c| rmse(&sys, c));
+        let mut tick = |pass, done, total| {
+            observer.progress(&Progress {
+                epoch: epoch + 1,
+                pass,
+                done,
+                total,
+            })
+        };
+        fit_consequents(&mut sys, data, dense_rows(n_params), &mut tick)?;
+        let training_rmse = rmse_with(&sys, data, &mut tick);
+        let checking_rmse = checking.map(|c| rmse_with(&sys, c, &mut tick));
         let score = checking_rmse.unwrap_or(training_rmse);
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, epoch + 1, sys.clone()));
@@ -289,11 +441,18 @@ pub fn train<const I: usize, const M: usize>(
             termination = Termination::Observer;
             break;
         }
-        let g = premise_gradient(&sys, data);
+        let g = premise_gradient_with(&sys, data, &mut |pass, done, total| {
+            observer.progress(&Progress {
+                epoch: epoch + 1,
+                pass,
+                done,
+                total,
+            })
+        });
         let norm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm > 0.0 && norm.is_finite() {
             let delta: Vec<f64> = g.iter().map(|v| -step * v / norm).collect();
-            apply_premise_step(&mut sys, &delta);
+            apply_premise_step(&mut sys, &delta)?;
         }
         // MATLAB's rule: decrease on oscillation first, else increase on steady descent.
         if epoch >= 4 {
@@ -324,49 +483,137 @@ pub fn train<const I: usize, const M: usize>(
     })
 }
 
+/// A callback `(pass, rows done, rows in all)` every [`PROGRESS_ROWS`] rows.
+type Tick<'a> = dyn FnMut(Pass, usize, usize) + 'a;
+
+/// Call `tick` after row `k` (0-based) when a multiple of [`PROGRESS_ROWS`] rows is done.
+#[inline]
+fn maybe_tick(tick: &mut Tick<'_>, pass: Pass, k: usize, total: usize) {
+    if (k + 1).is_multiple_of(PROGRESS_ROWS) {
+        tick(pass, k + 1, total);
+    }
+}
+
 /// The root-mean-square error of a system on a data set.
+#[must_use]
 pub fn rmse<const I: usize, const M: usize>(sys: &Tsk<I, M>, data: &Dataset<I>) -> f64 {
-    (sum_squared_error(sys, data) / data.len() as f64).sqrt()
+    rmse_with(sys, data, &mut |_, _, _| {})
+}
+
+fn rmse_with<const I: usize, const M: usize>(
+    sys: &Tsk<I, M>,
+    data: &Dataset<I>,
+    tick: &mut Tick<'_>,
+) -> f64 {
+    (sum_squared_error_with(sys, data, tick) / data.len() as f64).sqrt()
 }
 
 /// `Σ (y − ŷ)²` over the data set.
+#[must_use]
 pub fn sum_squared_error<const I: usize, const M: usize>(
     sys: &Tsk<I, M>,
     data: &Dataset<I>,
 ) -> f64 {
+    sum_squared_error_with(sys, data, &mut |_, _, _| {})
+}
+
+fn sum_squared_error_with<const I: usize, const M: usize>(
+    sys: &Tsk<I, M>,
+    data: &Dataset<I>,
+    tick: &mut Tick<'_>,
+) -> f64 {
+    let total = data.len();
     data.inputs
         .iter()
         .zip(&data.targets)
-        .map(|(x, y)| (y - sys.eval(x)).powi(2))
+        .enumerate()
+        .map(|(k, (x, y))| {
+            maybe_tick(tick, Pass::Error, k, total);
+            (y - sys.eval(x)).powi(2)
+        })
         .sum()
 }
 
+/// Up to how many rows the consequents' least squares is one QR of the whole regressor
+/// (as it always was for the data sets of the experiments); beyond, it goes block by block.
+fn dense_rows(n_params: usize) -> usize {
+    4096.max(2 * (n_params + 1))
+}
+
+/// Row `x`'s regressor `[w̄_r x, w̄_r]` (normalized firing strengths times the inputs and
+/// 1, at each rule's consequent) added into `row` (zero where no rule fires).
+fn regressor_row<const I: usize, const M: usize>(sys: &Tsk<I, M>, x: &[f64; I], row: &mut [f64]) {
+    let mu = sys.memberships(x);
+    let sw: f64 = sys.rules().iter().map(|r| sys.firing(r, &mu)).sum();
+    if sw <= 0.0 {
+        return;
+    }
+    for rule in sys.rules() {
+        let wn = sys.firing(rule, &mu) / sw;
+        let base = rule.consequent * (I + 1);
+        for i in 0..I {
+            row[base + i] += wn * x[i];
+        }
+        row[base + I] += wn;
+    }
+}
+
 /// Least-squares consequents for the current premise (a non-finite solution component,
-/// which only a degenerate data set gives, is set to 0).
+/// which only a degenerate data set gives, is set to 0). Up to `dense` rows, one QR of the
+/// whole regressor; beyond, the QR is updated block by block of `dense` rows, keeping only
+/// the triangular factor of `[A | y]` (the same solution to rounding, in memory of the
+/// parameter count squared rather than the data set's size).
 fn fit_consequents<const I: usize, const M: usize>(
     sys: &mut Tsk<I, M>,
     data: &Dataset<I>,
+    dense: usize,
+    tick: &mut Tick<'_>,
 ) -> Result<(), FuzzyError> {
-    let n_cons = sys.consequents().len();
-    let cols = n_cons * (I + 1);
-    let mut a = DMatrix::<f64>::zeros(data.len(), cols);
-    for (k, x) in data.inputs.iter().enumerate() {
-        let mu = sys.memberships(x);
-        let sw: f64 = sys.rules().iter().map(|r| sys.firing(r, &mu)).sum();
-        if sw <= 0.0 {
-            continue;
-        }
-        for rule in sys.rules() {
-            let wn = sys.firing(rule, &mu) / sw;
-            let base = rule.consequent * (I + 1);
-            for i in 0..I {
-                a[(k, base + i)] += wn * x[i];
+    let cols = sys.consequents().len() * (I + 1);
+    let total = data.len();
+    let mut row = vec![0.0; cols];
+    let theta = if total <= dense {
+        let mut a = DMatrix::<f64>::zeros(total, cols);
+        for (k, x) in data.inputs.iter().enumerate() {
+            row.fill(0.0);
+            regressor_row(sys, x, &mut row);
+            for (j, v) in row.iter().enumerate() {
+                a[(k, j)] = *v;
             }
-            a[(k, base + I)] += wn;
         }
-    }
-    let y = DVector::from_column_slice(&data.targets);
-    let theta = least_squares(a, &y);
+        let y = DVector::from_column_slice(&data.targets);
+        least_squares(a, &y)
+    } else {
+        // `[R | z]`, (cols + 1) rows, on top of the next block's `[A_b | y_b]`.
+        let mut stack = DMatrix::<f64>::zeros(cols + 1 + dense, cols + 1);
+        let mut filled = 0;
+        let mut factored = false;
+        let rows = data.inputs.iter().zip(&data.targets).enumerate();
+        for (k, (x, y)) in rows {
+            row.fill(0.0);
+            regressor_row(sys, x, &mut row);
+            let r = cols + 1 + filled;
+            for (j, v) in row.iter().enumerate() {
+                stack[(r, j)] = *v;
+            }
+            stack[(r, cols)] = *y;
+            filled += 1;
+            if filled == dense || k + 1 == total {
+                let used = cols + 1 + filled;
+                let top = if factored { 0 } else { cols + 1 };
+                let part = stack.rows(top, used - top).clone_owned();
+                let r = part.qr().r();
+                stack.fill(0.0);
+                let n = r.nrows();
+                stack.view_mut((0, 0), (n, cols + 1)).copy_from(&r);
+                (filled, factored) = (0, true);
+            }
+            maybe_tick(tick, Pass::LeastSquares, k, total);
+        }
+        let r = stack.view((0, 0), (cols, cols)).clone_owned();
+        let z = stack.view((0, cols), (cols, 1)).clone_owned();
+        triangular_least_squares(r, &z)
+    };
     sys.update_consequents(|c, cons| {
         let base = c * (I + 1);
         let value = |j: usize| {
@@ -393,13 +640,34 @@ fn least_squares(a: DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
             return theta;
         }
     }
+    truncated_svd_solve(a, y)
+}
+
+/// The minimum-norm least-squares solution, singular values below `1e-12` of the largest
+/// dropped.
+fn truncated_svd_solve(a: DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
+    let n = a.ncols();
     let svd = a.svd(true, true);
     let tol = 1e-12 * svd.singular_values.max();
-    svd.solve(y, tol)
-        .unwrap_or_else(|_| DVector::zeros(r.ncols()))
+    svd.solve(y, tol).unwrap_or_else(|_| DVector::zeros(n))
+}
+
+/// `argmin ‖A θ − y‖` from the triangular factor `R` of `A = QR` and `z = Qᵀy`
+/// (`‖Aθ − y‖² = ‖Rθ − z‖² + const`): back substitution, or the truncated SVD of `R`
+/// (whose singular values are `A`'s) when it is rank deficient.
+fn triangular_least_squares(r: DMatrix<f64>, z: &DMatrix<f64>) -> DVector<f64> {
+    let z = DVector::from_column_slice(z.as_slice());
+    let diag = r.diagonal().map(f64::abs);
+    if diag.min() > 1e-10 * diag.max()
+        && let Some(theta) = r.solve_upper_triangular(&z)
+    {
+        return theta;
+    }
+    truncated_svd_solve(r, &z)
 }
 
 /// The trainable premise parameters, input by input, function by function.
+#[must_use]
 pub fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f64> {
     let mut v = Vec::new();
     for input in sys.inputs() {
@@ -411,23 +679,43 @@ pub fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f6
 }
 
 /// Add `delta` (laid out as [`premise_vector`]) to the premise parameters, keeping every
-/// function valid.
-pub fn apply_premise_step<const I: usize, const M: usize>(sys: &mut Tsk<I, M>, delta: &[f64]) {
+/// function valid (a bell's slope stays at least `1e-6`, a width never reaches zero).
+/// Errors, changing nothing, when `delta` is not that long or not finite.
+pub fn apply_premise_step<const I: usize, const M: usize>(
+    sys: &mut Tsk<I, M>,
+    delta: &[f64],
+) -> Result<(), FuzzyError> {
+    let n = premise_vector(sys).len();
+    if delta.len() != n {
+        return Err(FuzzyError::Layout {
+            what: "premise parameters (the step's length)".into(),
+            found: delta.len(),
+            expected: n,
+        });
+    }
+    check::all_finite("apply_premise_step::delta", delta)?;
     let mut k = 0;
     sys.update_memberships(|_, _, mf| {
         let n = mf.trainable();
-        if k + n <= delta.len() {
-            mf.nudge(&delta[k..k + n]);
-        }
+        mf.nudge(&delta[k..k + n]);
         k += n;
-    });
+    })
 }
 
 /// The gradient of `Σ (y − ŷ)²` with respect to the premise parameters (layout of
 /// [`premise_vector`]).
+#[must_use]
 pub fn premise_gradient<const I: usize, const M: usize>(
     sys: &Tsk<I, M>,
     data: &Dataset<I>,
+) -> Vec<f64> {
+    premise_gradient_with(sys, data, &mut |_, _, _| {})
+}
+
+fn premise_gradient_with<const I: usize, const M: usize>(
+    sys: &Tsk<I, M>,
+    data: &Dataset<I>,
+    tick: &mut Tick<'_>,
 ) -> Vec<f64> {
     // Offsets of each function's parameters in the flat vector.
     let mut offset = [[0usize; M]; I];
@@ -441,7 +729,9 @@ pub fn premise_gradient<const I: usize, const M: usize>(
         }
     }
     let mut g = vec![0.0; total];
-    for (x, y) in data.inputs.iter().zip(&data.targets) {
+    let rows = data.len();
+    for (k, (x, y)) in data.inputs.iter().zip(&data.targets).enumerate() {
+        maybe_tick(tick, Pass::Gradient, k, rows);
         let mut mu = [[0.0; M]; I];
         let mut dmu = [[[0.0; 3]; M]; I];
         for (i, input) in sys.inputs().iter().enumerate() {
@@ -484,4 +774,65 @@ pub fn premise_gradient<const I: usize, const M: usize>(
         }
     }
     g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `n` rows of a smooth surface; `x₂` constant when `degenerate` (collinear regressor
+    /// columns: the truncated SVD path).
+    fn surface(n: usize, degenerate: bool) -> Dataset<2> {
+        let x: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = (k as f64 * 0.618_034).fract() * 2.0 - 1.0;
+                let b = if degenerate {
+                    0.25
+                } else {
+                    (k as f64 * 0.414_214).fract() * 4.0 - 2.0
+                };
+                [a, b]
+            })
+            .collect();
+        let y = x
+            .iter()
+            .map(|[a, b]| (2.0 * a).tanh() + 0.3 * b * a)
+            .collect();
+        Dataset::new(x, y).unwrap()
+    }
+
+    #[test]
+    fn blocked_least_squares_equals_one_qr() {
+        for degenerate in [false, true] {
+            let data = surface(3001, degenerate);
+            let mut initial = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+            // Off the symmetric start, fractional slopes.
+            let n = premise_vector(&initial).len();
+            let jitter: Vec<f64> = (0..n).map(|k| 0.03 * ((k * 7 % 5) as f64 - 2.0)).collect();
+            apply_premise_step(&mut initial, &jitter).unwrap();
+            let (mut dense, mut blocked) = (initial.clone(), initial.clone());
+            fit_consequents(&mut dense, &data, usize::MAX, &mut |_, _, _| {}).unwrap();
+            // 100-row blocks: 31 of them, the last one partial.
+            fit_consequents(&mut blocked, &data, 100, &mut |_, _, _| {}).unwrap();
+            let (e_dense, e_blocked) = (rmse(&dense, &data), rmse(&blocked, &data));
+            assert!(
+                (e_dense - e_blocked).abs() <= 1e-12 * e_dense.max(1e-3),
+                "{e_dense} vs {e_blocked}"
+            );
+            assert!(e_dense < 0.05, "a poor fit: {e_dense}");
+            for (a, b) in dense.consequents().iter().zip(blocked.consequents()) {
+                let scale = a.constant.abs().max(1.0);
+                assert!(
+                    (a.constant - b.constant).abs() <= 1e-8 * scale,
+                    "{a:?} vs {b:?}"
+                );
+                for i in 0..2 {
+                    assert!(
+                        (a.coeffs[i] - b.coeffs[i]).abs() <= 1e-8 * scale,
+                        "{a:?} vs {b:?}"
+                    );
+                }
+            }
+        }
+    }
 }

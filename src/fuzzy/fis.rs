@@ -1,6 +1,9 @@
 //! MATLAB Fuzzy Logic Toolbox `.fis` files of Sugeno systems: a reader that reports the
 //! line and what it expected, and a writer with 17 significant digits (write-then-read is
-//! exact).
+//! exact; names a file cannot hold are refused, not written).
+//!
+//! The reader takes UTF-8 with or without a byte-order mark ([`parse_bytes`] names the
+//! line of the first byte that is not UTF-8).
 
 use super::tsk::{Input, Linear, Rule, Tsk};
 use super::{FuzzyError, MembershipFn};
@@ -28,6 +31,8 @@ pub struct FisVariable {
     pub range: [f64; 2],
     /// The membership functions (or output consequents).
     pub mfs: Vec<FisMembership>,
+    /// The `NumMFs` it declares, if any (checked against `mfs` by [`parse`]).
+    pub num_mfs: Option<usize>,
     /// The line of the section header (for error messages).
     pub line: usize,
 }
@@ -163,8 +168,36 @@ enum Section {
     Rules,
 }
 
-/// Parse a `.fis` file's text. Errors name the line and what was expected; never panics.
+/// The text of a `.fis` file's bytes: an error naming the line of the first byte that is not
+/// UTF-8.
+///
+/// ```
+/// use basedamp::fuzzy::{FuzzyError, fis};
+/// let e = fis::decode(b"[System]\nName='caf\xe9'\n").unwrap_err();
+/// assert!(matches!(e, FuzzyError::Parse { line: 2, .. }));
+/// ```
+pub fn decode(bytes: &[u8]) -> Result<&str, FuzzyError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        let bad: Vec<String> = bytes[at..]
+            .iter()
+            .take(e.error_len().unwrap_or(bytes.len() - at).max(1))
+            .map(|b| format!("0x{b:02x}"))
+            .collect();
+        err(line, "UTF-8 text", format!("the byte(s) {}", bad.join(" ")))
+    })
+}
+
+/// [`decode`], then [`parse`].
+pub fn parse_bytes(bytes: &[u8]) -> Result<FisFile, FuzzyError> {
+    parse(decode(bytes)?)
+}
+
+/// Parse a `.fis` file's text (a leading byte-order mark is skipped). Errors name the line
+/// and what was expected, or the declared count that does not match; never panics.
 pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut file = FisFile {
         system: Vec::new(),
         inputs: Vec::new(),
@@ -192,6 +225,7 @@ pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
                     name: String::new(),
                     range: [0.0, 1.0],
                     mfs: Vec::new(),
+                    num_mfs: None,
                     line,
                 });
                 Section::Input(n - 1)
@@ -204,6 +238,7 @@ pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
                     name: String::new(),
                     range: [0.0, 1.0],
                     mfs: Vec::new(),
+                    num_mfs: None,
                     line,
                 });
                 Section::Output(n - 1)
@@ -224,9 +259,13 @@ pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
                     _ => None,
                 };
                 match var {
-                    None => file
-                        .system
-                        .push((key.to_string(), unquote(value).to_string())),
+                    None => {
+                        if COUNT_KEYS.contains(&key) {
+                            whole(line, key, value)?;
+                        }
+                        file.system
+                            .push((key.to_string(), unquote(value).to_string()))
+                    }
                     Some(v) => match key {
                         "Name" => v.name = unquote(value).to_string(),
                         "Range" => {
@@ -236,9 +275,7 @@ pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
                             }
                             v.range = [r[0], r[1]];
                         }
-                        "NumMFs" => {
-                            integer(line, value)?;
-                        }
+                        "NumMFs" => v.num_mfs = Some(whole(line, key, value)?),
                         _ if key.starts_with("MF") => {
                             let n: usize =
                                 key[2..].parse().map_err(|_| err(line, "MFn=...", key))?;
@@ -264,22 +301,47 @@ fn system_value<'a>(file: &'a FisFile, key: &str) -> Option<&'a str> {
         .map(|(_, v)| v.as_str())
 }
 
-/// The counts the `[System]` section declares must match what follows.
+/// The `[System]` entries that declare counts.
+const COUNT_KEYS: [&str; 3] = ["NumInputs", "NumOutputs", "NumRules"];
+
+/// A count (`NumMFs=5`): a whole number.
+fn whole(line: usize, key: &str, value: &str) -> Result<usize, FuzzyError> {
+    unquote(value)
+        .parse()
+        .map_err(|_| err(line, format!("{key}= a whole number"), value))
+}
+
+/// The counts the `[System]` section and each variable declare must match what follows.
 fn check_counts(file: &FisFile) -> Result<(), FuzzyError> {
-    for (key, found) in [
-        ("NumInputs", file.inputs.len()),
-        ("NumOutputs", file.outputs.len()),
-        ("NumRules", file.rules.len()),
-    ] {
-        if let Some(v) = system_value(file, key) {
-            let n: usize = v
-                .parse()
-                .map_err(|_| err(0, format!("{key} a whole number"), v))?;
-            if n != found {
-                return Err(FuzzyError::Structure(format!(
-                    "{key}={n} but the file has {found}"
-                )));
-            }
+    let mismatch = |key: String, declared: usize, found: usize| {
+        if declared == found {
+            Ok(())
+        } else {
+            Err(FuzzyError::CountMismatch {
+                key,
+                declared,
+                found,
+            })
+        }
+    };
+    for (key, found) in
+        COUNT_KEYS
+            .into_iter()
+            .zip([file.inputs.len(), file.outputs.len(), file.rules.len()])
+    {
+        if let Some(n) = system_value(file, key).and_then(|v| v.parse().ok()) {
+            mismatch(format!("[System] {key}"), n, found)?;
+        }
+    }
+    let variables = (file.inputs.iter().enumerate().map(|(i, v)| ("Input", i, v))).chain(
+        file.outputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| ("Output", i, v)),
+    );
+    for (section, i, v) in variables {
+        if let Some(n) = v.num_mfs {
+            mismatch(format!("[{section}{}] NumMFs", i + 1), n, v.mfs.len())?;
         }
     }
     Ok(())
@@ -326,39 +388,47 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         Self::from_fis_file(&parse(text)?)
     }
 
+    /// [`from_fis`](Self::from_fis) from the file's bytes ([`parse_bytes`]).
+    pub fn from_fis_bytes(bytes: &[u8]) -> Result<Self, FuzzyError> {
+        Self::from_fis_file(&parse_bytes(bytes)?)
+    }
+
     /// Convert a parsed file, checking that it fits this layout.
     pub fn from_fis_file(file: &FisFile) -> Result<Self, FuzzyError> {
-        let structure = |s: String| FuzzyError::Structure(s);
-        let kind = system_value(file, "Type").unwrap_or("sugeno");
-        if kind != "sugeno" {
-            return Err(structure(format!(
-                "Type='{kind}': only Sugeno systems are supported"
-            )));
-        }
-        for (key, want) in [("AndMethod", "prod"), ("DefuzzMethod", "wtaver")] {
+        for (key, want, supported) in [
+            ("Type", "sugeno", "'sugeno' systems"),
+            ("AndMethod", "prod", "'prod'"),
+            ("DefuzzMethod", "wtaver", "'wtaver'"),
+        ] {
             let v = system_value(file, key).unwrap_or(want);
             if v != want {
-                return Err(structure(format!(
-                    "{key}='{v}': only '{want}' is supported"
-                )));
+                return Err(FuzzyError::Unsupported {
+                    key,
+                    value: v.to_string(),
+                    supported,
+                });
             }
         }
-        if file.inputs.len() != I || file.outputs.len() != 1 {
-            return Err(structure(format!(
-                "the file has {} inputs and {} outputs; this layout needs {I} and 1",
-                file.inputs.len(),
-                file.outputs.len()
-            )));
-        }
+        let layout = |what: String, found: usize, expected: usize| {
+            if found == expected {
+                Ok(())
+            } else {
+                Err(FuzzyError::Layout {
+                    what,
+                    found,
+                    expected,
+                })
+            }
+        };
+        layout("inputs".into(), file.inputs.len(), I)?;
+        layout("outputs".into(), file.outputs.len(), 1)?;
         let mut inputs = Vec::with_capacity(I);
         for (i, v) in file.inputs.iter().enumerate() {
-            if v.mfs.len() != M {
-                return Err(structure(format!(
-                    "input {} has {} membership functions; this layout needs {M}",
-                    i + 1,
-                    v.mfs.len()
-                )));
-            }
+            layout(
+                format!("membership functions of input {}", i + 1),
+                v.mfs.len(),
+                M,
+            )?;
             let mut mfs = [MembershipFn::Bell {
                 a: 1.0,
                 b: 1.0,
@@ -375,9 +445,11 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 mfs,
             });
         }
-        let inputs: [Input<M>; I] = inputs
-            .try_into()
-            .map_err(|_| structure("input count".into()))?;
+        let inputs: [Input<M>; I] = inputs.try_into().map_err(|v: Vec<_>| FuzzyError::Layout {
+            what: "inputs".into(),
+            found: v.len(),
+            expected: I,
+        })?;
         let out = &file.outputs[0];
         let mut consequents = Vec::with_capacity(out.mfs.len());
         for FisMembership {
@@ -462,8 +534,65 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         )
     }
 
-    /// The system as `.fis` text, every number with 17 significant digits.
-    pub fn to_fis(&self) -> String {
+    /// The system as `.fis` text, every number with 17 significant digits, so that
+    /// [`from_fis`](Self::from_fis) reads back an equal system. Errors, writing nothing,
+    /// for a name or label the format cannot hold: one with a control character (a line
+    /// break would end the line), or a function label with a `:` (it ends the label).
+    ///
+    /// ```
+    /// use basedamp::fuzzy::Tsk;
+    /// let mut fis = Tsk::<2, 3>::grid([[-1.0, 1.0], [0.0, 2.0]]).unwrap();
+    /// assert_eq!(Tsk::from_fis(&fis.to_fis().unwrap()).unwrap(), fis);
+    /// fis.name = "two\nlines".into();
+    /// assert!(fis.to_fis().is_err());
+    /// ```
+    pub fn to_fis(&self) -> Result<String, FuzzyError> {
+        self.check_names()?;
+        Ok(self.fis_text())
+    }
+
+    /// Every name and label can be written and read back.
+    fn check_names(&self) -> Result<(), FuzzyError> {
+        let refuse = |owner: String, name: &str, reason| {
+            Err(FuzzyError::UnwritableName {
+                owner,
+                name: name.to_string(),
+                reason,
+            })
+        };
+        let check = |owner: &dyn Fn() -> String, name: &str, label: bool| {
+            if name.chars().any(char::is_control) {
+                refuse(
+                    owner(),
+                    name,
+                    "it contains a control character (a line break?)",
+                )
+            } else if label && name.contains(':') {
+                refuse(owner(), name, "a label cannot contain ':'")
+            } else {
+                Ok(())
+            }
+        };
+        check(&|| "the system".into(), &self.name, false)?;
+        for (i, input) in self.inputs().iter().enumerate() {
+            check(&|| format!("input {}", i + 1), &input.name, false)?;
+            for (m, label) in input.labels.iter().enumerate() {
+                check(
+                    &|| format!("input {} function {}", i + 1, m + 1),
+                    label,
+                    true,
+                )?;
+            }
+        }
+        check(&|| "the output".into(), self.output().0, false)?;
+        for (k, label) in self.consequent_labels().iter().enumerate() {
+            check(&|| format!("output function {}", k + 1), label, true)?;
+        }
+        Ok(())
+    }
+
+    /// The `.fis` text, names unchecked.
+    fn fis_text(&self) -> String {
         let num = |v: f64| format!("{v:.16e}");
         let vec = |v: &[f64]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ");
         let mut s = String::new();

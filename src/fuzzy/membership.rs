@@ -124,6 +124,7 @@ impl MembershipFn {
     }
 
     /// The MATLAB name of the function type.
+    #[must_use]
     pub fn kind(&self) -> &'static str {
         match self {
             Self::Bell { .. } => "gbellmf",
@@ -134,6 +135,7 @@ impl MembershipFn {
     }
 
     /// The parameters in MATLAB order, and how many there are.
+    #[must_use]
     pub fn params(&self) -> ([f64; 4], usize) {
         match *self {
             Self::Bell { a, b, c } => ([a, b, c, 0.0], 3),
@@ -145,6 +147,7 @@ impl MembershipFn {
 
     /// How many parameters ANFIS trains: 3 for a bell, 2 for a gaussian, 0 otherwise.
     #[inline]
+    #[must_use]
     pub fn trainable(&self) -> usize {
         match self {
             Self::Bell { .. } => 3,
@@ -155,6 +158,7 @@ impl MembershipFn {
 
     /// The membership degree of `x`.
     #[inline]
+    #[must_use]
     pub fn eval(&self, x: f64) -> f64 {
         match *self {
             Self::Bell { a, b, c } => 1.0 / (1.0 + bell_power((x - c) / a, b)),
@@ -193,6 +197,7 @@ impl MembershipFn {
     /// `ln μ(x)`, accurate where `μ` underflows (far in the tails), for choosing the
     /// dominant rule when every firing strength is zero. `−∞` outside a finite support.
     #[inline]
+    #[must_use]
     pub fn log_eval(&self, x: f64) -> f64 {
         match *self {
             Self::Bell { a, b, c } => {
@@ -220,6 +225,7 @@ impl MembershipFn {
     /// `∂μ/∂a = 2b z μ²/a`, `∂μ/∂b = −2 ln|t| z μ²`, `∂μ/∂c = 2b sgn(t) |t|^(2b−1) μ²/a`,
     /// each taken at its limit 0 at `x = c` (where `ln|t| · z` is the naive `∞ · 0`).
     #[inline]
+    #[must_use]
     pub fn gradient(&self, x: f64) -> (f64, [f64; 3], usize) {
         match *self {
             Self::Bell { a, b, c } => {
@@ -253,6 +259,7 @@ impl MembershipFn {
     /// `b ≤ 1/2` has a cusp there). The piecewise-linear functions take the slope of the
     /// piece [`eval`](Self::eval) uses at `x`, and 0 where they are constant.
     #[inline]
+    #[must_use]
     pub fn slope(&self, x: f64) -> (f64, f64) {
         match *self {
             Self::Bell { .. } => {

@@ -98,11 +98,12 @@ const EXP_TABLE: [f64; BINS] = {
 /// docs. For `x < 0` it returns `|x|^y` (the bell only ever raises `|t|`).
 ///
 /// ```
-/// use basedamp::fuzzy::pow_abs;
+/// use basedamp::fuzzy::kernels::pow_abs;
 /// let p = pow_abs(0.37, 4.3);
 /// assert!((p / 0.37f64.powf(4.3) - 1.0).abs() < 1e-13);
 /// ```
 #[inline(always)]
+#[must_use]
 pub fn pow_abs(x: f64, y: f64) -> f64 {
     pow_abs_grid(&[[x]], &[[y]])[0][0]
 }
@@ -115,6 +116,7 @@ pub fn pow_abs(x: f64, y: f64) -> f64 {
 /// ns this way). Elements outside the fast path are redone by the platform `pow` after the
 /// packed stages.
 #[inline(always)]
+#[must_use]
 pub fn pow_abs_grid<const I: usize, const M: usize>(
     x: &[[f64; M]; I],
     y: &[[f64; M]; I],

@@ -26,6 +26,7 @@ impl<const I: usize> Linear<I> {
 
     /// `f(x)`.
     #[inline]
+    #[must_use]
     pub fn eval(&self, x: &[f64; I]) -> f64 {
         let mut f = self.constant;
         for i in 0..I {
@@ -60,14 +61,16 @@ pub struct Input<const M: usize> {
     pub mfs: [MembershipFn; M],
 }
 
-/// A first-order TSK fuzzy system.
+/// A first-order TSK fuzzy system: a validated definition (inputs, rules, consequents)
+/// and the evaluator compiled from it.
 ///
 /// Evaluation ([`Tsk::eval`]) allocates nothing. When every firing strength is zero (an
 /// input far outside the partition, where bells underflow or a triangle's support ends)
 /// the output is the consequent of the rule whose firing strength is largest in log terms
 /// (the limit the weighted average tends to), and where all are exactly zero in log terms
 /// too, the midpoint of the output range (MATLAB's convention). It is never NaN for
-/// finite inputs.
+/// finite inputs, and always NaN when some input is NaN or infinite (a failed sensor must
+/// not read as a plausible command); [`Tsk::checked_eval`] returns an error instead.
 ///
 /// ```
 /// use basedamp::fuzzy::Tsk;
@@ -76,29 +79,127 @@ pub struct Input<const M: usize> {
 /// fis.update_consequents(|k, c| if k == 12 { c.constant = 3.0 }).unwrap(); // the ZE-ZE rule
 /// let y = fis.eval(&[0.0, 0.0]);
 /// assert!(y > 0.0 && y < 3.0);
+/// assert!(fis.eval(&[f64::NAN, 0.0]).is_nan());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tsk<const I: usize, const M: usize> {
     /// System name.
     pub name: String,
+    def: Definition<I, M>,
+    compiled: Compiled<I, M>,
+}
+
+/// What a [`Tsk`] is, checked by [`Tsk::new`]: everything but the evaluator's layouts.
+#[derive(Debug, Clone, PartialEq)]
+struct Definition<const I: usize, const M: usize> {
     inputs: [Input<M>; I],
     output_name: String,
     output_range: [f64; 2],
     consequent_labels: Vec<String>,
     consequents: Vec<Linear<I>>,
     rules: Vec<Rule<I>>,
+}
+
+/// The evaluator's layouts of a [`Definition`], built only by [`Compiled::of`] so that they
+/// cannot drift from it.
+#[derive(Debug, Clone, PartialEq)]
+struct Compiled<const I: usize, const M: usize> {
     /// When the rules are the canonical full grid of two inputs (rule `i·M + j` has
     /// antecedent `(i, j)`, consequent `i·M + j`, weight 1), the consequents laid out for
-    /// the separated weighted sums (kept in step with `consequents`).
+    /// the separated weighted sums.
     grid: Option<GridConsequents<M>>,
     /// The bells' parameters laid out for the batched evaluation, when every function is a
-    /// bell (kept in step with `inputs` by every method that changes them).
+    /// bell.
     bells: Option<BellGrid<I, M>>,
+}
+
+impl<const I: usize, const M: usize> Compiled<I, M> {
+    fn of(def: &Definition<I, M>) -> Self {
+        let is_grid = I == 2
+            && def.rules.len() == M * M
+            && def.consequents.len() == M * M
+            && def.rules.iter().enumerate().all(|(r, rule)| {
+                rule.weight == 1.0
+                    && rule.consequent == r
+                    && rule.antecedent[0] == Some(r / M)
+                    && rule.antecedent[1] == Some(r % M)
+            });
+        Self {
+            grid: is_grid.then(|| GridConsequents::of(&def.consequents)),
+            bells: BellGrid::of(&def.inputs),
+        }
+    }
+}
+
+impl<const I: usize, const M: usize> Definition<I, M> {
+    /// The checks documented on [`Tsk::new`].
+    fn validate(&self) -> Result<(), FuzzyError> {
+        for (i, input) in self.inputs.iter().enumerate() {
+            for mf in &input.mfs {
+                mf.validated()?;
+            }
+            check_range(&format!("input {}", i + 1), input.range)?;
+        }
+        check_range("output", self.output_range)?;
+        if self.rules.is_empty() || self.consequents.is_empty() {
+            return Err(FuzzyError::NoRules {
+                rules: self.rules.len(),
+                consequents: self.consequents.len(),
+            });
+        }
+        if self.consequent_labels.len() != self.consequents.len() {
+            return Err(FuzzyError::LabelCount {
+                labels: self.consequent_labels.len(),
+                consequents: self.consequents.len(),
+            });
+        }
+        check_consequents(&self.consequents)?;
+        for (r, rule) in self.rules.iter().enumerate() {
+            for (i, m) in rule.antecedent.iter().enumerate() {
+                if let Some(m) = *m
+                    && m >= M
+                {
+                    return Err(FuzzyError::RuleAntecedent {
+                        rule: r + 1,
+                        input: i + 1,
+                        function: m + 1,
+                        available: M,
+                    });
+                }
+            }
+            if rule.consequent >= self.consequents.len() {
+                return Err(FuzzyError::RuleConsequent {
+                    rule: r + 1,
+                    consequent: rule.consequent + 1,
+                    available: self.consequents.len(),
+                });
+            }
+            if !(rule.weight > 0.0 && rule.weight <= 1.0) {
+                return Err(FuzzyError::RuleWeight {
+                    rule: r + 1,
+                    weight: rule.weight,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A variable's range is finite with `min ≤ max`.
+fn check_range(variable: &str, range: [f64; 2]) -> Result<(), FuzzyError> {
+    if range[0].is_finite() && range[1].is_finite() && range[0] <= range[1] {
+        Ok(())
+    } else {
+        Err(FuzzyError::InvalidRange {
+            variable: variable.to_string(),
+            range,
+        })
+    }
 }
 
 /// Every bell's parameters as the batched evaluation uses them, input by input, and
 /// whether some slope is not a small integer (then the powers go through
-/// [`pow_abs_grid`](super::pow_abs_grid)).
+/// the table-driven power).
 #[derive(Debug, Clone, PartialEq)]
 struct BellGrid<const I: usize, const M: usize> {
     c: [[f64; M]; I],
@@ -121,7 +222,7 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
     }
 
     /// `μ = 1/(1 + p)` at the arguments `t`, `p = |t|^(2b)` by
-    /// [`pow_abs_grid`](super::pow_abs_grid) for fractional slopes, by repeated
+    /// the table-driven power for fractional slopes, by repeated
     /// multiplication for small integers.
     #[inline(always)]
     fn grades(&self, t: &[[f64; M]; I]) -> [[f64; M]; I] {
@@ -137,7 +238,7 @@ impl<const I: usize, const M: usize> BellGrid<I, M> {
         }
     }
 
-    /// `μ` and `dμ/dx` from `q = |t|^(2b−1)` (by [`pow_abs_grid`](super::pow_abs_grid)
+    /// `μ` and `dμ/dx` from `q = |t|^(2b−1)` (by the table-driven power
     /// for fractional slopes, by repeated multiplication for small integers), which gives
     /// both `p = q |t|` and `dμ/dx = −(2b/a) μ² q sign t` without a division but `μ`'s;
     /// `μ` agrees with [`grades`](Self::grades) to rounding.
@@ -216,7 +317,8 @@ pub const PAPER_LABELS: [&str; 5] = ["LN", "SN", "ZE", "SP", "LP"];
 impl<const I: usize, const M: usize> Tsk<I, M> {
     /// Build and validate a system. Errors: an antecedent index `≥ M`, a consequent index out
     /// of range, a rule weight outside `(0, 1]` or non-finite, non-finite consequents, no
-    /// rules, or an invalid membership function.
+    /// rules, a range that is not finite with `min ≤ max`, or an invalid membership
+    /// function.
     pub fn new(
         name: impl Into<String>,
         inputs: [Input<M>; I],
@@ -226,67 +328,36 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         consequents: Vec<Linear<I>>,
         rules: Vec<Rule<I>>,
     ) -> Result<Self, FuzzyError> {
-        for input in &inputs {
-            for mf in &input.mfs {
-                mf.validated()?;
-            }
-        }
-        if rules.is_empty() || consequents.is_empty() {
-            return Err(FuzzyError::Structure(
-                "a system needs at least one rule and one consequent".into(),
-            ));
-        }
-        if consequent_labels.len() != consequents.len() {
-            return Err(FuzzyError::Structure(format!(
-                "{} consequent labels for {} consequents",
-                consequent_labels.len(),
-                consequents.len()
-            )));
-        }
-        check_consequents(&consequents)?;
-        for (r, rule) in rules.iter().enumerate() {
-            if rule.antecedent.iter().flatten().any(|&m| m >= M) {
-                return Err(FuzzyError::Structure(format!(
-                    "rule {} names a membership function beyond the {M} of its input",
-                    r + 1
-                )));
-            }
-            if rule.consequent >= consequents.len() {
-                return Err(FuzzyError::Structure(format!(
-                    "rule {} names consequent {} of {}",
-                    r + 1,
-                    rule.consequent + 1,
-                    consequents.len()
-                )));
-            }
-            if !(rule.weight > 0.0 && rule.weight <= 1.0) {
-                return Err(FuzzyError::Structure(format!(
-                    "rule {} has weight {} outside (0, 1]",
-                    r + 1,
-                    rule.weight
-                )));
-            }
-        }
-        let is_grid = I == 2
-            && rules.len() == M * M
-            && consequents.len() == M * M
-            && rules.iter().enumerate().all(|(r, rule)| {
-                rule.weight == 1.0
-                    && rule.consequent == r
-                    && rule.antecedent[0] == Some(r / M)
-                    && rule.antecedent[1] == Some(r % M)
-            });
-        Ok(Self {
-            grid: is_grid.then(|| GridConsequents::of(&consequents)),
-            bells: BellGrid::of(&inputs),
-            name: name.into(),
+        let def = Definition {
             inputs,
             output_name: output_name.into(),
             output_range,
             consequent_labels,
             consequents,
             rules,
+        };
+        Self::from_definition(name.into(), def)
+    }
+
+    /// The one place a system is made: validate, then compile.
+    fn from_definition(name: String, def: Definition<I, M>) -> Result<Self, FuzzyError> {
+        def.validate()?;
+        Ok(Self {
+            name,
+            compiled: Compiled::of(&def),
+            def,
         })
+    }
+
+    /// Change the definition through `f`, keeping the system as it was when the result
+    /// does not validate; the evaluator is rebuilt from the new definition.
+    fn redefine(&mut self, f: impl FnOnce(&mut Definition<I, M>)) -> Result<(), FuzzyError> {
+        let mut def = self.def.clone();
+        f(&mut def);
+        def.validate()?;
+        self.compiled = Compiled::of(&def);
+        self.def = def;
+        Ok(())
     }
 
     /// MATLAB `genfis1`'s grid partition: per input `M` bells with centres evenly spaced over
@@ -295,44 +366,41 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// `M < 2` or an empty or non-finite range.
     pub fn grid(ranges: [[f64; 2]; I]) -> Result<Self, FuzzyError> {
         if M < 2 {
-            return Err(FuzzyError::Structure(
-                "a grid partition needs at least 2 functions per input".into(),
-            ));
+            return Err(FuzzyError::GridTooSmall { functions: M });
         }
-        let mut inputs = Vec::with_capacity(I);
         for (i, [lo, hi]) in ranges.iter().copied().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && hi > lo) {
-                return Err(FuzzyError::Structure(format!(
-                    "input {} has an empty or non-finite range [{lo}, {hi}]",
-                    i + 1
-                )));
+                return Err(FuzzyError::InvalidRange {
+                    variable: format!("input {}", i + 1),
+                    range: [lo, hi],
+                });
             }
+        }
+        let mut inputs: [Input<M>; I] = std::array::from_fn(|i| {
+            let [lo, hi] = ranges[i];
             let a = (hi - lo) / (2.0 * (M - 1) as f64);
-            let mut mfs = [MembershipFn::Bell {
-                a: 1.0,
-                b: 2.0,
-                c: 0.0,
-            }; M];
-            for (m, mf) in mfs.iter_mut().enumerate() {
-                *mf = MembershipFn::bell(a, 2.0, lo + (hi - lo) * m as f64 / (M - 1) as f64)?;
-            }
-            let labels = std::array::from_fn(|m| {
-                if M == 5 {
-                    PAPER_LABELS[m].to_string()
-                } else {
-                    format!("in{}mf{}", i + 1, m + 1)
-                }
-            });
-            inputs.push(Input {
+            Input {
                 name: format!("input{}", i + 1),
                 range: [lo, hi],
-                labels,
-                mfs,
-            });
+                labels: std::array::from_fn(|m| {
+                    if M == 5 {
+                        PAPER_LABELS[m].to_string()
+                    } else {
+                        format!("in{}mf{}", i + 1, m + 1)
+                    }
+                }),
+                mfs: std::array::from_fn(|m| MembershipFn::Bell {
+                    a,
+                    b: 2.0,
+                    c: lo + (hi - lo) * m as f64 / (M - 1) as f64,
+                }),
+            }
+        });
+        for input in &mut inputs {
+            for mf in &mut input.mfs {
+                *mf = mf.validated()?;
+            }
         }
-        let inputs: [Input<M>; I] = inputs
-            .try_into()
-            .map_err(|_| FuzzyError::Structure("one input per range".into()))?;
         let n_rules = M.pow(I as u32);
         let rules = (0..n_rules)
             .map(|r| {
@@ -362,18 +430,21 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 
     /// The inputs.
+    #[must_use]
     pub fn inputs(&self) -> &[Input<M>; I] {
-        &self.inputs
+        &self.def.inputs
     }
 
     /// The rules.
+    #[must_use]
     pub fn rules(&self) -> &[Rule<I>] {
-        &self.rules
+        &self.def.rules
     }
 
     /// The consequents.
+    #[must_use]
     pub fn consequents(&self) -> &[Linear<I>] {
-        &self.consequents
+        &self.def.consequents
     }
 
     /// Change the consequents through `f(index, consequent)`. Errors, leaving the system
@@ -391,70 +462,91 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         &mut self,
         mut f: impl FnMut(usize, &mut Linear<I>),
     ) -> Result<(), FuzzyError> {
-        let mut next = self.consequents.clone();
-        for (k, c) in next.iter_mut().enumerate() {
-            f(k, c);
-        }
-        check_consequents(&next)?;
-        if self.grid.is_some() {
-            self.grid = Some(GridConsequents::of(&next));
-        }
-        self.consequents = next;
-        Ok(())
+        self.redefine(|def| {
+            for (k, c) in def.consequents.iter_mut().enumerate() {
+                f(k, c);
+            }
+        })
     }
 
     /// The consequent labels.
+    #[must_use]
     pub fn consequent_labels(&self) -> &[String] {
-        &self.consequent_labels
+        &self.def.consequent_labels
     }
 
     /// The output variable's name and range.
+    #[must_use]
     pub fn output(&self) -> (&str, [f64; 2]) {
-        (&self.output_name, self.output_range)
+        (&self.def.output_name, self.def.output_range)
     }
 
     /// Set the output range (written to `.fis` files; used by the zero-firing fallback).
-    pub fn set_output_range(&mut self, range: [f64; 2]) {
-        self.output_range = range;
+    /// Errors, leaving the range as it was, unless it is finite with `min ≤ max`.
+    pub fn set_output_range(&mut self, range: [f64; 2]) -> Result<(), FuzzyError> {
+        self.redefine(|def| def.output_range = range)
     }
 
-    /// Replace one membership function (validated).
+    /// Rename the inputs and the output (as a CSV header names them). The names are not
+    /// checked here; [`to_fis`](Self::to_fis) refuses those a `.fis` file cannot hold.
+    pub fn set_names(&mut self, inputs: [String; I], output: String) {
+        for (input, name) in self.def.inputs.iter_mut().zip(inputs) {
+            input.name = name;
+        }
+        self.def.output_name = output;
+    }
+
+    /// Replace one membership function (validated). Errors for an input or function index
+    /// out of range.
     pub fn set_membership(
         &mut self,
         input: usize,
         mf: usize,
         f: MembershipFn,
     ) -> Result<(), FuzzyError> {
-        self.inputs[input].mfs[mf] = f.validated()?;
-        self.bells = BellGrid::of(&self.inputs);
-        Ok(())
+        for (what, index, available) in [("inputs", input, I), ("membership functions", mf, M)] {
+            if index >= available {
+                return Err(FuzzyError::Layout {
+                    what: format!("{what} (index {index} asked for)"),
+                    found: available,
+                    expected: index + 1,
+                });
+            }
+        }
+        let f = f.validated()?;
+        self.redefine(|def| def.inputs[input].mfs[mf] = f)
     }
 
     /// Change every membership function in place through `f(input, index, function)`
-    /// (the caller keeps them valid).
+    /// (the caller keeps them valid: an invalid result is refused, the system unchanged).
     pub(crate) fn update_memberships(
         &mut self,
         mut f: impl FnMut(usize, usize, &mut MembershipFn),
-    ) {
-        for (i, input) in self.inputs.iter_mut().enumerate() {
-            for (m, mf) in input.mfs.iter_mut().enumerate() {
-                f(i, m, mf);
+    ) -> Result<(), FuzzyError> {
+        self.redefine(|def| {
+            for (i, input) in def.inputs.iter_mut().enumerate() {
+                for (m, mf) in input.mfs.iter_mut().enumerate() {
+                    f(i, m, mf);
+                }
             }
-        }
-        self.bells = BellGrid::of(&self.inputs);
+        })
     }
 
     /// Membership degrees of every function at `x`. When every function is a bell and some
-    /// slope is not a small integer, the powers are computed together
-    /// ([`pow_abs_grid`](super::pow_abs_grid)).
+    /// slope is not a small integer, the powers are computed together by a table-driven
+    /// power, two at a time in packed instructions.
     #[inline]
+    #[must_use]
     pub fn memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
-        let Some(g) = &self.bells else {
-            return std::array::from_fn(|i| {
-                std::array::from_fn(|m| self.inputs[i].mfs[m].eval(x[i]))
-            });
+        let Some(g) = &self.compiled.bells else {
+            return self.plain_memberships(x);
         };
         g.grades(&g.arguments(x))
+    }
+
+    /// Each membership function evaluated on its own ([`MembershipFn::eval`]).
+    fn plain_memberships(&self, x: &[f64; I]) -> [[f64; M]; I] {
+        std::array::from_fn(|i| std::array::from_fn(|m| self.def.inputs[i].mfs[m].eval(x[i])))
     }
 
     /// The membership degrees at `x` and their derivatives `dμ/dx`
@@ -462,20 +554,27 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// [`memberships`](Self::memberships), through `|t|^(2b−1)`, which gives the slope
     /// without a division (the degrees agree with `memberships` to rounding).
     #[inline]
+    #[must_use]
     pub fn memberships_and_slopes(&self, x: &[f64; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
-        let Some(g) = &self.bells else {
-            let both: [[(f64, f64); M]; I] =
-                std::array::from_fn(|i| std::array::from_fn(|m| self.inputs[i].mfs[m].slope(x[i])));
-            return (
-                both.map(|row| row.map(|v| v.0)),
-                both.map(|row| row.map(|v| v.1)),
-            );
+        let Some(g) = &self.compiled.bells else {
+            return self.plain_memberships_and_slopes(x);
         };
         g.grades_and_slopes(&g.arguments(x))
     }
 
+    /// Each membership function's degree and slope on its own ([`MembershipFn::slope`]).
+    fn plain_memberships_and_slopes(&self, x: &[f64; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
+        let both: [[(f64, f64); M]; I] =
+            std::array::from_fn(|i| std::array::from_fn(|m| self.def.inputs[i].mfs[m].slope(x[i])));
+        (
+            both.map(|row| row.map(|v| v.0)),
+            both.map(|row| row.map(|v| v.1)),
+        )
+    }
+
     /// The firing strength of rule `r` from precomputed memberships.
     #[inline]
+    #[must_use]
     pub fn firing(&self, rule: &Rule<I>, mu: &[[f64; M]; I]) -> f64 {
         let mut w = rule.weight;
         for i in 0..I {
@@ -486,17 +585,40 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         w
     }
 
-    /// The system output at `x`.
+    /// The system output at `x`: NaN when some input is NaN or infinite (see [`Tsk`]).
     #[inline]
+    #[must_use]
     pub fn eval(&self, x: &[f64; I]) -> f64 {
         self.eval_from(x, &self.memberships(x))
+    }
+
+    /// The system output at `x`, or [`FuzzyError::NonFiniteInput`] naming the first input
+    /// that is NaN or infinite.
+    ///
+    /// ```
+    /// use basedamp::fuzzy::{FuzzyError, Tsk};
+    /// let fis = Tsk::<2, 3>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
+    /// assert_eq!(fis.checked_eval(&[0.2, 0.1]), Ok(fis.eval(&[0.2, 0.1])));
+    /// assert!(matches!(
+    ///     fis.checked_eval(&[0.2, f64::INFINITY]),
+    ///     Err(FuzzyError::NonFiniteInput { input: 2, .. })
+    /// ));
+    /// ```
+    pub fn checked_eval(&self, x: &[f64; I]) -> Result<f64, FuzzyError> {
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(FuzzyError::NonFiniteInput {
+                input: i + 1,
+                value: x[i],
+            });
+        }
+        Ok(self.eval(x))
     }
 
     /// The output at `x` and its gradient `∂y/∂x`, from
     /// [`memberships_and_slopes`](Self::memberships_and_slopes); where every firing
     /// strength is zero, the gradient of the fallback consequent. The output agrees with
     /// [`eval`](Self::eval) to rounding (its bell powers are formed as `|t|^(2b−1)·|t|`).
-    /// Allocates nothing.
+    /// NaN, value and gradient, when some input is NaN or infinite. Allocates nothing.
     ///
     /// ```
     /// use basedamp::fuzzy::Tsk;
@@ -512,22 +634,37 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// assert!((y - fis.eval(&x)).abs() < 1e-15 && (g[0] - fd).abs() < 1e-7);
     /// ```
     #[inline]
+    #[must_use]
     pub fn eval_with_gradient(&self, x: &[f64; I]) -> (f64, [f64; I]) {
         let (mu, dmu) = self.memberships_and_slopes(x);
-        let sums = match &self.grid {
+        let sums = match &self.compiled.grid {
             Some(grid) => grid.sums_with_gradient(x, &mu, &dmu),
             None => self.rule_sums_with_gradient(x, &mu, &dmu),
         };
+        self.output_and_gradient(x, sums)
+    }
+
+    /// The output and gradient computed the plain way, as the definition reads: every
+    /// membership function on its own ([`MembershipFn::slope`]) and the weighted sums rule
+    /// by rule, with the same zero-firing fallback. The reference the compiled evaluation
+    /// ([`eval`](Self::eval), [`eval_with_gradient`](Self::eval_with_gradient)) is tested
+    /// against; slower.
+    #[must_use]
+    pub fn eval_rule_by_rule(&self, x: &[f64; I]) -> (f64, [f64; I]) {
+        let (mu, dmu) = self.plain_memberships_and_slopes(x);
+        self.output_and_gradient(x, self.rule_sums_with_gradient(x, &mu, &dmu))
+    }
+
+    /// `y = Σ w f / Σ w` and its gradient from the sums, or the fallback.
+    #[inline]
+    fn output_and_gradient(&self, x: &[f64; I], sums: Sums<I>) -> (f64, [f64; I]) {
         let Sums { sw, swf, dsw, dswf } = sums;
         if sw > 0.0 && swf.is_finite() {
             let y = swf / sw;
             let inv = 1.0 / sw;
             (y, std::array::from_fn(|k| (dswf[k] - y * dsw[k]) * inv))
         } else {
-            match self.dominant_rule(x) {
-                Some(k) => (self.consequents[k].eval(x), self.consequents[k].coeffs),
-                None => (self.output_midpoint(), [0.0; I]),
-            }
+            self.fallback(x)
         }
     }
 
@@ -540,9 +677,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         dmu: &[[f64; M]; I],
     ) -> Sums<I> {
         let mut s = Sums::default();
-        for rule in &self.rules {
+        for rule in &self.def.rules {
             let w = self.firing(rule, mu);
-            let c = &self.consequents[rule.consequent];
+            let c = &self.def.consequents[rule.consequent];
             let f = c.eval(x);
             s.sw += w;
             s.swf += w * f;
@@ -567,14 +704,14 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// The output at `x` from its membership degrees.
     #[inline]
     fn eval_from(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> f64 {
-        let (sw, swf) = match &self.grid {
+        let (sw, swf) = match &self.compiled.grid {
             Some(grid) => grid.sums(x, mu),
             None => self.rule_sums(x, mu),
         };
         if sw > 0.0 && swf.is_finite() {
             swf / sw
         } else {
-            self.dominant_rule_output(x)
+            self.fallback(x).0
         }
     }
 
@@ -582,36 +719,46 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     #[inline]
     fn rule_sums(&self, x: &[f64; I], mu: &[[f64; M]; I]) -> (f64, f64) {
         let (mut sw, mut swf) = (0.0, 0.0);
-        for rule in &self.rules {
+        for rule in &self.def.rules {
             let w = self.firing(rule, mu);
             sw += w;
-            swf += w * self.consequents[rule.consequent].eval(x);
+            swf += w * self.def.consequents[rule.consequent].eval(x);
         }
         (sw, swf)
     }
 
-    /// The zero-firing fallback documented on [`Tsk`].
-    fn dominant_rule_output(&self, x: &[f64; I]) -> f64 {
+    /// The output where the weighted average is not usable, documented on [`Tsk`]: NaN for
+    /// a non-finite input (every such input lands here: a bell or a bounded support gives
+    /// it the degree 0 or NaN, and a consequent `p·x` with it is infinite or NaN), else the
+    /// dominant rule's consequent or the output range's midpoint.
+    /// The gradient is the chosen consequent's (0 at the midpoint, NaN with the NaN).
+    fn fallback(&self, x: &[f64; I]) -> (f64, [f64; I]) {
+        if !x.iter().all(|v| v.is_finite()) {
+            return (f64::NAN, [f64::NAN; I]);
+        }
         match self.dominant_rule(x) {
-            Some(k) => self.consequents[k].eval(x),
-            None => self.output_midpoint(),
+            Some(k) => (
+                self.def.consequents[k].eval(x),
+                self.def.consequents[k].coeffs,
+            ),
+            None => (self.output_midpoint(), [0.0; I]),
         }
     }
 
     /// The midpoint of the output range: the output where no rule fires even in log terms.
     fn output_midpoint(&self) -> f64 {
-        0.5 * (self.output_range[0] + self.output_range[1])
+        0.5 * (self.def.output_range[0] + self.def.output_range[1])
     }
 
     /// The consequent of the rule whose firing strength is largest in log terms, `None`
     /// where every rule's is `−∞`.
     fn dominant_rule(&self, x: &[f64; I]) -> Option<usize> {
         let mut best = (f64::NEG_INFINITY, None);
-        for rule in &self.rules {
+        for rule in &self.def.rules {
             let mut lw = rule.weight.ln();
             for i in 0..I {
                 if let Some(m) = rule.antecedent[i] {
-                    lw += self.inputs[i].mfs[m].log_eval(x[i]);
+                    lw += self.def.inputs[i].mfs[m].log_eval(x[i]);
                 }
             }
             if lw > best.0 {
@@ -649,10 +796,7 @@ fn check_consequents<const I: usize>(consequents: &[Linear<I>]) -> Result<(), Fu
         .iter()
         .position(|c| !(c.constant.is_finite() && c.coeffs.iter().all(|v| v.is_finite())))
     {
-        Some(k) => Err(FuzzyError::Structure(format!(
-            "consequent {} is not finite",
-            k + 1
-        ))),
+        Some(k) => Err(FuzzyError::NonFiniteConsequent { consequent: k + 1 }),
         None => Ok(()),
     }
 }

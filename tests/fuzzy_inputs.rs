@@ -1,0 +1,586 @@
+//! Bad inputs to the fuzzy layer (issue 17's table): each gets a typed error that names it,
+//! or a documented result; through the public API and the two example commands (included
+//! here as modules, and run through their `cli` functions).
+
+#[path = "../examples/fis_eval.rs"]
+mod fis_eval;
+#[path = "../examples/train_fuzzy.rs"]
+mod train_fuzzy;
+
+use basedamp::control::{Reference, TrackingController};
+use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};
+use basedamp::fuzzy::{FuzzyError, FuzzyTracking, Linear, Rule, Tsk, fis};
+use basedamp::integrate::Flow;
+use nalgebra::Vector2;
+use std::path::{Path, PathBuf};
+
+fn fixture_path(name: &str) -> PathBuf {
+    [env!("CARGO_MANIFEST_DIR"), "tests", "fixtures", name]
+        .iter()
+        .collect()
+}
+
+fn fixture(name: &str) -> String {
+    std::fs::read_to_string(fixture_path(name)).unwrap()
+}
+
+/// A scratch directory of this test binary's own.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("basedamp-fuzzy-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `fis_eval ARGS` with `stdin`: (status, stdout, stderr).
+fn fis_eval(args: &[&str], stdin: &str) -> (u8, String, String) {
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = fis_eval::cli(&args, &mut stdin.as_bytes(), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+/// `train_fuzzy ARGS`: (status, stdout, stderr).
+fn train_fuzzy(args: &[&str]) -> (u8, String, String) {
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = train_fuzzy::cli(&args, &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+/// Systems on each evaluation path: the separated grid (integer and fractional slopes),
+/// rule by rule (mixed functions, a don't-care antecedent, a constant output), 3 inputs.
+fn systems() -> (Tsk<2, 5>, Tsk<2, 3>, Tsk<3, 2>) {
+    let mut grid = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+    grid.update_consequents(|k, c| c.constant = 1.0 + k as f64)
+        .unwrap();
+    (
+        grid,
+        Tsk::<2, 3>::from_fis(&fixture("mixed.fis")).unwrap(),
+        Tsk::<3, 2>::from_fis(&fixture("three_inputs.fis")).unwrap(),
+    )
+}
+
+#[test]
+fn nan_or_infinite_inputs_give_nan_not_a_plausible_output() {
+    let (grid, mixed, three) = systems();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for x in [[bad, 0.3], [0.3, bad], [bad, bad]] {
+            // Today's behaviour was 0 (the output range's midpoint) or a rule's constant.
+            assert!(grid.eval(&x).is_nan(), "grid at {x:?}: {}", grid.eval(&x));
+            assert!(
+                mixed.eval(&x).is_nan(),
+                "mixed at {x:?}: {}",
+                mixed.eval(&x)
+            );
+            let (y, g) = grid.eval_with_gradient(&x);
+            assert!(
+                y.is_nan() && g.iter().all(|v| v.is_nan()),
+                "{x:?}: {y} {g:?}"
+            );
+            let (y, g) = mixed.eval_with_gradient(&x);
+            assert!(
+                y.is_nan() && g.iter().all(|v| v.is_nan()),
+                "{x:?}: {y} {g:?}"
+            );
+            assert!(mixed.eval_rule_by_rule(&x).0.is_nan());
+        }
+        assert!(three.eval(&[0.5, bad, 1.0]).is_nan());
+        assert_eq!(
+            mixed.checked_eval(&[0.1, bad]).unwrap_err().to_string(),
+            format!("input 2 is {bad}: inputs must be finite")
+        );
+        assert!(matches!(
+            three.checked_eval(&[bad, 0.0, 1.0]),
+            Err(FuzzyError::NonFiniteInput { input: 1, value }) if value.to_bits() == bad.to_bits()
+        ));
+    }
+    // Finite inputs, however far out, stay finite (the dominant rule).
+    assert!(grid.eval(&[1e300, -1e300]).is_finite());
+    assert_eq!(grid.checked_eval(&[0.2, 0.1]), Ok(grid.eval(&[0.2, 0.1])));
+    // The tracking controller passes the NaN on: its torque cannot look valid.
+    let fuzzy = FuzzyTracking {
+        joints: [grid.clone(), grid],
+        feedforward: true,
+    };
+    let r = Reference::hold(Vector2::new(0.1, 0.2));
+    let u = fuzzy.slow_control(&Vector2::new(f64::NAN, 0.0), &Vector2::zeros(), &r);
+    assert!(u[0].is_nan() && u[1].is_finite(), "{u}");
+}
+
+#[test]
+fn fis_eval_refuses_nan_and_infinite_inputs() {
+    let path = fixture_path("two_by_two.fis");
+    let path = path.to_str().unwrap();
+    let (code, out, _) = fis_eval(&[path, "0.5", "3"], "");
+    assert_eq!(code, 0);
+    let want = Tsk::<2, 2>::from_fis(&fixture("two_by_two.fis"))
+        .unwrap()
+        .eval(&[0.5, 3.0]);
+    assert_eq!(out.trim().parse::<f64>().unwrap(), want);
+    for bad in ["NaN", "inf", "-inf"] {
+        let (code, out, err) = fis_eval(&[path, bad, "3"], "");
+        assert_eq!(code, 1, "{bad}: {out}");
+        assert!(out.is_empty());
+        assert!(
+            err.contains("arguments: input 1 is") && err.contains("must be finite"),
+            "{err}"
+        );
+    }
+    // From standard input: the rows before the bad one are evaluated, then the error names
+    // the line.
+    let (code, out, err) = fis_eval(&[path], "0 1\n\n1 NaN\n2 2\n");
+    assert_eq!((code, out.lines().count()), (1, 1), "{out}");
+    assert!(err.contains("line 3: input 2 is NaN"), "{err}");
+    // Three inputs.
+    let three = fixture_path("three_inputs.fis");
+    let (code, out, _) = fis_eval(&[three.to_str().unwrap()], "0.2 0.1 3\n");
+    assert_eq!(code, 0);
+    let sys = Tsk::<3, 2>::from_fis(&fixture("three_inputs.fis")).unwrap();
+    assert_eq!(
+        out.trim().parse::<f64>().unwrap(),
+        sys.eval(&[0.2, 0.1, 3.0])
+    );
+}
+
+#[test]
+fn declared_function_counts_must_match() {
+    let good = fixture("two_by_two.fis");
+    let bad = good.replacen("NumMFs=2", "NumMFs=7", 2);
+    // The first input's count is named: the section, the declared and the found count.
+    let e = fis::parse(&bad).unwrap_err();
+    assert_eq!(
+        e,
+        FuzzyError::CountMismatch {
+            key: "[Input1] NumMFs".into(),
+            declared: 7,
+            found: 2
+        }
+    );
+    assert_eq!(e.to_string(), "[Input1] NumMFs=7 but the file has 2");
+    let bad = good.replace("NumMFs=4", "NumMFs=3");
+    assert!(
+        fis::parse(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("[Output1] NumMFs=3")
+    );
+    let bad = good.replace("NumRules=4", "NumRules=5");
+    assert!(matches!(
+        fis::parse(&bad),
+        Err(FuzzyError::CountMismatch {
+            declared: 5,
+            found: 4,
+            ..
+        })
+    ));
+    // A count that is not a whole number names its line.
+    let bad = good.replacen("NumMFs=2", "NumMFs=-2", 1);
+    let line = 1 + good.lines().position(|l| l == "NumMFs=2").unwrap();
+    assert!(matches!(fis::parse(&bad), Err(FuzzyError::Parse { line: l, .. }) if l == line));
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_and_bad_bytes_name_their_line() {
+    let good = fixture("two_by_two.fis");
+    let with_bom = format!("\u{feff}{good}");
+    let want = Tsk::<2, 2>::from_fis(&good).unwrap();
+    assert_eq!(Tsk::<2, 2>::from_fis(&with_bom).unwrap(), want);
+    assert_eq!(
+        Tsk::<2, 2>::from_fis_bytes(with_bom.as_bytes()).unwrap(),
+        want
+    );
+    // A Latin-1 'é' in the second input's name (line 23).
+    let line = 1 + good.lines().position(|l| l == "Name='speed'").unwrap();
+    let mut bytes = good.replace("Name='speed'", "Name='vitesse'").into_bytes();
+    let at = bytes.windows(7).position(|w| w == b"vitesse").unwrap();
+    bytes[at + 1] = 0xe9;
+    match fis::parse_bytes(&bytes) {
+        Err(FuzzyError::Parse {
+            line: l,
+            expected,
+            found,
+        }) => {
+            assert_eq!((l, expected.as_str()), (line, "UTF-8 text"));
+            assert!(found.contains("0xe9"), "{found}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // fis_eval reads bytes: the message names the line.
+    let dir = scratch("bytes");
+    let path = dir.join("latin1.fis");
+    std::fs::write(&path, &bytes).unwrap();
+    let (code, _, err) = fis_eval(&[path.to_str().unwrap(), "0", "0"], "");
+    assert_eq!(code, 1);
+    assert!(
+        err.contains(&format!("line {line}: expected UTF-8 text")),
+        "{err}"
+    );
+    let path = dir.join("bom.fis");
+    std::fs::write(&path, with_bom).unwrap();
+    assert_eq!(fis_eval(&[path.to_str().unwrap(), "0", "0"], "").0, 0);
+}
+
+#[test]
+fn names_that_would_not_read_back_are_refused() {
+    let mut sys = Tsk::<2, 2>::from_fis(&fixture("two_by_two.fis")).unwrap();
+    let good = sys.clone();
+    sys.name = "two\nlines".into();
+    let e = sys.to_fis().unwrap_err();
+    assert!(
+        matches!(&e, FuzzyError::UnwritableName { owner, name, .. } if owner == "the system" && name == "two\nlines"),
+        "{e:?}"
+    );
+    sys.name = good.name.clone();
+    sys.set_names(["a\r".into(), "b".into()], "c".into());
+    assert!(sys.to_fis().unwrap_err().to_string().contains("input 1"));
+    sys.set_names(["a".into(), "b".into()], "out\tput".into());
+    assert!(sys.to_fis().unwrap_err().to_string().contains("the output"));
+    // What is accepted reads back: quotes, '=', ':' and spaces in variable names.
+    sys.set_names(["it's x".into(), " = [b] ".into()], "y: out".into());
+    let back = Tsk::<2, 2>::from_fis(&sys.to_fis().unwrap()).unwrap();
+    assert_eq!(back, sys);
+}
+
+#[test]
+fn structure_errors_are_typed() {
+    let (_, mixed, _) = systems();
+    let rule = |antecedent, consequent, weight| Rule {
+        antecedent,
+        consequent,
+        weight,
+    };
+    let build = |rules: Vec<Rule<2>>, consequents: Vec<Linear<2>>| {
+        let n = consequents.len();
+        Tsk::new(
+            "t",
+            mixed.inputs().clone(),
+            "y",
+            [-1.0, 1.0],
+            (0..n).map(|k| format!("c{k}")).collect(),
+            consequents,
+            rules,
+        )
+    };
+    let one = vec![Linear::ZERO];
+    assert_eq!(
+        build(vec![rule([Some(3), None], 0, 1.0)], one.clone()).unwrap_err(),
+        FuzzyError::RuleAntecedent {
+            rule: 1,
+            input: 1,
+            function: 4,
+            available: 3
+        }
+    );
+    assert_eq!(
+        build(
+            vec![rule([None, None], 0, 1.0), rule([None, None], 1, 1.0)],
+            one.clone()
+        )
+        .unwrap_err(),
+        FuzzyError::RuleConsequent {
+            rule: 2,
+            consequent: 2,
+            available: 1
+        }
+    );
+    assert!(matches!(
+        build(vec![rule([None, None], 0, f64::NAN)], one.clone()),
+        Err(FuzzyError::RuleWeight { rule: 1, weight }) if weight.is_nan()
+    ));
+    assert_eq!(
+        build(Vec::new(), one).unwrap_err(),
+        FuzzyError::NoRules {
+            rules: 0,
+            consequents: 1
+        }
+    );
+    assert_eq!(
+        Tsk::<2, 1>::grid([[0.0, 1.0]; 2]).unwrap_err(),
+        FuzzyError::GridTooSmall { functions: 1 }
+    );
+    assert_eq!(
+        Tsk::<2, 3>::grid([[0.0, 1.0], [1.0, 1.0]]).unwrap_err(),
+        FuzzyError::InvalidRange {
+            variable: "input 2".into(),
+            range: [1.0, 1.0]
+        }
+    );
+    let mut sys = mixed.clone();
+    assert!(matches!(
+        sys.set_output_range([f64::NAN, 1.0]),
+        Err(FuzzyError::InvalidRange { .. })
+    ));
+    assert!(sys.set_membership(2, 0, sys.inputs()[0].mfs[0]).is_err());
+    assert_eq!(sys, mixed);
+    let fuzzy_type = fixture("two_by_two.fis").replace("Type='sugeno'", "Type='mamdani'");
+    assert_eq!(
+        Tsk::<2, 2>::from_fis(&fuzzy_type).unwrap_err(),
+        FuzzyError::Unsupported {
+            key: "Type",
+            value: "mamdani".into(),
+            supported: "'sugeno' systems"
+        }
+    );
+}
+
+#[test]
+fn invalid_anfis_options_have_their_own_error() {
+    let data = Dataset::new(
+        (0..60).map(|k| [k as f64 / 60.0, (k % 7) as f64]).collect(),
+        (0..60).map(|k| (k as f64).sin()).collect(),
+    )
+    .unwrap();
+    let initial = Tsk::<2, 2>::grid(data.ranges()).unwrap();
+    let base = AnfisOptions::default();
+    for (options, name) in [
+        (AnfisOptions { epochs: 0, ..base }, "AnfisOptions::epochs"),
+        (
+            AnfisOptions {
+                epochs: usize::MAX,
+                ..base
+            },
+            "AnfisOptions::epochs",
+        ),
+        (
+            AnfisOptions {
+                initial_step: f64::NAN,
+                ..base
+            },
+            "AnfisOptions::initial_step",
+        ),
+        (
+            AnfisOptions {
+                step_decrease: 5.0,
+                ..base
+            },
+            "AnfisOptions::step_decrease",
+        ),
+        (
+            AnfisOptions {
+                step_increase: 0.1,
+                ..base
+            },
+            "AnfisOptions::step_increase",
+        ),
+        (
+            AnfisOptions {
+                error_goal: f64::NAN,
+                ..base
+            },
+            "AnfisOptions::error_goal",
+        ),
+    ] {
+        match train(&initial, &data, None, &options, |_: &_| Flow::Continue) {
+            Err(FuzzyError::InvalidOption(p)) => assert_eq!(p.name, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
+
+/// A CSV `x1,x2,y` of `n` rows of a smooth surface, with a header.
+fn write_csv(path: &Path, n: usize) {
+    let mut s = String::from("angle,rate,torque\n");
+    for k in 0..n {
+        let (a, b) = ((k % 17) as f64 / 8.0 - 1.0, (k % 13) as f64 / 6.0 - 1.0);
+        s += &format!("{a},{b},{}\n", (2.0 * a).tanh() + 0.5 * b);
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn train_fuzzy_refuses_bad_options_naming_them() {
+    let dir = scratch("options");
+    let data = dir.join("data.csv");
+    write_csv(&data, 300);
+    let d = data.to_str().unwrap();
+    let out = dir.join("never.fis");
+    let o = out.to_str().unwrap();
+    for (args, message) in [
+        (
+            vec!["--epochs", "0"],
+            "--epochs 0: expected a whole number from 1 to 1000000",
+        ),
+        (
+            vec!["--epochs", "-3"],
+            "--epochs -3: expected a whole number",
+        ),
+        (
+            vec!["--epochs", "NaN"],
+            "--epochs NaN: expected a whole number",
+        ),
+        (
+            vec!["--epochs", "2.9"],
+            "--epochs 2.9: expected a whole number",
+        ),
+        (
+            vec!["--epochs", "1e30"],
+            "--epochs 1e30: expected a whole number",
+        ),
+        (
+            vec!["--mfs", "2.7"],
+            "--mfs 2.7: expected a whole number from 2 to 9",
+        ),
+        (
+            vec!["--mfs", "12"],
+            "--mfs 12: expected a whole number from 2 to 9",
+        ),
+        (
+            vec!["--decrease", "5", "--increase", "0.1"],
+            "--decrease 5: must be in (0, 1]",
+        ),
+        (
+            vec!["--increase", "0.1"],
+            "--increase 0.1: must be finite and at least 1",
+        ),
+        (
+            vec!["--step", "-1"],
+            "--step -1: must be positive and finite",
+        ),
+        (vec!["--goal", "x"], "--goal x: expected a number"),
+        (vec!["--epochs"], "--epochs needs a value"),
+        (
+            vec!["other.csv"],
+            "a second data file 'other.csv' (the first is",
+        ),
+    ] {
+        let mut all = vec![d, "--out", o];
+        all.extend(&args);
+        let (code, stdout, stderr) = train_fuzzy(&all);
+        assert_eq!(code, 1, "{args:?}");
+        assert!(stdout.is_empty(), "{args:?} trained: {stdout}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(
+            !stderr.contains("data:") && !stderr.contains("AnfisOptions {"),
+            "{stderr}"
+        );
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn train_fuzzy_finds_an_unwritable_out_before_training() {
+    let dir = scratch("out");
+    let data = dir.join("data.csv");
+    write_csv(&data, 300);
+    for out in [dir.join("missing").join("x.fis"), dir.clone()] {
+        let (code, stdout, stderr) = train_fuzzy(&[
+            data.to_str().unwrap(),
+            "--epochs",
+            "3",
+            "--mfs",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 1);
+        assert!(stdout.is_empty(), "trained before failing: {stdout}");
+        assert!(stderr.contains("--out"), "{stderr}");
+    }
+}
+
+#[test]
+fn train_fuzzy_keeps_the_column_names_and_reads_back_what_it_writes() {
+    let dir = scratch("names");
+    let data = dir.join("data.csv");
+    write_csv(&data, 400);
+    let out = dir.join("trained.fis");
+    let (code, stdout, stderr) = train_fuzzy(&[
+        data.to_str().unwrap(),
+        "--epochs",
+        "4",
+        "--mfs",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stdout.lines().count(), 4);
+    assert!(!dir.join("trained.fis.partial").exists());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let sys = Tsk::<2, 3>::from_fis(&text).unwrap();
+    let names: Vec<&str> = sys.inputs().iter().map(|i| i.name.as_str()).collect();
+    assert_eq!((names, sys.output().0), (vec!["angle", "rate"], "torque"));
+    // The same training through the library gives the same system.
+    let set = Dataset::<2>::from_csv(&std::fs::read_to_string(&data).unwrap()).unwrap();
+    let mut direct = train(
+        &Tsk::<2, 3>::grid(set.ranges()).unwrap(),
+        &set,
+        None,
+        &AnfisOptions {
+            epochs: 4,
+            ..Default::default()
+        },
+        |_: &_| Flow::Continue,
+    )
+    .unwrap()
+    .system;
+    let mut trained = sys.clone();
+    trained.name = direct.name.clone();
+    direct.set_names(["angle".into(), "rate".into()], "torque".into());
+    direct.set_output_range(sys.output().1).unwrap();
+    assert_eq!(trained, direct);
+}
+
+#[test]
+fn csv_header_byte_order_mark_and_bad_bytes() {
+    let d = Dataset::<2>::from_csv("\u{feff}e,de,u\n1,2,3\n4 5 6\n").unwrap();
+    assert_eq!(d.names().unwrap(), ["e", "de", "u"]);
+    assert_eq!(d.inputs(), [[1.0, 2.0], [4.0, 5.0]]);
+    assert!(Dataset::<2>::from_csv("1,2,3\n").unwrap().names().is_none());
+    assert!(matches!(
+        Dataset::<2>::from_csv("e,u\n1,2,3\n"),
+        Err(FuzzyError::Data { row: 1, .. })
+    ));
+    assert!(matches!(
+        Dataset::<2>::from_reader(&b"1,2,3\n4,5\xff,6\n"[..]),
+        Err(FuzzyError::Data { row: 2, .. })
+    ));
+}
+
+/// Counts the progress calls of a long epoch.
+struct Counting<'a>(&'a mut Vec<basedamp::fuzzy::anfis::Progress>);
+
+impl basedamp::fuzzy::anfis::EpochObserver for Counting<'_> {
+    fn observe(&mut self, _: &basedamp::fuzzy::anfis::EpochReport) -> Flow {
+        Flow::Continue
+    }
+    fn progress(&mut self, p: &basedamp::fuzzy::anfis::Progress) {
+        self.0.push(*p);
+    }
+}
+
+#[test]
+fn long_epochs_report_progress() {
+    use basedamp::fuzzy::anfis::{PROGRESS_ROWS, Pass, rmse};
+    let n = PROGRESS_ROWS + 1000;
+    let x: Vec<[f64; 1]> = (0..n).map(|k| [k as f64 / n as f64 * 4.0 - 2.0]).collect();
+    let y: Vec<f64> = x.iter().map(|[v]| v.sin()).collect();
+    let data = Dataset::new(x, y).unwrap();
+    let initial = Tsk::<1, 3>::grid(data.ranges()).unwrap();
+    let options = AnfisOptions {
+        epochs: 2,
+        ..Default::default()
+    };
+    let mut seen = Vec::new();
+    let t = train(&initial, &data, None, &options, Counting(&mut seen)).unwrap();
+    // Each of the three passes, each epoch, once at PROGRESS_ROWS rows.
+    assert_eq!(seen.len(), 6, "{seen:?}");
+    for (k, p) in seen.iter().enumerate() {
+        assert_eq!((p.done, p.total, p.epoch), (PROGRESS_ROWS, n, 1 + k / 3));
+    }
+    assert_eq!(
+        seen[..3].iter().map(|p| p.pass).collect::<Vec<_>>(),
+        [Pass::LeastSquares, Pass::Error, Pass::Gradient]
+    );
+    // Fitted block by block (more rows than one QR takes; the blocks against one QR are
+    // checked in the library's unit tests): three bells follow the sine, whose rms is 0.75.
+    assert!(rmse(&t.system, &data) < 0.05, "{}", rmse(&t.system, &data));
+}
