@@ -5,46 +5,49 @@
 //! cargo run --release --example fis_eval -- FILE.fis < inputs.txt  # one output per row
 //! ```
 //!
-//! Supports 1 to 4 inputs with 2 to 9 membership functions each (the same number per input).
+//! Any Sugeno system of the kind `DynTsk` reads (any number of inputs, each with its own
+//! number of membership functions); regular layouts of 1 to 4 inputs with 2 to 9
+//! functions each take the const-generic `Tsk`.
 //! An input that is not a finite number (NaN, inf) is an error, exit status 1: a failed
 //! sensor value must not pass for a plausible output.
 
-use basedamp::fuzzy::Tsk;
-use basedamp::fuzzy::fis::{self, FisFile};
+use basedamp::fuzzy::{DynTsk, FuzzyError, Tsk, fis};
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
-fn run<const I: usize, const M: usize>(
-    file: &FisFile,
+/// Evaluate `eval` at the inputs given as arguments, or else at each row of `input`.
+fn evaluate(
+    inputs: usize,
+    eval: &dyn Fn(&[f64]) -> Result<f64, FuzzyError>,
     args: &[String],
     input: &mut dyn BufRead,
     out: &mut dyn Write,
 ) -> Result<(), String> {
-    let sys = Tsk::<I, M>::from_fis_file(file).map_err(|e| e.to_string())?;
-    let eval = |fields: &[&str], line: usize| -> Result<f64, String> {
+    let value = |fields: &[&str], line: usize| -> Result<f64, String> {
         let place = if line == 0 {
             "arguments".to_string()
         } else {
             format!("line {line}")
         };
-        if fields.len() != I {
+        if fields.len() != inputs {
             return Err(format!(
-                "{place}: {} values for a system of {I} inputs",
+                "{place}: {} values for a system of {inputs} inputs",
                 fields.len()
             ));
         }
-        let mut x = [0.0; I];
-        for (i, f) in fields.iter().enumerate() {
-            x[i] = f
-                .parse()
-                .map_err(|_| format!("{place}: '{f}' is not a number"))?;
-        }
-        sys.checked_eval(&x).map_err(|e| format!("{place}: {e}"))
+        let x = fields
+            .iter()
+            .map(|f| {
+                f.parse()
+                    .map_err(|_| format!("{place}: '{f}' is not a number"))
+            })
+            .collect::<Result<Vec<f64>, _>>()?;
+        eval(&x).map_err(|e| format!("{place}: {e}"))
     };
     let io = |e: std::io::Error| e.to_string();
     if !args.is_empty() {
         let fields: Vec<&str> = args.iter().map(String::as_str).collect();
-        return writeln!(out, "{}", eval(&fields, 0)?).map_err(io);
+        return writeln!(out, "{}", value(&fields, 0)?).map_err(io);
     }
     for (k, line) in input.lines().enumerate() {
         let line = line.map_err(|e| format!("line {}: {e}", k + 1))?;
@@ -52,9 +55,28 @@ fn run<const I: usize, const M: usize>(
         if fields.is_empty() {
             continue;
         }
-        writeln!(out, "{}", eval(&fields, k + 1)?).map_err(io)?;
+        writeln!(out, "{}", value(&fields, k + 1)?).map_err(io)?;
     }
     Ok(())
+}
+
+/// The const-generic fast path, for a regular layout.
+fn run<const I: usize, const M: usize>(
+    sys: &DynTsk,
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    let sys = Tsk::<I, M>::from_dyn(sys).map_err(|e| e.to_string())?;
+    let eval = |x: &[f64]| match <[f64; I]>::try_from(x) {
+        Ok(x) => sys.checked_eval(&x),
+        Err(_) => Err(FuzzyError::Layout {
+            what: "inputs (values given)".into(),
+            found: x.len(),
+            expected: I,
+        }),
+    };
+    evaluate(I, &eval, args, input, out)
 }
 
 macro_rules! dispatch {
@@ -64,13 +86,13 @@ macro_rules! dispatch {
     (@outer $inputs:expr, $mfs:expr, $rest:tt; [$($i:literal),*]; $ms:tt) => {
         match $inputs {
             $( $i => dispatch!(@inner $i, $mfs, $rest; $ms), )*
-            n => Err(format!("{n} inputs: this tool supports 1 to 4")),
+            _ => unreachable!("dispatched only for 1 to 4 inputs"),
         }
     };
     (@inner $i:literal, $mfs:expr, $rest:tt; [$($m:literal),*]) => {
         match $mfs {
             $( $m => run::<$i, $m> $rest, )*
-            n => Err(format!("{n} membership functions per input: this tool supports 2 to 9")),
+            _ => unreachable!("dispatched only for 2 to 9 functions"),
         }
     };
 }
@@ -94,17 +116,15 @@ pub fn cli(
         .map_err(|e| format!("{path}: {e}"))
         .and_then(|bytes| {
             let file = fis::parse_bytes(&bytes).map_err(|e| format!("{path}: {e}"))?;
-            let mfs = file.inputs.first().map_or(0, |v| v.mfs.len());
-            if let Some((i, v)) = file.inputs.iter().enumerate().find(|(_, v)| v.mfs.len() != mfs) {
-                return Err(format!(
-                    "{path}: input {} has {} membership functions and input 1 has {mfs}: \
-                     different numbers per input are not supported",
-                    i + 1,
-                    v.mfs.len()
-                ));
+            let sys = DynTsk::from_fis_file(&file).map_err(|e| format!("{path}: {e}"))?;
+            let (n, m) = (sys.inputs().len(), sys.inputs()[0].mfs.len());
+            let rest = &args[1..];
+            if sys.is_regular() && (1..=4).contains(&n) && (2..=9).contains(&m) {
+                dispatch!(n, m, (&sys, rest, input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+            } else {
+                evaluate(n, &|x| sys.eval(x), rest, input, out)
             }
-            dispatch!(file.inputs.len(), mfs, (&file, &args[1..], input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
-                .map_err(|e| format!("{path}: {e}"))
+            .map_err(|e| format!("{path}: {e}"))
         });
     match result {
         Ok(()) => 0,

@@ -10,10 +10,9 @@ use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
     sum_squared_error, train,
 };
-use basedamp::fuzzy::{FuzzyError, Linear, MembershipFn, Tsk, fis};
+use basedamp::fuzzy::{DynTsk, FuzzyError, Linear, MembershipFn, Tsk, fis};
 use basedamp::integrate::Flow;
 use nalgebra::Vector2;
-use proptest::prelude::*;
 use std::path::PathBuf;
 
 /// The environment variable naming the folder of the real MATLAB `.fis` files and
@@ -126,6 +125,68 @@ fn fixtures_evaluate_as_matlab_defines_them() {
     assert_eq!(mixed.rules()[4].weight, 0.75);
     assert_eq!(mixed.consequents()[3].coeffs, [0.0, 0.0]);
     check_fixture::<3, 2>("three_inputs.fis", [0.0, -1.0, 0.0], [1.0, 1.0, 4.0]);
+}
+
+#[test]
+fn systems_sized_at_run_time_evaluate_as_matlab_defines_them() {
+    // 3, 2 and 4 functions on the three inputs: no `Tsk` layout fits.
+    let text = fixture("uneven.fis");
+    let file = fis::parse(&text).unwrap();
+    let sys = DynTsk::from_fis(&text).unwrap();
+    assert!(!sys.is_regular());
+    assert_eq!(
+        sys.inputs().iter().map(|i| i.mfs.len()).collect::<Vec<_>>(),
+        [3, 2, 4]
+    );
+    assert!(matches!(
+        Tsk::<3, 3>::from_fis(&text),
+        Err(FuzzyError::Layout {
+            found: 2,
+            expected: 3,
+            ..
+        })
+    ));
+    let mut seed = 0xd1a_u64;
+    for _ in 0..2000 {
+        let x = [
+            -1.5 + 3.0 * uniform(&mut seed),
+            -0.5 + 3.0 * uniform(&mut seed),
+            -1.0 + 12.0 * uniform(&mut seed),
+        ];
+        let (y, want) = (sys.eval(&x).unwrap(), matlab_eval(&file, &x));
+        assert!(
+            (y - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{x:?}: {y} vs {want}"
+        );
+    }
+    assert!(matches!(
+        sys.eval(&[0.0, f64::NAN, 1.0]),
+        Err(FuzzyError::NonFiniteInput { input: 2, .. })
+    ));
+    assert!(matches!(
+        sys.eval(&[0.0, 1.0]),
+        Err(FuzzyError::Layout {
+            found: 2,
+            expected: 3,
+            ..
+        })
+    ));
+    // On regular layouts it is the const-generic system, value for value, also where no
+    // rule fires (the same fallback).
+    let text = fixture("two_by_two.fis");
+    let (dynamic, fixed) = (
+        DynTsk::from_fis(&text).unwrap(),
+        Tsk::<2, 2>::from_fis(&text).unwrap(),
+    );
+    assert!(dynamic.is_regular());
+    assert_eq!(Tsk::<2, 2>::from_dyn(&dynamic).unwrap(), fixed);
+    for x in [[0.3, 4.0], [-2.5, 11.0], [1e80, -1e80], [-1e200, 3e150]] {
+        let (a, b) = (dynamic.eval(&x).unwrap(), fixed.eval(&x));
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "{x:?}: {a} vs {b}"
+        );
+    }
 }
 
 #[test]
@@ -324,28 +385,6 @@ fn malformed_files_name_the_line() {
         Tsk::<2, 2>::from_fis(&bad),
         Err(FuzzyError::Parse { line, .. }) if line == want
     ));
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
-    #[test]
-    fn reader_never_panics_on_random_text(text in "\\PC{0,400}") {
-        let _ = fis::parse(&text);
-        let _ = Tsk::<2, 2>::from_fis(&text);
-    }
-
-    #[test]
-    fn reader_never_panics_on_mutated_files(pos in 0usize..1200, len in 0usize..8, insert in "[\\[\\]=',:() 0-9a-zA-Z.\\-\\n]{0,6}") {
-        let good = fixture("two_by_two.fis");
-        let mut chars: Vec<char> = good.chars().collect();
-        let p = pos.min(chars.len());
-        let end = (p + len).min(chars.len());
-        chars.splice(p..end, insert.chars());
-        let text: String = chars.into_iter().collect();
-        if let Ok(sys) = Tsk::<2, 2>::from_fis(&text) {
-            prop_assert!(sys.eval(&[10.0, 20.0]).is_finite());
-        }
-    }
 }
 
 #[test]

@@ -139,6 +139,22 @@ fn fis_eval_refuses_nan_and_infinite_inputs() {
     let (code, out, err) = fis_eval(&[path], "0 1\n\n1 NaN\n2 2\n");
     assert_eq!((code, out.lines().count()), (1, 1), "{out}");
     assert!(err.contains("line 3: input 2 is NaN"), "{err}");
+    // Inputs with 3, 2 and 4 functions: the run-time sized system.
+    let uneven = fixture_path("uneven.fis");
+    let (code, out, err) = fis_eval(&[uneven.to_str().unwrap()], "0.2 1.1 3\n-0.7 0.3 8.5\n");
+    assert_eq!(code, 0, "{err}");
+    let sys = basedamp::fuzzy::DynTsk::from_fis(&fixture("uneven.fis")).unwrap();
+    let got: Vec<f64> = out.lines().map(|l| l.parse().unwrap()).collect();
+    assert_eq!(
+        got,
+        [
+            sys.eval(&[0.2, 1.1, 3.0]).unwrap(),
+            sys.eval(&[-0.7, 0.3, 8.5]).unwrap()
+        ]
+    );
+    let (code, _, err) = fis_eval(&[uneven.to_str().unwrap(), "0", "inf", "1"], "");
+    assert_eq!(code, 1);
+    assert!(err.contains("input 2 is inf"), "{err}");
     // Three inputs.
     let three = fixture_path("three_inputs.fis");
     let (code, out, _) = fis_eval(&[three.to_str().unwrap()], "0.2 0.1 3\n");

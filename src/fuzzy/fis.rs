@@ -6,7 +6,7 @@
 //! line of the first byte that is not UTF-8).
 
 use super::tsk::{Input, Linear, Rule, Tsk};
-use super::{FuzzyError, MembershipFn};
+use super::{DynTsk, FuzzyError, MembershipFn};
 use std::fmt::Write as _;
 
 /// A `.fis` file as parsed, before its structure is checked against a [`Tsk`] layout.
@@ -65,7 +65,11 @@ pub struct FisRule {
     pub line: usize,
 }
 
-fn err(line: usize, expected: impl Into<String>, found: impl Into<String>) -> FuzzyError {
+pub(super) fn err(
+    line: usize,
+    expected: impl Into<String>,
+    found: impl Into<String>,
+) -> FuzzyError {
     FuzzyError::Parse {
         line,
         expected: expected.into(),
@@ -294,7 +298,7 @@ pub fn parse(text: &str) -> Result<FisFile, FuzzyError> {
     Ok(file)
 }
 
-fn system_value<'a>(file: &'a FisFile, key: &str) -> Option<&'a str> {
+pub(super) fn system_value<'a>(file: &'a FisFile, key: &str) -> Option<&'a str> {
     file.system
         .iter()
         .find(|(k, _)| k == key)
@@ -347,7 +351,7 @@ fn check_counts(file: &FisFile) -> Result<(), FuzzyError> {
     Ok(())
 }
 
-fn membership(line: usize, kind: &str, p: &[f64]) -> Result<MembershipFn, FuzzyError> {
+pub(super) fn membership(line: usize, kind: &str, p: &[f64]) -> Result<MembershipFn, FuzzyError> {
     let want = |n: usize| {
         if p.len() == n {
             Ok(())
@@ -393,22 +397,14 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         Self::from_fis_file(&parse_bytes(bytes)?)
     }
 
-    /// Convert a parsed file, checking that it fits this layout.
+    /// Convert a parsed file ([`DynTsk::from_fis_file`]), checking that it fits this
+    /// layout.
     pub fn from_fis_file(file: &FisFile) -> Result<Self, FuzzyError> {
-        for (key, want, supported) in [
-            ("Type", "sugeno", "'sugeno' systems"),
-            ("AndMethod", "prod", "'prod'"),
-            ("DefuzzMethod", "wtaver", "'wtaver'"),
-        ] {
-            let v = system_value(file, key).unwrap_or(want);
-            if v != want {
-                return Err(FuzzyError::Unsupported {
-                    key,
-                    value: v.to_string(),
-                    supported,
-                });
-            }
-        }
+        Self::from_dyn(&DynTsk::from_fis_file(file)?)
+    }
+
+    /// The same system in this layout: errors unless it has `I` inputs of `M` functions.
+    pub fn from_dyn(sys: &DynTsk) -> Result<Self, FuzzyError> {
         let layout = |what: String, found: usize, expected: usize| {
             if found == expected {
                 Ok(())
@@ -420,115 +416,47 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 })
             }
         };
-        layout("inputs".into(), file.inputs.len(), I)?;
-        layout("outputs".into(), file.outputs.len(), 1)?;
-        let mut inputs = Vec::with_capacity(I);
-        for (i, v) in file.inputs.iter().enumerate() {
+        layout("inputs".into(), sys.inputs().len(), I)?;
+        for (i, v) in sys.inputs().iter().enumerate() {
             layout(
                 format!("membership functions of input {}", i + 1),
                 v.mfs.len(),
                 M,
             )?;
-            let mut mfs = [MembershipFn::Bell {
-                a: 1.0,
-                b: 1.0,
-                c: 0.0,
-            }; M];
-            for (m, mf) in v.mfs.iter().enumerate() {
-                mfs[m] = membership(mf.line, &mf.kind, &mf.params)?;
-            }
-            let labels = std::array::from_fn(|m| v.mfs[m].label.clone());
-            inputs.push(Input {
+        }
+        let inputs: [Input<M>; I] = std::array::from_fn(|i| {
+            let v = &sys.inputs()[i];
+            Input {
                 name: v.name.clone(),
                 range: v.range,
-                labels,
-                mfs,
-            });
-        }
-        let inputs: [Input<M>; I] = inputs.try_into().map_err(|v: Vec<_>| FuzzyError::Layout {
-            what: "inputs".into(),
-            found: v.len(),
-            expected: I,
-        })?;
-        let out = &file.outputs[0];
-        let mut consequents = Vec::with_capacity(out.mfs.len());
-        for FisMembership {
-            label,
-            kind,
-            params: p,
-            line,
-        } in &out.mfs
-        {
-            let c = match (kind.as_str(), p.len()) {
-                ("linear", n) if n == I + 1 => Linear {
-                    coeffs: std::array::from_fn(|i| p[i]),
-                    constant: p[I],
-                },
-                ("constant", 1) => Linear {
-                    coeffs: [0.0; I],
-                    constant: p[0],
-                },
-                _ => {
-                    return Err(err(
-                        *line,
-                        format!(
-                            "a 'linear' output with {} parameters or a 'constant' one",
-                            I + 1
-                        ),
-                        format!("'{label}' '{kind}' with {}", p.len()),
-                    ));
-                }
-            };
-            consequents.push(c);
-        }
-        let mut rules = Vec::with_capacity(file.rules.len());
-        for r in &file.rules {
-            if r.antecedent.len() != I || r.consequent.len() != 1 {
-                return Err(err(
-                    r.line,
-                    format!("{I} antecedent indices and 1 consequent"),
-                    format!("{} and {}", r.antecedent.len(), r.consequent.len()),
-                ));
+                labels: std::array::from_fn(|m| v.labels[m].clone()),
+                mfs: std::array::from_fn(|m| v.mfs[m]),
             }
-            if r.connection != 1 {
-                return Err(err(r.line, "connection 1 (AND)", r.connection.to_string()));
-            }
-            let mut antecedent = [None; I];
-            for (i, &a) in r.antecedent.iter().enumerate() {
-                antecedent[i] = match a {
-                    0 => None,
-                    a if a > 0 && (a as usize) <= M => Some(a as usize - 1),
-                    a => {
-                        return Err(err(
-                            r.line,
-                            format!("an index 0..={M} (negation is not supported)"),
-                            a.to_string(),
-                        ));
-                    }
-                };
-            }
-            let c = r.consequent[0];
-            if c < 1 || c as usize > consequents.len() {
-                return Err(err(
-                    r.line,
-                    format!("a consequent index 1..={}", consequents.len()),
-                    c.to_string(),
-                ));
-            }
-            rules.push(Rule {
-                antecedent,
-                consequent: c as usize - 1,
+        });
+        let consequents = sys
+            .consequents()
+            .iter()
+            .map(|p| Linear {
+                coeffs: std::array::from_fn(|i| p[i]),
+                constant: p[I],
+            })
+            .collect();
+        let rules = sys
+            .rules()
+            .iter()
+            .map(|r| Rule {
+                antecedent: std::array::from_fn(|i| r.antecedent[i]),
+                consequent: r.consequent,
                 weight: r.weight,
-            });
-        }
-        let labels = out.mfs.iter().map(|m| m.label.clone()).collect();
-        let name = system_value(file, "Name").unwrap_or("fis").to_string();
+            })
+            .collect();
+        let (out_name, out_range) = sys.output();
         Self::new(
-            name,
+            sys.name.clone(),
             inputs,
-            out.name.clone(),
-            out.range,
-            labels,
+            out_name,
+            out_range,
+            sys.consequent_labels().to_vec(),
             consequents,
             rules,
         )

@@ -7,6 +7,7 @@
 
 pub mod anfis;
 mod controller;
+mod dynamic;
 pub mod fis;
 mod grid;
 mod membership;
@@ -14,6 +15,7 @@ mod power;
 mod tsk;
 
 pub use controller::FuzzyTracking;
+pub use dynamic::{DynInput, DynRule, DynTsk};
 pub use membership::MembershipFn;
 pub use tsk::{Input, Linear, PAPER_LABELS, Rule, Tsk};
 
@@ -140,6 +142,12 @@ pub enum FuzzyError {
         /// Its value.
         value: f64,
     },
+    /// A system's output that is not finite at finite inputs: a consequent `p·x + r`
+    /// overflowed (coefficients or inputs near the largest doubles).
+    OutputOverflow {
+        /// The output.
+        value: f64,
+    },
     /// Invalid training options ([`anfis::AnfisOptions`]).
     InvalidOption(ParameterError),
     /// A `.fis` file could not be read.
@@ -243,6 +251,9 @@ impl fmt::Display for FuzzyError {
             ),
             Self::NonFiniteInput { input, value } => {
                 write!(f, "input {input} is {value}: inputs must be finite")
+            }
+            Self::OutputOverflow { value } => {
+                write!(f, "the output is {value}: a consequent overflowed")
             }
             Self::InvalidOption(e) => write!(f, "invalid training option: {e}"),
             Self::Parse {

@@ -68,8 +68,9 @@ pub struct Input<const M: usize> {
 /// input far outside the partition, where bells underflow or a triangle's support ends)
 /// the output is the consequent of the rule whose firing strength is largest in log terms
 /// (the limit the weighted average tends to), and where all are exactly zero in log terms
-/// too, the midpoint of the output range (MATLAB's convention). It is never NaN for
-/// finite inputs, and always NaN when some input is NaN or infinite (a failed sensor must
+/// too, the midpoint of the output range (MATLAB's convention). It is finite for finite
+/// inputs (unless a consequent `p·x + r` overflows), and always NaN when some input is NaN
+/// or infinite (a failed sensor must
 /// not read as a plausible command); [`Tsk::checked_eval`] returns an error instead.
 ///
 /// ```
@@ -592,8 +593,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         self.eval_from(x, &self.memberships(x))
     }
 
-    /// The system output at `x`, or [`FuzzyError::NonFiniteInput`] naming the first input
-    /// that is NaN or infinite.
+    /// The system output at `x`, always finite: [`FuzzyError::NonFiniteInput`] names the
+    /// first input that is NaN or infinite, [`FuzzyError::OutputOverflow`] reports a
+    /// consequent that overflowed.
     ///
     /// ```
     /// use basedamp::fuzzy::{FuzzyError, Tsk};
@@ -611,7 +613,12 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
                 value: x[i],
             });
         }
-        Ok(self.eval(x))
+        let y = self.eval(x);
+        if y.is_finite() {
+            Ok(y)
+        } else {
+            Err(FuzzyError::OutputOverflow { value: y })
+        }
     }
 
     /// The output at `x` and its gradient `∂y/∂x`, from
@@ -753,20 +760,28 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     /// The consequent of the rule whose firing strength is largest in log terms, `None`
     /// where every rule's is `−∞`.
     fn dominant_rule(&self, x: &[f64; I]) -> Option<usize> {
-        let mut best = (f64::NEG_INFINITY, None);
-        for rule in &self.def.rules {
+        dominant(self.def.rules.iter().map(|rule| {
             let mut lw = rule.weight.ln();
             for i in 0..I {
                 if let Some(m) = rule.antecedent[i] {
                     lw += self.def.inputs[i].mfs[m].log_eval(x[i]);
                 }
             }
-            if lw > best.0 {
-                best = (lw, Some(rule.consequent));
-            }
-        }
-        best.1
+            (lw, rule.consequent)
+        }))
     }
+}
+
+/// The consequent of the first candidate `(ln w, consequent)` with the largest `ln w`, `None`
+/// when every one is `−∞` (or NaN).
+pub(crate) fn dominant(candidates: impl Iterator<Item = (f64, usize)>) -> Option<usize> {
+    let mut best = (f64::NEG_INFINITY, None);
+    for (lw, k) in candidates {
+        if lw > best.0 {
+            best = (lw, Some(k));
+        }
+    }
+    best.1
 }
 
 /// The weighted sums of a TSK output and their gradients: `Σ w`, `Σ w f`, `∂(Σ w)/∂x`,
