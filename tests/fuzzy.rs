@@ -1,5 +1,11 @@
-//! Membership functions, TSK inference against fuzzylite's reference outputs, `.fis`
-//! interchange, and ANFIS training against MATLAB's reference behaviour.
+//! Membership functions, TSK inference against an independent evaluation of the crate's own
+//! `.fis` fixtures (tests/fixtures) and, when `BASEDAMP_FIS_DIR` names the folder of the
+//! real MATLAB files, against fuzzylite's reference outputs; `.fis` interchange, and ANFIS
+//! training against MATLAB's reference behaviour.
+//!
+//! ```sh
+//! BASEDAMP_FIS_DIR=../shared/data/fis cargo test --release --test fuzzy
+//! ```
 
 /// The benches' baselines; `naive_eval` (one `powf` per bell) is the reference here.
 #[path = "../benches/support/mod.rs"]
@@ -27,7 +33,10 @@ fn reference(name: &str) -> Option<String> {
         println!("skipped: set {FIS_DIR} to the folder of the MATLAB .fis reference files");
         return None;
     };
-    let p = PathBuf::from(dir).join(name);
+    // A relative folder is taken from the crate's root, wherever the test runs from.
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(dir)
+        .join(name);
     Some(std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
 }
 
@@ -1126,4 +1135,45 @@ fn flat_bells_at_their_centres_keep_their_degrees() {
         let (y, _) = fis.eval_with_gradient(&x);
         assert!((y - fis.eval(&x)).abs() <= 1e-14 * y.abs().max(1.0));
     }
+}
+
+/// Every change to a system rebuilds its evaluator: after each of a sequence of changes
+/// (premise functions, consequents, the output range), the compiled evaluation equals the
+/// plain one at points where the weighted average and where the fallback decides.
+#[test]
+fn the_compiled_evaluator_follows_every_change() {
+    let mut sys = shaped_grid::<5>();
+    let agree = |sys: &Tsk<2, 5>, what: &str| {
+        for x in [[0.3, -0.7], [-1.2, 2.2], [0.05, 0.0], [1e200, -1e200]] {
+            let (y, g) = sys.eval_with_gradient(&x);
+            let (yr, gr) = sys.eval_rule_by_rule(&x);
+            let scale = yr.abs().max(1.0);
+            assert!(
+                (sys.eval(&x) - yr).abs() <= 1e-12 * scale,
+                "{what} at {x:?}"
+            );
+            assert!((y - yr).abs() <= 1e-12 * scale, "{what} at {x:?}");
+            for k in 0..2 {
+                assert!(
+                    (g[k] - gr[k]).abs() <= 1e-12 * gr[k].abs().max(scale),
+                    "{what}"
+                );
+            }
+        }
+    };
+    agree(&sys, "as built");
+    sys.set_membership(0, 2, MembershipFn::bell(0.4, 3.3, 0.1).unwrap())
+        .unwrap();
+    agree(&sys, "a bell moved");
+    sys.set_membership(1, 4, MembershipFn::gaussian(0.5, 1.5).unwrap())
+        .unwrap();
+    agree(&sys, "a gaussian among the bells");
+    sys.update_consequents(|k, c| c.constant += (k as f64).sqrt())
+        .unwrap();
+    agree(&sys, "new consequents");
+    sys.set_output_range([-2.0, 7.0]).unwrap();
+    agree(&sys, "a new output range");
+    let n = premise_vector(&sys).len();
+    apply_premise_step(&mut sys, &vec![0.01; n]).unwrap();
+    agree(&sys, "a premise step");
 }
