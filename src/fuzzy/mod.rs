@@ -2,6 +2,9 @@
 //! membership functions (eq. 27), ANFIS hybrid learning, MATLAB `.fis` interchange, and
 //! the decomposed parallel controller (one system per joint from `(eᵢ, ėᵢ)` to `ūᵢ`).
 //!
+//! [`Tsk`] is sized at compile time (the fast path); [`DynTsk`] reads and evaluates
+//! systems of any layout, inputs with different numbers of functions included.
+//!
 //! The bells' powers `|(x − c)/a|^(2b)` take a table-driven power with a tested relative
 //! error below `2e-15 + 6e-16 |2b ln|t||` (integer slopes take exact `powi`).
 
