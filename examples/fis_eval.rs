@@ -5,96 +5,144 @@
 //! cargo run --release --example fis_eval -- FILE.fis < inputs.txt  # one output per row
 //! ```
 //!
-//! Supports 1 to 4 inputs with 2 to 9 membership functions each (the same number per input).
+//! Any Sugeno system of the kind `DynTsk` reads (any number of inputs, each with its own
+//! number of membership functions); regular layouts of 1 to 4 inputs with 2 to 9
+//! functions each take the const-generic `Tsk`.
+//! An input that is not a finite number (NaN, inf) is an error, exit status 1: a failed
+//! sensor value must not pass for a plausible output.
 
-use basedamp::fuzzy::{Tsk, fis};
+use basedamp::fuzzy::{DynTsk, FuzzyError, Tsk, fis};
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
-fn run<const I: usize, const M: usize>(text: &str, args: &[String]) -> Result<(), String> {
-    let sys = Tsk::<I, M>::from_fis(text).map_err(|e| e.to_string())?;
-    let parse = |fields: &[&str], line: usize| -> Result<[f64; I], String> {
+/// Evaluate `eval` at the inputs given as arguments, or else at each row of `input`.
+fn evaluate(
+    inputs: usize,
+    eval: &dyn Fn(&[f64]) -> Result<f64, FuzzyError>,
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    let value = |fields: &[&str], line: usize| -> Result<f64, String> {
         let place = if line == 0 {
             "arguments".to_string()
         } else {
             format!("line {line}")
         };
-        if fields.len() != I {
+        if fields.len() != inputs {
             return Err(format!(
-                "{place}: {} values for a system of {I} inputs",
+                "{place}: {} values for a system of {inputs} inputs",
                 fields.len()
             ));
         }
-        let mut x = [0.0; I];
-        for (i, f) in fields.iter().enumerate() {
-            x[i] = f
-                .parse()
-                .map_err(|_| format!("{place}: '{f}' is not a number"))?;
-        }
-        Ok(x)
+        let x = fields
+            .iter()
+            .map(|f| {
+                f.parse()
+                    .map_err(|_| format!("{place}: '{f}' is not a number"))
+            })
+            .collect::<Result<Vec<f64>, _>>()?;
+        eval(&x).map_err(|e| format!("{place}: {e}"))
     };
+    let io = |e: std::io::Error| e.to_string();
     if !args.is_empty() {
         let fields: Vec<&str> = args.iter().map(String::as_str).collect();
-        println!("{}", sys.eval(&parse(&fields, 0)?));
-        return Ok(());
+        return writeln!(out, "{}", value(&fields, 0)?).map_err(io);
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    for (k, line) in std::io::stdin().lock().lines().enumerate() {
-        let line = line.map_err(|e| e.to_string())?;
+    for (k, line) in input.lines().enumerate() {
+        let line = line.map_err(|e| format!("line {}: {e}", k + 1))?;
         let fields: Vec<&str> = line.split_whitespace().collect();
         if fields.is_empty() {
             continue;
         }
-        writeln!(out, "{}", sys.eval(&parse(&fields, k + 1)?)).map_err(|e| e.to_string())?;
+        writeln!(out, "{}", value(&fields, k + 1)?).map_err(io)?;
     }
     Ok(())
 }
 
-macro_rules! dispatch {
-    ($inputs:expr, $mfs:expr, $text:expr, $args:expr; $($i:literal),*; $($m:literal),*) => {
-        dispatch!(@outer $inputs, $mfs, $text, $args; [$($i),*]; [$($m),*])
+/// The const-generic fast path, for a regular layout.
+fn run<const I: usize, const M: usize>(
+    sys: &DynTsk,
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+) -> Result<(), String> {
+    let sys = Tsk::<I, M>::from_dyn(sys).map_err(|e| e.to_string())?;
+    let eval = |x: &[f64]| match <[f64; I]>::try_from(x) {
+        Ok(x) => sys.checked_eval(&x),
+        Err(_) => Err(FuzzyError::Layout {
+            what: "inputs (values given)".into(),
+            found: x.len(),
+            expected: I,
+        }),
     };
-    (@outer $inputs:expr, $mfs:expr, $text:expr, $args:expr; [$($i:literal),*]; $ms:tt) => {
+    evaluate(I, &eval, args, input, out)
+}
+
+macro_rules! dispatch {
+    ($inputs:expr, $mfs:expr, $rest:tt; $($i:literal),*; $($m:literal),*) => {
+        dispatch!(@outer $inputs, $mfs, $rest; [$($i),*]; [$($m),*])
+    };
+    (@outer $inputs:expr, $mfs:expr, $rest:tt; [$($i:literal),*]; $ms:tt) => {
         match $inputs {
-            $( $i => dispatch!(@inner $i, $mfs, $text, $args; $ms), )*
-            n => Err(format!("{n} inputs: this tool supports 1 to 4")),
+            $( $i => dispatch!(@inner $i, $mfs, $rest; $ms), )*
+            _ => unreachable!("dispatched only for 1 to 4 inputs"),
         }
     };
-    (@inner $i:literal, $mfs:expr, $text:expr, $args:expr; [$($m:literal),*]) => {
+    (@inner $i:literal, $mfs:expr, $rest:tt; [$($m:literal),*]) => {
         match $mfs {
-            $( $m => run::<$i, $m>($text, $args), )*
-            n => Err(format!("{n} membership functions per input: this tool supports 2 to 9")),
+            $( $m => run::<$i, $m> $rest, )*
+            _ => unreachable!("dispatched only for 2 to 9 functions"),
         }
     };
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+/// The command: `args` without the program name, rows of inputs from `input`; the exit
+/// status (0 success, 1 error, 2 usage).
+pub fn cli(
+    args: &[String],
+    input: &mut dyn BufRead,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
     let Some(path) = args.first() else {
-        eprintln!(
+        let _ = writeln!(
+            err,
             "usage: fis_eval FILE.fis [x1 x2 ...]  (without inputs: rows from standard input)"
         );
-        return ExitCode::from(2);
+        return 2;
     };
-    let result = std::fs::read_to_string(path)
+    let result = std::fs::read(path)
         .map_err(|e| format!("{path}: {e}"))
-        .and_then(|text| {
-            let file = fis::parse(&text).map_err(|e| format!("{path}: {e}"))?;
-            let mfs = file.inputs.first().map_or(0, |v| v.mfs.len());
-            if file.inputs.iter().any(|v| v.mfs.len() != mfs) {
-                return Err(
-                    "inputs with different numbers of membership functions are not supported"
-                        .into(),
-                );
+        .and_then(|bytes| {
+            let file = fis::parse_bytes(&bytes).map_err(|e| format!("{path}: {e}"))?;
+            let sys = DynTsk::from_fis_file(&file).map_err(|e| format!("{path}: {e}"))?;
+            let (n, m) = (sys.inputs().len(), sys.inputs()[0].mfs.len());
+            let rest = &args[1..];
+            if sys.is_regular() && (1..=4).contains(&n) && (2..=9).contains(&m) {
+                dispatch!(n, m, (&sys, rest, input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+            } else {
+                evaluate(n, &|x| sys.eval(x), rest, input, out)
             }
-            dispatch!(file.inputs.len(), mfs, &text, &args[1..]; 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+            .map_err(|e| format!("{path}: {e}"))
         });
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => 0,
         Err(e) => {
-            eprintln!("fis_eval: {e}");
-            ExitCode::FAILURE
+            let _ = writeln!(err, "fis_eval: {e}");
+            1
         }
     }
+}
+
+#[allow(dead_code)] // the tests include this file as a module and call `cli`
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let code = cli(
+        &args,
+        &mut std::io::stdin().lock(),
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
+    ExitCode::from(code)
 }
