@@ -217,7 +217,12 @@ fn recorded_tips_are_the_plants_tips() {
         for s in &run {
             let at_rest = State::at_rest(s.q_d, Vector1::zeros());
             let (want_d, want) = (plant.tip(&at_rest).position, plant.tip(&s.state).position);
-            assert_eq!(s.tip_d, Vector3::new(want_d.x, want_d.y, 0.0), "t = {}", s.t);
+            assert_eq!(
+                s.tip_d,
+                Vector3::new(want_d.x, want_d.y, 0.0),
+                "t = {}",
+                s.t
+            );
             assert_eq!(s.tip, Vector3::new(want.x, want.y, 0.0), "t = {}", s.t);
         }
     }

@@ -6,7 +6,6 @@
 mod common;
 
 use basedamp::integrate::{Flow, integrate};
-use basedamp::sim::DrivenPlant;
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError,
     SpatialLink,
@@ -14,6 +13,7 @@ use basedamp::model::spatial::{
 use basedamp::model::{
     Accelerations, BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State,
 };
+use basedamp::sim::DrivenPlant;
 use common::*;
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, SMatrix, SVector, Translation3, UnitQuaternion, Vector2,

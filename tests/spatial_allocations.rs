@@ -5,13 +5,13 @@
 #![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
 
 use basedamp::integrate::Rk4;
-use basedamp::sim::DrivenPlant;
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialLink,
 };
 use basedamp::model::{
     Accelerations, BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, State,
 };
+use basedamp::sim::DrivenPlant;
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
