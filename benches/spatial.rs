@@ -9,6 +9,7 @@
 
 mod support;
 
+use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialLink,
 };
@@ -195,6 +196,11 @@ fn bench_ur5(c: &mut Criterion) {
     per_call(c, label, "inverse_dynamics", &xs, |s| {
         m.inverse_dynamics(s, &acc)
     });
+    // The paper's composite controller on the 12-DOF system: PD slow part, the damping
+    // stabilizer on all six deck DOF.
+    let ctrl = CompositeController::new(&m, Pd::from_poles(6.0, 1.0), Stabilizer::damping(0.3));
+    let r = Reference::hold(SVector::<f64, 6>::repeat(0.3));
+    per_call(c, label, "composite_step", &xs, |s| ctrl.step(s, &r));
 }
 
 criterion_group!(benches, bench_scaling, bench_ur5);

@@ -108,6 +108,29 @@ fn spatial_hot_paths_allocate_nothing() {
         black_box(x);
     });
     assert_eq!(n, 0, "spatial hot paths allocated {n} times");
+    // The composite controller on the 12-DOF system (both stabilizer laws).
+    let r = basedamp::control::Reference::hold(SVector::<f64, 6>::repeat(0.4));
+    for st in [
+        basedamp::control::Stabilizer::damping(0.3),
+        basedamp::control::Stabilizer::pole_placement(10.0, 0.7),
+    ] {
+        let ctrl = basedamp::control::CompositeController::new(
+            &m,
+            basedamp::control::Pd::from_poles(6.0, 1.0),
+            st,
+        );
+        let first = ctrl.step(&s, &r);
+        assert!(first.is_ok(), "{first:?}");
+        let n = allocations_in(|| {
+            for _ in 0..10 {
+                let _ = black_box(ctrl.step(black_box(&s), &r));
+            }
+        });
+        assert_eq!(
+            n, 0,
+            "the composite step on the 12-DOF system allocated {n} times"
+        );
+    }
 
     let base = PlanarBase {
         joints: [BaseJoint::Translation {
