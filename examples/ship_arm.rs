@@ -91,7 +91,7 @@ fn ship(arm: SpatialArm<6>) -> Result<SpatialArmOnBase<6, 3>, Box<dyn Error>> {
     let gravity = Vector3::new(0.0, 0.0, -9.81);
     // Size the springs from the inertia the deck carries, the arm's share included.
     let probe = SpatialArmOnBase::new(
-        arm.clone(),
+        arm,
         base(Matrix3::identity() * 1e4, Matrix3::zeros()),
         gravity,
     )?;
@@ -171,7 +171,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             "built-in UR5-class URDF",
         ),
     };
-    let truth = ship(arm.clone())?;
+    let truth = ship(arm)?;
     let model = ship(arm)?;
 
     // A short-period sea state on heave (4 kN per metre of wave), roll and pitch
