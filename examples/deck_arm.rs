@@ -18,7 +18,7 @@ use basedamp::control::{
 };
 use basedamp::experiments::StepPulse;
 use basedamp::experiments::metrics::{reduction, rms};
-use basedamp::experiments::output::{Panel, Series, svg, write_csv};
+use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State};
 use basedamp::sim::{
     Actuators, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum, Testbed, simulate,
@@ -80,41 +80,6 @@ fn plant() -> Result<PlanarArmOnBase<3, 2>, Box<dyn Error>> {
 /// The arm's start posture (rad).
 fn start() -> Vector3<f64> {
     Vector3::new(0.6, -0.9, 0.5)
-}
-
-fn series(
-    label: &str,
-    color: &'static str,
-    dash: &'static str,
-    run: &[Sample<3, 2>],
-    f: impl Fn(&Sample<3, 2>) -> f64,
-) -> Series {
-    Series {
-        label: label.into(),
-        color,
-        dash,
-        points: run.iter().map(|s| (s.t, f(s))).collect(),
-    }
-}
-
-fn panel(
-    title: &str,
-    y: &str,
-    without: &[Sample<3, 2>],
-    with: &[Sample<3, 2>],
-    f: impl Fn(&Sample<3, 2>) -> f64 + Copy,
-) -> Panel {
-    Panel {
-        title: title.into(),
-        x_label: "t (s)".into(),
-        y_label: y.into(),
-        x_range: None,
-        equal_aspect: false,
-        series: vec![
-            series("without stabilizer", "#1f5fbf", "6 3", without, f),
-            series("with stabilizer", "#c0392b", "", with, f),
-        ],
-    }
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
@@ -212,13 +177,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     write_csv(&out.join("without_stabilizer.csv"), &without)?;
     write_csv(&out.join("with_stabilizer.csv"), &with)?;
     let figure = svg(&[
-        panel("deck heave", "x_b1 (mm)", &without, &with, |s| {
+        Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]
         }),
-        panel("deck roll", "x_b2 (mrad)", &without, &with, |s| {
+        Panel::without_with("deck roll", "x_b2 (mrad)", None, &without, &with, |s| {
             1e3 * s.state.xb[1]
         }),
-        panel("joint 2 error", "e2 (rad)", &without, &with, |s| {
+        Panel::without_with("joint 2 error", "e2 (rad)", None, &without, &with, |s| {
             s.error()[1]
         }),
     ]);

@@ -11,7 +11,7 @@
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::StepPulse;
 use basedamp::experiments::metrics::{reduction, rms};
-use basedamp::experiments::output::{Panel, Series, svg, write_csv};
+use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::spatial::urdf::{parse_arm, read_arm};
 use basedamp::model::spatial::{Joint, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase};
 use basedamp::model::{BaseManipulator, BaseOrigin, State};
@@ -113,41 +113,6 @@ fn ship(arm: SpatialArm<6>) -> Result<SpatialArmOnBase<6, 3>, Box<dyn Error>> {
     });
     let plant = SpatialArmOnBase::new(arm, base(k, c), gravity)?;
     Ok(plant.with_origin(BaseOrigin::StaticEquilibrium { q: start() })?)
-}
-
-fn series(
-    label: &str,
-    color: &'static str,
-    dash: &'static str,
-    run: &[Sample<6, 3>],
-    f: impl Fn(&Sample<6, 3>) -> f64,
-) -> Series {
-    Series {
-        label: label.into(),
-        color,
-        dash,
-        points: run.iter().map(|s| (s.t, f(s))).collect(),
-    }
-}
-
-fn panel(
-    title: &str,
-    y: &str,
-    without: &[Sample<6, 3>],
-    with: &[Sample<6, 3>],
-    f: impl Fn(&Sample<6, 3>) -> f64 + Copy,
-) -> Panel {
-    Panel {
-        title: title.into(),
-        x_label: "t (s)".into(),
-        y_label: y.into(),
-        x_range: None,
-        equal_aspect: false,
-        series: vec![
-            series("without stabilizer", "#1f5fbf", "6 3", without, f),
-            series("with stabilizer", "#c0392b", "", with, f),
-        ],
-    }
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
@@ -252,13 +217,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     write_csv(&out.join("without_stabilizer.csv"), &without)?;
     write_csv(&out.join("with_stabilizer.csv"), &with)?;
     let figure = svg(&[
-        panel("deck heave", "x_b1 (mm)", &without, &with, |s| {
+        Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]
         }),
-        panel("deck roll", "x_b2 (mrad)", &without, &with, |s| {
+        Panel::without_with("deck roll", "x_b2 (mrad)", None, &without, &with, |s| {
             1e3 * s.state.xb[1]
         }),
-        panel("deck pitch", "x_b3 (mrad)", &without, &with, |s| {
+        Panel::without_with("deck pitch", "x_b3 (mrad)", None, &without, &with, |s| {
             1e3 * s.state.xb[2]
         }),
     ]);

@@ -2,46 +2,16 @@
 //! allocations per controller step (PD and fuzzy slow parts, both stabilizer laws, the
 //! add-on structure), per RK4 plant step, and per forward-dynamics and fuzzy evaluation.
 
-#![allow(unsafe_code)] // the counting allocator needs it; the library itself forbids unsafe code
-
 use basedamp::control::{AddOnController, CompositeController, Pd, Reference, Stabilizer};
 use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
 use basedamp::integrate::Rk4;
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use nalgebra::{Vector1, Vector2};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-struct Counting;
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|c| c.get());
-    f();
-    ALLOCATIONS.with(|c| c.get()) - before
-}
+#[path = "common/counting.rs"]
+mod counting;
+use counting::allocations_in;
 
 #[test]
 fn hot_paths_allocate_nothing() {

@@ -290,12 +290,7 @@ pub fn series(
     run: &[basedamp::sim::Sample<2, 1>],
     f: impl Fn(&basedamp::sim::Sample<2, 1>) -> (f64, f64),
 ) -> basedamp::experiments::output::Series {
-    basedamp::experiments::output::Series {
-        label: label.into(),
-        color,
-        dash,
-        points: run.iter().map(f).collect(),
-    }
+    basedamp::experiments::output::Series::of_run(label, color, dash, run, f)
 }
 
 /// A panel of one quantity over time, without (dashed blue) and with (red) the stabilizer.
@@ -306,23 +301,12 @@ pub fn pair(
     report: &basedamp::experiments::Report,
     f: impl Fn(&basedamp::sim::Sample<2, 1>) -> f64 + Copy,
 ) -> basedamp::experiments::output::Panel {
-    basedamp::experiments::output::Panel {
-        title: title.into(),
-        x_label: "t (s)".into(),
-        y_label: y_label.into(),
+    basedamp::experiments::output::Panel::without_with(
+        title,
+        y_label,
         x_range,
-        equal_aspect: false,
-        series: vec![
-            series(
-                "without stabilizer",
-                "#1f5fbf",
-                "6 3",
-                &report.without,
-                move |x| (x.t, f(x)),
-            ),
-            series("with stabilizer", "#c0392b", "", &report.with, move |x| {
-                (x.t, f(x))
-            }),
-        ],
-    }
+        &report.without,
+        &report.with,
+        f,
+    )
 }

@@ -93,6 +93,50 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
+impl Series {
+    /// The points `f(sample)` of one run.
+    pub fn of_run<const N: usize, const P: usize>(
+        label: &str,
+        color: &'static str,
+        dash: &'static str,
+        run: &[Sample<N, P>],
+        f: impl Fn(&Sample<N, P>) -> (f64, f64),
+    ) -> Self {
+        Self {
+            label: label.into(),
+            color,
+            dash,
+            points: run.iter().map(f).collect(),
+        }
+    }
+}
+
+impl Panel {
+    /// One quantity `f` over time for a run without (dashed blue) and with (red) the
+    /// stabilizer, over `x_range` (all of it for `None`).
+    pub fn without_with<const N: usize, const P: usize>(
+        title: &str,
+        y_label: &str,
+        x_range: Option<(f64, f64)>,
+        without: &[Sample<N, P>],
+        with: &[Sample<N, P>],
+        f: impl Fn(&Sample<N, P>) -> f64,
+    ) -> Self {
+        let over_time = |s: &Sample<N, P>| (s.t, f(s));
+        Self {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: y_label.into(),
+            x_range,
+            equal_aspect: false,
+            series: vec![
+                Series::of_run("without stabilizer", "#1f5fbf", "6 3", without, over_time),
+                Series::of_run("with stabilizer", "#c0392b", "", with, over_time),
+            ],
+        }
+    }
+}
+
 const W: f64 = 760.0;
 const H: f64 = 260.0;
 const ML: f64 = 80.0;

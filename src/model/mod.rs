@@ -101,6 +101,23 @@ pub struct BaseBias<const P: usize> {
 }
 
 impl<const P: usize> BaseBias<P> {
+    /// The base rows of a base on springs `K_b` (rest at `spring_rest`) and dampers `C_b`,
+    /// at base coordinates `xb` and rates `xbd`, with the arm's `coupling` and `gravity`.
+    pub fn on_springs(
+        coupling: SVector<f64, P>,
+        gravity: SVector<f64, P>,
+        (stiffness, damping): (&SMatrix<f64, P, P>, &SMatrix<f64, P, P>),
+        spring_rest: &SVector<f64, P>,
+        (xb, xbd): (&SVector<f64, P>, &SVector<f64, P>),
+    ) -> Self {
+        Self {
+            coupling,
+            damping: damping * xbd,
+            stiffness: stiffness * (xb - spring_rest),
+            gravity,
+        }
+    }
+
     /// The whole base-row bias `C_b ẋ_b + C_br + K_b (x_b − x_rest)`.
     pub fn total(&self) -> SVector<f64, P> {
         self.coupling + self.damping + self.stiffness + self.gravity

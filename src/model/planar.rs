@@ -543,12 +543,13 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         coupling: SVector<f64, P>,
         gravity: SVector<f64, P>,
     ) -> BaseBias<P> {
-        BaseBias {
+        BaseBias::on_springs(
             coupling,
-            damping: self.base.damping * s.xbd,
-            stiffness: self.base.stiffness * (s.xb - self.spring_rest),
             gravity,
-        }
+            (&self.base.stiffness, &self.base.damping),
+            &self.spring_rest,
+            (&s.xb, &s.xbd),
+        )
     }
 
     /// Velocity-product (Coriolis and centripetal) generalized forces.
