@@ -17,6 +17,12 @@
 //! `v = −K z` with `K` from the CARE (`crate::control::riccati::lqr`); `η̇` is taken as the
 //! measured `ẋ_b` (the manifold's rate neglected, as the linearization about a fixed
 //! reference neglects it).
+//!
+//! The discrete variant ([`FullStateLqr::discrete`]) designs the same law at the loop's
+//! sample time `T`: the linear model is discretized with the command held over the sample
+//! (zero-order hold, `Φ = e^{AT}`, `Γ = ∫₀ᵀ e^{As} ds B`) and the gain comes from the DARE
+//! with the same `Q`, `R` (a sum over samples of the continuous integrand, so that the
+//! discrete gain tends to the continuous one as `T → 0`).
 
 use super::{ControlOutput, Controller, Measurement, Reference, check_state};
 use crate::error::{ControlError, ParameterError, check};
@@ -94,6 +100,8 @@ pub struct FullStateLqr<M, const N: usize, const P: usize> {
     /// The controller's model of the plant.
     pub model: M,
     weights: FullStateWeights,
+    /// `Some(T)`: the gain is the discrete LQR's at sample time `T` (s).
+    sample_time: Option<f64>,
     scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
 }
 
@@ -104,7 +112,40 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
         Ok(Self {
             model,
             weights,
+            sample_time: None,
             scheduled: None,
+        })
+    }
+
+    /// The discrete LQR at the loop's sample time `sample_time` (s): the gain minimizes the
+    /// sampled cost on the zero-order-hold discretization of the linear model (module docs).
+    /// Errors name a bad weight or a non-positive sample time.
+    pub fn discrete(
+        model: M,
+        weights: FullStateWeights,
+        sample_time: f64,
+    ) -> Result<Self, ParameterError> {
+        check::positive("FullStateLqr::discrete sample_time (s)", sample_time)?;
+        let mut c = Self::new(model, weights)?;
+        c.sample_time = Some(sample_time);
+        Ok(c)
+    }
+
+    /// The sample time of a discrete design (`None` for the continuous one).
+    pub fn sample_time(&self) -> Option<f64> {
+        self.sample_time
+    }
+
+    /// The zero-order-hold discretization `(Φ, Γ)` of [`linear_model`](Self::linear_model)
+    /// about `q_d` over `sample_time` (s).
+    pub fn discrete_model(
+        &self,
+        q_d: &SVector<f64, N>,
+        sample_time: f64,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), ControlError> {
+        let (a, b) = self.linear_model(q_d)?;
+        crate::linalg::zoh(&a, &b, sample_time).map_err(|_| ControlError::Singular {
+            what: "zero-order-hold discretization of the linear model",
         })
     }
 
@@ -148,10 +189,14 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
         Ok((a, b))
     }
 
-    /// The LQR gain about posture `q_d`. Errors with [`ControlError::Singular`] if the
-    /// CARE has no stabilizing solution (an undamped base where `H̄^a` vanishes).
+    /// The LQR gain about posture `q_d` (from the CARE, or the DARE for a discrete design).
+    /// Errors with [`ControlError::Singular`] if the Riccati equation has no stabilizing
+    /// solution (an undamped base where `H̄^a` vanishes).
     pub fn gain_at(&self, q_d: &SVector<f64, N>) -> Result<FullStateGain<N, P>, ControlError> {
-        let (a, b) = self.linear_model(q_d)?;
+        let (a, b) = match self.sample_time {
+            None => self.linear_model(q_d)?,
+            Some(t) => self.discrete_model(q_d, t)?,
+        };
         let w = &self.weights;
         let n = 2 * (N + P);
         let q = DMatrix::from_fn(n, n, |i, j| {
@@ -168,7 +213,11 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
             }
         });
         let r = DMatrix::identity(N, N) * w.input;
-        let (k, _) = super::riccati::lqr(&a, &b, &q, &r).map_err(|_| ControlError::Singular {
+        let solved = match self.sample_time {
+            None => super::riccati::lqr(&a, &b, &q, &r),
+            Some(_) => super::riccati::dlqr(&a, &b, &q, &r),
+        };
+        let (k, _) = solved.map_err(|_| ControlError::Singular {
             what: "full-state LQR Riccati equation (no stabilizing solution)",
         })?;
         ControlError::check_finite("full-state LQR gain", k.iter())?;
