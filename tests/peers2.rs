@@ -144,3 +144,227 @@ fn controller_steps_allocate_nothing_after_the_first() {
     });
     assert_eq!(n, 0);
 }
+
+mod redundant_arm {
+    use basedamp::experiments::RedundantArm;
+    use basedamp::model::{BaseManipulator, State};
+    use nalgebra::{SVector, Vector2, Vector3};
+
+    #[test]
+    fn the_three_link_arm_is_table1_plus_a_link() {
+        let arm = RedundantArm::default();
+        let plant = arm.build().unwrap();
+        assert!((arm.reach() - 0.40).abs() < 1e-15);
+        let tip = plant.tip(&State::at_rest(Vector3::zeros(), SVector::zeros()));
+        assert!((tip.position - Vector2::new(0.40, 0.0)).norm() < 1e-15);
+        // M_bb is the base plus the whole arm; the base rests at zero hanging.
+        let m = plant.mass_blocks(&Vector3::new(0.3, 0.2, 0.1), &SVector::zeros());
+        assert!((m.m_bb[(0, 0)] - (3.027 + 0.3872 + 0.1194 + 0.05)).abs() < 1e-12);
+        // Horizontal arm: the shoulder holds every mass at its lever.
+        let g = plant
+            .bias(&State::at_rest(Vector3::zeros(), SVector::zeros()))
+            .arm
+            .gravity;
+        let want = 9.81 * (0.3872 * 0.155 + 0.1194 * 0.30 + 0.05 * 0.40);
+        assert!((g[0] - want).abs() < 1e-12, "{} vs {want}", g[0]);
+        assert!((g[2] - 9.81 * 0.05 * 0.10).abs() < 1e-12);
+        // The 30 cm circle: every point on it has a self-motion with a vertical COM range.
+        for k in 0..8 {
+            let a = k as f64 * std::f64::consts::FRAC_PI_4;
+            let p = 0.3 * Vector2::new(a.cos(), a.sin());
+            let (q, (lo, hi)) = arm.mid_range_posture(p, 1.0).unwrap();
+            let got = plant.tip(&State::at_rest(q, SVector::zeros())).position;
+            assert!((got - p).norm() < 1e-12, "{}", (got - p).norm());
+            assert!(hi - lo > 0.02, "COM range {} m at angle {a}", hi - lo);
+        }
+        assert!(arm.mid_range_posture(Vector2::new(0.5, 0.0), 1.0).is_err());
+    }
+}
+
+mod rns {
+    use basedamp::control::{
+        Controller, NullSpaceDamping, ReactionNullSpace, RnsOptions, tip_jacobian,
+    };
+    use basedamp::experiments::metrics::{normalized_tip_error, rms};
+    use basedamp::experiments::{HoldExperiment, HoldMetrics, JointSweep, RedundantArm};
+    use basedamp::model::State;
+    use basedamp::sim::{LoopOptions, Rk4Stepper, Sample, Testbed, simulate};
+    use nalgebra::{SVector, Vector2, Vector3};
+
+    #[test]
+    fn the_pole_placement_gains_give_the_asked_poles() {
+        let d = NullSpaceDamping {
+            base_zeta: 0.4,
+            base_omega: Some(15.0),
+            return_omega: 3.0,
+            return_zeta: 0.8,
+        };
+        let (m, c, k) = (3.58, 2.1, 800.0);
+        let [k1, k2, k3, k4] = d.gains(m, c, k);
+        // The closed loop of module docs, as a first-order system on (η, η̇, σ, σ̇).
+        let a = nalgebra::Matrix4::new(
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            -k / m + k1 / m,
+            -c / m + k2 / m,
+            k3 / m,
+            k4 / m,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+            -k1,
+            -k2,
+            -k3,
+            -k4,
+        );
+        let mut got: Vec<f64> = a.complex_eigenvalues().iter().map(|l| l.norm()).collect();
+        got.sort_by(f64::total_cmp);
+        for (g, w) in got.iter().zip([3.0, 3.0, 15.0, 15.0]) {
+            assert!((g - w).abs() < 1e-6 * w, "{got:?}");
+        }
+        let re: f64 = a.complex_eigenvalues().iter().map(|l| l.re).sum();
+        assert!((re + (2.0 * 0.4 * 15.0 + 2.0 * 0.8 * 3.0)).abs() < 1e-8);
+    }
+
+    #[test]
+    fn the_generalized_jacobian_predicts_the_world_tip_acceleration() {
+        let plant = RedundantArm::default().build().unwrap();
+        let c = ReactionNullSpace::new(plant.clone(), RnsOptions::default()).unwrap();
+        let s = State::at_rest(Vector3::new(0.2, 0.9, -0.6), SVector::<f64, 1>::new(0.003));
+        let js = c.generalized_jacobian(&s);
+        let j = tip_jacobian(&plant, &s.q, &s.xb);
+        // Differs from J by the base's reaction, in y only.
+        assert!((js.row(0) - j.row(0)).norm() < 1e-15);
+        assert!((js.row(1) - j.row(1)).norm() > 1e-3);
+        assert!(
+            ReactionNullSpace::new(
+                plant,
+                RnsOptions {
+                    task_omega: 0.0,
+                    ..RnsOptions::default()
+                }
+            )
+            .is_err()
+        );
+    }
+
+    fn hold(base_start: f64, options: RnsOptions) -> (HoldMetrics, Vec<Sample<3, 1>>) {
+        let h = HoldExperiment::new(RedundantArm::default(), base_start).unwrap();
+        let plant = h.arm.build().unwrap();
+        let mut c = ReactionNullSpace::new(plant.clone(), options).unwrap();
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 4.0,
+            ..LoopOptions::default()
+        });
+        let run = h.run(&plant, Rk4Stepper, &mut c, &testbed).unwrap();
+        (h.metrics(&run), run)
+    }
+
+    #[test]
+    fn on_the_hold_it_damps_the_base_and_keeps_the_tip() {
+        for sign in [1.0, -1.0] {
+            let x0 = 5e-3 * sign;
+            let (off, _) = hold(x0, RnsOptions::default().without_base_damping());
+            let (on, run) = hold(x0, RnsOptions::default());
+            let cut = 1.0 - on.base_rms / off.base_rms;
+            let q_spread = run
+                .iter()
+                .map(|s| (s.state.q - run[0].state.q).amax())
+                .fold(0.0, f64::max);
+            eprintln!(
+                "x_b(0) = {x0:+.3}: base rms {:.3e} → {:.3e} m ({:.1}% lower); amplitude after 1 s {:.3} → {:.3}; tip max {:.2e} → {:.2e} m; peak τ {:.3} → {:.3} N m ({:.2}×); rms τ {:.3} → {:.3}; joint excursion {q_spread:.3} rad",
+                off.base_rms,
+                on.base_rms,
+                100.0 * cut,
+                off.amplitude_after_1s,
+                on.amplitude_after_1s,
+                off.tip_error_max,
+                on.tip_error_max,
+                off.peak_torque,
+                on.peak_torque,
+                on.peak_torque / off.peak_torque,
+                off.rms_torque,
+                on.rms_torque,
+            );
+            assert!(cut >= 0.55, "cut {cut}");
+            assert!(on.amplitude_after_1s < 0.1, "{}", on.amplitude_after_1s);
+            assert!(on.tip_error_max < 1e-4, "{}", on.tip_error_max);
+            assert!(on.peak_torque <= 1.5 * off.peak_torque);
+            // The self-motion came back: the arm's centre of mass ends where it started
+            // (relative to the base), at rest.
+            let plant = RedundantArm::default().build().unwrap();
+            let last = run.last().unwrap();
+            let com = |s: &Sample<3, 1>| {
+                let p = plant.com_positions(&s.state.q, &SVector::zeros());
+                let m = [0.3872, 0.1194, 0.05];
+                (0..3).map(|i| m[i] * p[i].y).sum::<f64>() / m.iter().sum::<f64>()
+            };
+            let back = (com(last) - com(&run[0])).abs();
+            eprintln!("  COM height, end − start: {back:.2e} m");
+            assert!(
+                back < 1e-3 && last.state.qd.amax() < 0.02,
+                "{back} m, {}",
+                last.state.qd
+            );
+        }
+    }
+
+    #[test]
+    fn on_the_circle_the_world_tip_is_within_1e_3_of_the_radius() {
+        let arm = RedundantArm::default();
+        let plant = arm.build().unwrap();
+        let (start, _) = arm.mid_range_posture(Vector2::new(0.3, 0.0), 1.0).unwrap();
+        let traj = JointSweep {
+            start,
+            sweep: std::f64::consts::TAU,
+            duration: 3.0,
+        };
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 4.0,
+            ..LoopOptions::default()
+        });
+        let x0 = State::at_rest(start, SVector::zeros());
+        let run = |o: RnsOptions| {
+            let mut c = ReactionNullSpace::new(plant.clone(), o).unwrap();
+            simulate(&plant, &mut Rk4Stepper, &mut c, &traj, x0, &testbed).unwrap()
+        };
+        let off = run(RnsOptions::default().without_base_damping());
+        let on = run(RnsOptions::default());
+        let b = |r: &[Sample<3, 1>]| rms(r.iter().map(|s| s.state.xb[0]));
+        let (e_off, e_on) = (
+            normalized_tip_error(&off, 0.3),
+            normalized_tip_error(&on, 0.3),
+        );
+        eprintln!(
+            "3-link circle: tip error/radius {e_off:.3e} (no base damping) → {e_on:.3e} (RNS); base rms {:.3e} → {:.3e} m",
+            b(&off),
+            b(&on)
+        );
+        assert!(e_on <= 1e-3);
+        assert!(b(&on) <= 1.1 * b(&off));
+    }
+
+    #[test]
+    fn its_step_allocates_nothing_after_the_first() {
+        let plant = RedundantArm::default().build().unwrap();
+        let mut c = ReactionNullSpace::new(plant, RnsOptions::default()).unwrap();
+        let s = State {
+            q: Vector3::new(0.3, 0.8, -0.5),
+            xb: SVector::<f64, 1>::new(0.004),
+            qd: Vector3::new(0.1, -0.2, 0.3),
+            xbd: SVector::<f64, 1>::new(0.05),
+        };
+        let m = basedamp::control::Measurement::exact(&s);
+        let r = basedamp::control::Reference::hold(Vector3::new(0.3, 0.8, -0.5));
+        c.control(0.0, &m, &r).unwrap();
+        let n = super::allocations_in(|| {
+            for k in 1..4 {
+                c.control(k as f64 * 1e-3, &m, &r).unwrap();
+            }
+        });
+        assert_eq!(n, 0);
+    }
+}

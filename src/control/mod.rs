@@ -8,6 +8,7 @@ mod estimate;
 mod lqr;
 mod pd;
 pub mod riccati;
+mod rns;
 mod shaping;
 mod stabilizer;
 mod world;
@@ -21,6 +22,7 @@ pub use estimate::{
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
 pub use riccati::RiccatiError;
+pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions};
 pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};

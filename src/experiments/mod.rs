@@ -4,9 +4,11 @@
 pub mod metrics;
 pub mod output;
 pub mod paper;
+pub mod redundant;
 pub mod trajectory;
 
 pub use paper::{BaseRate, JointFriction, PaperExperiment, Report, Rocking, Structure};
+pub use redundant::{HoldExperiment, HoldMetrics, RedundantArm, SelfMotionPoint};
 pub use trajectory::{JointSweep, StepPulse};
 
 use crate::control::EstimatorError;
