@@ -1,0 +1,680 @@
+//! The paper's controller beside the ones a control engineer would pick instead, on the
+//! same plant, in the same run, on the same measures (issue 15): the step (2-link), the
+//! circle (2-link and the 3-link variant), and the hold of the redundant arm.
+//!
+//! `cargo run --release --example compare [-- --testbed] [--out DIR]` (a few seconds).
+//! Prints one table and writes `pareto.svg` (or `pareto_testbed.svg`): the step's base
+//! reduction against link 2's tracking error, each family swept over its tuning. Every
+//! controller tracks with the same PD (8 rad/s, critically damped) rather than the
+//! trained fuzzy controllers, so that the families differ only in how they treat the base.
+
+use basedamp::analysis::fast_subsystem_modes;
+use basedamp::control::{
+    AddOnController, CompositeController, Controller, DampedLeastSquares, Estimated,
+    FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd, ReactionNullSpace,
+    Reference, RnsOptions, ShapedTrajectory, Shaper, ShaperKind, Stabilizer, WorldTipTracking,
+};
+use basedamp::experiments::metrics::{
+    base_peak, normalized_base_rms, normalized_tip_error, overshoot, rms, steady_state_error,
+};
+use basedamp::experiments::output::{Panel, Series, svg};
+use basedamp::experiments::{
+    BaseRate, HoldExperiment, JointSweep, PaperExperiment, RedundantArm, StepPulse,
+};
+use basedamp::model::State;
+use basedamp::sim::{
+    Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, Trajectory, simulate,
+};
+use nalgebra::{SVector, Vector2};
+use std::error::Error;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+type Res<T> = Result<T, Box<dyn Error>>;
+
+/// The loop: the ideal one or the test-bed preset's actuators, sensors, friction and
+/// base-rate source.
+struct Setting {
+    e: PaperExperiment,
+}
+
+impl Setting {
+    fn testbed<const N: usize>(&self, duration: f64) -> Testbed<N, 1> {
+        let a = &self.e.actuators;
+        Testbed {
+            timing: LoopOptions {
+                duration,
+                ..self.e.timing
+            },
+            excitation: self.e.excitation.clone(),
+            actuators: Actuators {
+                lag: SVector::repeat(a.lag[0]),
+                delay: a.delay,
+                torque_limit: SVector::repeat(a.torque_limit[0]),
+                rate_limit: SVector::repeat(a.rate_limit[0]),
+            },
+            sensors: self.e.sensors,
+        }
+    }
+
+    /// `c` fed by the setting's base-rate source.
+    fn wrap<'a, const N: usize>(
+        &self,
+        c: &'a mut dyn Controller<N, 1>,
+    ) -> Res<Box<dyn Controller<N, 1> + 'a>> {
+        Ok(match self.e.base_rate {
+            BaseRate::Measured => Box::new(c),
+            BaseRate::FilteredDifference { cutoff } => {
+                Box::new(Estimated::new(c, FilteredDifference::new(cutoff)?))
+            }
+            BaseRate::Kalman { .. } => return Err("compare: the Kalman rate is not wired".into()),
+        })
+    }
+
+    fn run2(
+        &self,
+        c: &mut dyn Controller<2, 1>,
+        traj: &dyn Trajectory<2>,
+        duration: f64,
+    ) -> Res<Vec<Sample<2, 1>>> {
+        let x0 = State::at_rest(traj.at(0.0).q, SVector::zeros());
+        let testbed = self.testbed::<2>(duration);
+        let mut c = self.wrap(c)?;
+        Ok(if self.e.friction.is_some() {
+            let truth = self.e.truth_chain()?;
+            simulate(&truth, &mut Rk4Stepper, &mut *c, traj, x0, &testbed)?
+        } else {
+            let truth = self.e.build_plant()?;
+            simulate(&truth, &mut CarriedTrigRk4, &mut *c, traj, x0, &testbed)?
+        })
+    }
+
+    fn arm3(&self) -> Res<basedamp::model::PlanarArmOnBase<3, 1>> {
+        let arm = RedundantArm::default();
+        Ok(match self.e.friction {
+            Some(f) => arm.build_with_friction(f.viscous, f.coulomb, f.sharpness)?,
+            None => arm.build()?,
+        })
+    }
+
+    fn run3(
+        &self,
+        c: &mut dyn Controller<3, 1>,
+        traj: &dyn Trajectory<3>,
+        x0: State<3, 1>,
+        duration: f64,
+    ) -> Res<Vec<Sample<3, 1>>> {
+        let truth = self.arm3()?;
+        let testbed = self.testbed::<3>(duration);
+        let mut c = self.wrap(c)?;
+        Ok(simulate(
+            &truth,
+            &mut Rk4Stepper,
+            &mut *c,
+            traj,
+            x0,
+            &testbed,
+        )?)
+    }
+
+    /// Rough in-run cost of one step (ns): the best of 5 repetitions of 2000 calls at a
+    /// representative sample of the controller's own run.
+    fn step_ns<const N: usize>(
+        &self,
+        c: &mut dyn Controller<N, 1>,
+        at: &Sample<N, 1>,
+        reference: &Reference<N>,
+    ) -> Res<f64> {
+        let mut c = self.wrap(c)?;
+        let m = Measurement::exact(&at.state);
+        c.control(at.t, &m, reference)?;
+        let mut best = f64::INFINITY;
+        for rep in 0..5 {
+            let start = Instant::now();
+            for k in 0..2000 {
+                let t = at.t + (rep * 2000 + k + 1) as f64 * 1e-3;
+                std::hint::black_box(c.control(t, &m, reference)?);
+            }
+            best = best.min(start.elapsed().as_nanos() as f64 / 2000.0);
+        }
+        Ok(best)
+    }
+}
+
+/// One row of the table; NaN where a measure does not apply.
+struct Row {
+    experiment: &'static str,
+    name: String,
+    base_reduction: f64,
+    residual_75: f64,
+    residual_50: f64,
+    link2_ss: f64,
+    link1_overshoot: f64,
+    tip: f64,
+    peak_tau: f64,
+    rms_tau: f64,
+    ns: f64,
+}
+
+/// RMS over every switch's window `[s + from, s + 1]` of `x_b` minus the window's mean.
+fn residual<const N: usize>(run: &[Sample<N, 1>], switches: &[f64], from: f64) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for s in switches {
+        let w: Vec<f64> = run
+            .iter()
+            .filter(|x| x.t >= s + from - 1e-9 && x.t <= s + 1.0 - 1e-9)
+            .map(|x| x.state.xb[0])
+            .collect();
+        if w.is_empty() {
+            continue;
+        }
+        let mean = w.iter().sum::<f64>() / w.len() as f64;
+        sum += w.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>();
+        n += w.len();
+    }
+    (sum / n.max(1) as f64).sqrt()
+}
+
+fn torques<const N: usize>(run: &[Sample<N, 1>]) -> (f64, f64) {
+    (
+        run.iter().map(|s| s.tau.amax()).fold(0.0, f64::max),
+        rms(run.iter().map(|s| s.tau.norm())),
+    )
+}
+
+/// Link 2's RMS error against the unshaped step over the run (a shaper's delay counts).
+fn link2_vs_step(run: &[Sample<2, 1>], step: &StepPulse<2>) -> f64 {
+    rms(run.iter().map(|s| step.at(s.t).q[1] - s.state.q[1]))
+}
+
+const STEP_T: f64 = 10.0;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("compare: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Res<()> {
+    let mut e = PaperExperiment::default();
+    let mut testbed = false;
+    let mut out = PathBuf::from("out").join("compare");
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--testbed" => {
+                e = e.with_testbed();
+                testbed = true;
+            }
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
+            "-h" | "--help" => {
+                println!("compare [--testbed] [--out DIR]");
+                return Ok(());
+            }
+            other => return Err(format!("unknown option {other:?}").into()),
+        }
+    }
+    e.validate()?;
+    let setting = Setting { e };
+    let cpu = Instant::now();
+    let model = setting.e.build_model()?;
+    let pd = || Pd::from_poles(8.0, 1.0);
+    let stab = |z: f64| Stabilizer {
+        relative_rate: true,
+        ..Stabilizer::damping(z)
+    };
+    let dt = 1.0 / setting.e.timing.sample_rate;
+    let mut rows: Vec<Row> = Vec::new();
+    let radius = setting.e.plant.a1 + setting.e.plant.a2;
+
+    // ---- step (2-link) ----
+    let step = StepPulse::paper(SVector::<f64, 2>::zeros());
+    let switches = step.switch_times(STEP_T);
+    let modes = fast_subsystem_modes(&model, &Vector2::new(1.0, 1.0))?;
+    let (w, z) = (modes[0].natural_frequency, modes[0].damping_ratio);
+    let zvd = Shaper::design(ShaperKind::Zvd, w, z)?;
+    let shaped = |kind: ShaperKind| -> Res<ShapedTrajectory<StepPulse<2>, 2>> {
+        Ok(ShapedTrajectory::new(
+            step,
+            Shaper::design(kind, w, z)?,
+            SVector::zeros(),
+        ))
+    };
+    let zvd_traj = ShapedTrajectory::new(step, zvd, SVector::zeros());
+    let lqr_w = FullStateWeights::new(8.0, 1e8, 1e5)?;
+    type Make<'a> = Box<dyn Fn() -> Res<Box<dyn Controller<2, 1> + 'a>> + 'a>;
+    let m = &model;
+    let step_set: Vec<(&str, Make, &dyn Trajectory<2>)> = vec![
+        (
+            "no damping",
+            Box::new(move || {
+                Ok(Box::new(CompositeController::new(
+                    m,
+                    pd(),
+                    Stabilizer::off(),
+                )))
+            }),
+            &step,
+        ),
+        (
+            "composite, stabilizer ζ 0.3",
+            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
+            &step,
+        ),
+        (
+            "add-on, stabilizer ζ 0.3",
+            Box::new(move || {
+                Ok(Box::new(AddOnController {
+                    model: m,
+                    tracking: pd(),
+                    stabilizer: stab(0.3),
+                }))
+            }),
+            &step,
+        ),
+        (
+            "ZVD shaper alone",
+            Box::new(move || {
+                Ok(Box::new(CompositeController::new(
+                    m,
+                    pd(),
+                    Stabilizer::off(),
+                )))
+            }),
+            &zvd_traj,
+        ),
+        (
+            "ZVD shaper + stabilizer ζ 0.3",
+            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
+            &zvd_traj,
+        ),
+        (
+            "full-state LQR (CARE)",
+            Box::new(move || Ok(Box::new(FullStateLqr::new(m, lqr_w)?))),
+            &step,
+        ),
+        (
+            "full-state LQR (DARE, at the sample rate)",
+            Box::new(move || Ok(Box::new(FullStateLqr::discrete(m, lqr_w, dt)?))),
+            &step,
+        ),
+    ];
+    let mut step_runs = Vec::new();
+    for (name, make, traj) in &step_set {
+        let run = setting.run2(&mut *make()?, *traj, STEP_T)?;
+        let at = run[1500];
+        let ns = setting.step_ns(&mut *make()?, &at, &traj.at(at.t))?;
+        step_runs.push((*name, run, ns));
+    }
+    let peak = base_peak(&step_runs[0].1, 0);
+    let none_rms = normalized_base_rms(&step_runs[0].1, 0, peak);
+    for (name, run, ns) in &step_runs {
+        let (pk, rt) = torques(run);
+        rows.push(Row {
+            experiment: "step",
+            name: name.to_string(),
+            base_reduction: 100.0 * (1.0 - normalized_base_rms(run, 0, peak) / none_rms),
+            residual_75: residual(run, &switches, 0.75),
+            residual_50: residual(run, &switches, 0.5),
+            link2_ss: steady_state_error(run, 1, (5.0, 8.0), &switches, 0.5),
+            link1_overshoot: overshoot(run, 0, &switches),
+            tip: normalized_tip_error(run, radius),
+            peak_tau: pk,
+            rms_tau: rt,
+            ns: *ns,
+        });
+    }
+    let zvd_cut = 1.0 - rows[3].residual_75 / rows[0].residual_75;
+
+    // ---- circle (2-link) ----
+    let sweep = JointSweep {
+        start: Vector2::zeros(),
+        sweep: std::f64::consts::TAU,
+        duration: 3.0,
+    };
+    let circle_set: Vec<(&str, Make)> = vec![
+        (
+            "joint space, no damping",
+            Box::new(move || {
+                Ok(Box::new(CompositeController::new(
+                    m,
+                    pd(),
+                    Stabilizer::off(),
+                )))
+            }),
+        ),
+        (
+            "joint space, stabilizer ζ 0.3",
+            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
+        ),
+        (
+            "world-frame tip tracking (DLS)",
+            Box::new(move || {
+                Ok(Box::new(WorldTipTracking::new(
+                    m,
+                    pd(),
+                    Stabilizer::off(),
+                    DampedLeastSquares::default(),
+                )?))
+            }),
+        ),
+    ];
+    let mut circle_base = 0.0;
+    let mut circle_tips = Vec::new();
+    for (k, (name, make)) in circle_set.iter().enumerate() {
+        let run = setting.run2(&mut *make()?, &sweep, 4.0)?;
+        let at = run[1500];
+        let ns = setting.step_ns(&mut *make()?, &at, &sweep.at(at.t))?;
+        let b = rms(run.iter().map(|s| s.state.xb[0]));
+        if k == 0 {
+            circle_base = b;
+        }
+        let (pk, rt) = torques(&run);
+        let tip = normalized_tip_error(&run, radius);
+        circle_tips.push(tip);
+        rows.push(Row {
+            experiment: "circle 2-link",
+            name: name.to_string(),
+            base_reduction: 100.0 * (1.0 - b / circle_base),
+            residual_75: f64::NAN,
+            residual_50: f64::NAN,
+            link2_ss: f64::NAN,
+            link1_overshoot: f64::NAN,
+            tip,
+            peak_tau: pk,
+            rms_tau: rt,
+            ns,
+        });
+    }
+
+    // ---- circle (3-link) and hold ----
+    let arm = RedundantArm::default();
+    let model3 = arm.build()?;
+    let m3 = &model3;
+    // The 3-link circle has the 2-link one's radius, from a bent, mid-range posture.
+    let (start3, _) = arm.mid_range_posture(Vector2::new(radius, 0.0), 1.0)?;
+    let sweep3 = JointSweep {
+        start: start3,
+        sweep: std::f64::consts::TAU,
+        duration: 3.0,
+    };
+    type Make3<'a> = Box<dyn Fn() -> Res<Box<dyn Controller<3, 1> + 'a>> + 'a>;
+    let rns_set: Vec<(&str, Make3)> = vec![
+        (
+            "world frame, no base damping (posture null space)",
+            Box::new(move || {
+                Ok(Box::new(ReactionNullSpace::new(
+                    m3,
+                    RnsOptions::default().without_base_damping(),
+                )?))
+            }),
+        ),
+        (
+            "reaction null space",
+            Box::new(move || Ok(Box::new(ReactionNullSpace::new(m3, RnsOptions::default())?))),
+        ),
+    ];
+    let mut circle3 = Vec::new();
+    let mut base3 = 0.0;
+    for (k, (name, make)) in rns_set.iter().enumerate() {
+        let x0 = State::at_rest(start3, SVector::zeros());
+        let run = setting.run3(&mut *make()?, &sweep3, x0, 4.0)?;
+        let at = run[1500];
+        let ns = setting.step_ns(&mut *make()?, &at, &sweep3.at(at.t))?;
+        let b = rms(run.iter().map(|s| s.state.xb[0]));
+        if k == 0 {
+            base3 = b;
+        }
+        let (pk, rt) = torques(&run);
+        let tip = normalized_tip_error(&run, radius);
+        circle3.push((tip, b));
+        rows.push(Row {
+            experiment: "circle 3-link",
+            name: name.to_string(),
+            base_reduction: 100.0 * (1.0 - b / base3),
+            residual_75: f64::NAN,
+            residual_50: f64::NAN,
+            link2_ss: f64::NAN,
+            link1_overshoot: f64::NAN,
+            tip,
+            peak_tau: pk,
+            rms_tau: rt,
+            ns,
+        });
+    }
+    let mut holds = Vec::new();
+    for sign in [1.0, -1.0] {
+        let h = HoldExperiment::new(arm, 5e-3 * sign)?;
+        let x0 = h.initial_state()?;
+        let mut base_off = 0.0;
+        for (k, (name, make)) in rns_set.iter().enumerate() {
+            let run = setting.run3(&mut *make()?, &h.reference(), x0, 4.0)?;
+            let metrics = h.metrics(&run);
+            let at = run[500];
+            let ns = setting.step_ns(&mut *make()?, &at, &h.reference())?;
+            if k == 0 {
+                base_off = metrics.base_rms;
+            }
+            holds.push((sign, k, metrics));
+            rows.push(Row {
+                experiment: if sign > 0.0 {
+                    "hold +5 mm"
+                } else {
+                    "hold −5 mm"
+                },
+                name: name.to_string(),
+                base_reduction: 100.0 * (1.0 - metrics.base_rms / base_off),
+                residual_75: f64::NAN,
+                residual_50: f64::NAN,
+                link2_ss: f64::NAN,
+                link1_overshoot: f64::NAN,
+                tip: metrics.tip_error_max / radius,
+                peak_tau: metrics.peak_torque,
+                rms_tau: metrics.rms_torque,
+                ns,
+            });
+        }
+    }
+
+    // ---- the table ----
+    let loop_name = if testbed {
+        "test-bed preset (10 ms lag + 1-sample delay, joint friction, base rate from the filtered difference of a 0.1 mm sensor, 4096-count encoders)"
+    } else {
+        "ideal loop (1 kHz, exact measurements)"
+    };
+    println!("compare: {loop_name}; every controller tracks with PD 8 rad/s, ζ 1");
+    println!(
+        "{:<14} {:<44} {:>8} {:>10} {:>10} {:>10} {:>7} {:>9} {:>7} {:>7} {:>7}",
+        "experiment",
+        "controller",
+        "base red",
+        "resid .75-1",
+        "resid .5-1",
+        "link-2 ess",
+        "l1 os %",
+        "tip /r",
+        "τ peak",
+        "τ rms",
+        "ns/step"
+    );
+    let f = |v: f64, p: usize| {
+        if v.is_nan() {
+            "—".to_string()
+        } else {
+            format!("{v:.p$e}")
+        }
+    };
+    for r in &rows {
+        println!(
+            "{:<14} {:<44} {:>7.1}% {:>10} {:>10} {:>10} {:>7} {:>9} {:>7.3} {:>7.3} {:>7.0}",
+            r.experiment,
+            r.name,
+            r.base_reduction,
+            f(r.residual_75, 2),
+            f(r.residual_50, 2),
+            f(r.link2_ss, 2),
+            if r.link1_overshoot.is_nan() {
+                "—".to_string()
+            } else {
+                format!("{:.1}", r.link1_overshoot)
+            },
+            f(r.tip, 2),
+            r.peak_tau,
+            r.rms_tau,
+            r.ns
+        );
+    }
+    println!(
+        "base red: normalized-rms base reduction against the experiment's first row (step, circle: rms of x_b over the run; hold: rms over 4 s)"
+    );
+    println!(
+        "resid: rms of x_b about its window mean, 0.75–1 s and 0.5–1 s after each switch (m); link-2 ess: 5–8 s, 0.5 s after each switch (rad)"
+    );
+    println!(
+        "tip /r: rms world-frame tip error over the circle's radius (hold: the largest tip error over 0.3 m); τ in N m"
+    );
+    println!(
+        "ns/step: a rough in-run timing (best of 5 × 2000 calls at one sample of the controller's own run, estimator included on the test bed); the criterion benches are the reference"
+    );
+    println!(
+        "ZVD shaper: delay {:.4} s, residual 0.75–1 s after each switch {:.1}% lower than unshaped",
+        zvd.delay(),
+        100.0 * zvd_cut
+    );
+    println!(
+        "circle, 2-link: world-frame tip error {:.3}× the joint-space controller's",
+        circle_tips[2] / circle_tips[0]
+    );
+    println!(
+        "circle, 3-link: RNS tip error {:.2e} of the radius, base rms {:+.1}% against no base damping",
+        circle3[1].0,
+        100.0 * (circle3[1].1 / circle3[0].1 - 1.0)
+    );
+    for (sign, k, h) in &holds {
+        if *k == 1 {
+            println!(
+                "hold {:+} mm, RNS: base amplitude after 1 s {:.1}% of the start, largest tip error {:.2e} m",
+                5.0 * sign,
+                100.0 * h.amplitude_after_1s,
+                h.tip_error_max
+            );
+        }
+    }
+    println!(
+        "hold, no base damping: base amplitude after 1 s {:.1}% of the start",
+        100.0 * holds[0].2.amplitude_after_1s
+    );
+
+    // ---- Pareto sweep on the step ----
+    let point = |run: &[Sample<2, 1>]| {
+        (
+            link2_vs_step(run, &step),
+            100.0 * (1.0 - normalized_base_rms(run, 0, peak) / none_rms),
+        )
+    };
+    println!(
+        "Pareto (step): (x, y) = (link-2 rms error against the unshaped step over 10 s (rad), base reduction (%))"
+    );
+    // A tuning whose loop diverges is reported and left off the figure.
+    let sweep_point =
+        |label: String, c: &mut dyn Controller<2, 1>, traj: &dyn Trajectory<2>| match setting
+            .run2(c, traj, STEP_T)
+        {
+            Ok(run) => {
+                let p = point(&run);
+                println!("  {label:<36} ({:.4}, {:.1})", p.0, p.1);
+                Some(p)
+            }
+            Err(err) => {
+                println!("  {label}: no point ({err})");
+                None
+            }
+        };
+    let mut stab_pts = Vec::new();
+    for zeta in [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7] {
+        let mut c = CompositeController::new(m, pd(), stab(zeta));
+        stab_pts.extend(sweep_point(format!("stabilizer ζ {zeta}"), &mut c, &step));
+    }
+    let lqr_weights = [(1e5, 0.0), (1e6, 0.0), (1e7, 1e4), (1e8, 1e5), (1e9, 1e6)];
+    let mut lqr_pts = Vec::new();
+    let mut dlqr_pts = Vec::new();
+    for (base, rate) in lqr_weights {
+        let w = FullStateWeights::new(8.0, base, rate)?;
+        let label = format!("LQR base {base:e}, rate {rate:e}");
+        let mut c = FullStateLqr::new(m, w)?;
+        lqr_pts.extend(sweep_point(format!("{label} (CARE)"), &mut c, &step));
+        let mut c = FullStateLqr::discrete(m, w, dt)?;
+        dlqr_pts.extend(sweep_point(format!("{label} (DARE)"), &mut c, &step));
+    }
+    let mut shaper_pts = Vec::new();
+    for kind in [
+        ShaperKind::Zv,
+        ShaperKind::Zvd,
+        ShaperKind::Ei { tolerance: 0.05 },
+    ] {
+        let traj = shaped(kind)?;
+        let mut c = CompositeController::new(m, pd(), Stabilizer::off());
+        shaper_pts.extend(sweep_point(format!("shaper {kind:?}"), &mut c, &traj));
+    }
+    let none_pt = point(&step_runs[0].1);
+    println!(
+        "  {:<36} ({:.4}, {:.1})",
+        "no damping", none_pt.0, none_pt.1
+    );
+    let dominated = lqr_pts
+        .iter()
+        .filter(|(e, r)| stab_pts.iter().any(|(se, sr)| se <= e && sr >= r))
+        .count();
+    println!(
+        "  LQR (CARE) points dominated by a stabilizer point: {dominated} of {}",
+        lqr_pts.len()
+    );
+    let series =
+        |label: &str, color: &'static str, dash: &'static str, pts: &[(f64, f64)]| Series {
+            label: label.to_string(),
+            color,
+            dash,
+            points: pts.to_vec(),
+        };
+    // A lone point is drawn as a short tick.
+    let tick = |(x, y): (f64, f64)| vec![(x * 0.995, y), (x * 1.005, y)];
+    let panel = Panel {
+        title: format!(
+            "step, {}: base reduction against link-2 tracking error",
+            if testbed {
+                "test-bed preset"
+            } else {
+                "ideal loop"
+            }
+        ),
+        x_label: "link-2 rms error vs the unshaped step (rad)".into(),
+        y_label: "base normalized-rms reduction (%)".into(),
+        x_range: None,
+        equal_aspect: false,
+        series: vec![
+            series("no damping", "black", "", &tick(none_pt)),
+            series("stabilizer, ζ 0.1…1", "#1f77b4", "", &stab_pts),
+            series("full-state LQR (CARE)", "#d62728", "", &lqr_pts),
+            series("full-state LQR (DARE)", "#ff9896", "4 3", &dlqr_pts),
+            series("shaper ZV, ZVD, EI", "#2ca02c", "", &shaper_pts),
+        ],
+    };
+    std::fs::create_dir_all(&out)?;
+    let file = out.join(if testbed {
+        "pareto_testbed.svg"
+    } else {
+        "pareto.svg"
+    });
+    std::fs::write(&file, svg(&[panel]))?;
+    println!("wrote {}", file.display());
+    println!(
+        "(the whole comparison took {:.1} s)",
+        cpu.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
