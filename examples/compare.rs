@@ -642,35 +642,52 @@ fn run() -> Res<()> {
             points: pts.to_vec(),
         };
     // A lone point is drawn as a short tick.
-    let tick = |(x, y): (f64, f64)| vec![(x * 0.995, y), (x * 1.005, y)];
-    let panel = Panel {
-        title: format!(
-            "step, {}: base reduction against link-2 tracking error",
+    let tick = |(x, y): (f64, f64)| vec![(x - 1e-4, y), (x + 1e-4, y)];
+    // The excess over the undamped run's link-2 error (which the step itself dominates).
+    let excess = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
+        pts.iter().map(|(x, y)| (x - none_pt.0, *y)).collect()
+    };
+    let all = vec![
+        series("no damping", "black", "", &tick((1e-4, 0.0))),
+        series("stabilizer, ζ 0.05…0.4", "#1f77b4", "", &excess(&stab_pts)),
+        series("full-state LQR (CARE)", "#d62728", "", &excess(&lqr_pts)),
+        series(
+            "full-state LQR (DARE)",
+            "#ff9896",
+            "4 3",
+            &excess(&dlqr_pts),
+        ),
+        series("shaper ZV, ZVD, EI", "#2ca02c", "", &excess(&shaper_pts)),
+    ];
+    let title = |what: &str| {
+        format!(
+            "step, {}: base reduction against link-2 tracking cost{what}",
             if testbed {
                 "test-bed preset"
             } else {
                 "ideal loop"
             }
-        ),
-        x_label: "link-2 rms error vs the unshaped step (rad)".into(),
-        y_label: "base normalized-rms reduction (%)".into(),
-        x_range: None,
-        equal_aspect: false,
-        series: vec![
-            series("no damping", "black", "", &tick(none_pt)),
-            series("stabilizer, ζ 0.1…1", "#1f77b4", "", &stab_pts),
-            series("full-state LQR (CARE)", "#d62728", "", &lqr_pts),
-            series("full-state LQR (DARE)", "#ff9896", "4 3", &dlqr_pts),
-            series("shaper ZV, ZVD, EI", "#2ca02c", "", &shaper_pts),
-        ],
+        )
     };
+    let panel = |what: &str, x_range| Panel {
+        title: title(what),
+        x_label: "link-2 rms error vs the unshaped step, minus the undamped run's (rad)".into(),
+        y_label: "base normalized-rms reduction (%)".into(),
+        x_range,
+        equal_aspect: false,
+        series: all.clone(),
+    };
+    let panels = [
+        panel("", None),
+        panel(" (feedback only)", Some((-0.001, 0.025))),
+    ];
     std::fs::create_dir_all(&out)?;
     let file = out.join(if testbed {
         "pareto_testbed.svg"
     } else {
         "pareto.svg"
     });
-    std::fs::write(&file, svg(&[panel]))?;
+    std::fs::write(&file, svg(&panels))?;
     println!("wrote {}", file.display());
     println!(
         "(the whole comparison took {:.1} s)",
