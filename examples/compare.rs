@@ -78,7 +78,9 @@ impl Setting {
         traj: &dyn Trajectory<2>,
         duration: f64,
     ) -> Res<Vec<Sample<2, 1>>> {
-        let x0 = State::at_rest(traj.at(0.0).q, SVector::zeros());
+        // Both experiments start from the horizontal arm at rest (the step's first pulse
+        // then moves it, as in the paper).
+        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let testbed = self.testbed::<2>(duration);
         let mut c = self.wrap(c)?;
         Ok(if self.e.friction.is_some() {
