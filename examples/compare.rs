@@ -240,6 +240,9 @@ fn run() -> Res<()> {
     let modes = fast_subsystem_modes(&model, &Vector2::new(1.0, 1.0))?;
     let (w, z) = (modes[0].natural_frequency, modes[0].damping_ratio);
     let zvd = Shaper::design(ShaperKind::Zvd, w, z)?;
+    println!(
+        "base mode at the pulse's posture (joints held): ω_n {w:.2} rad/s, ζ {z:.4}; the shapers are designed for it"
+    );
     let shaped = |kind: ShaperKind| -> Res<ShapedTrajectory<StepPulse<2>, 2>> {
         Ok(ShapedTrajectory::new(
             step,
@@ -558,19 +561,19 @@ fn run() -> Res<()> {
         100.0 * (circle3[1].1 / circle3[0].1 - 1.0)
     );
     for (sign, k, h) in &holds {
-        if *k == 1 {
-            println!(
-                "hold {:+} mm, RNS: base amplitude after 1 s {:.1}% of the start, largest tip error {:.2e} m",
-                5.0 * sign,
-                100.0 * h.amplitude_after_1s,
-                h.tip_error_max
-            );
-        }
+        let off = holds
+            .iter()
+            .find(|(s, j, _)| s == sign && *j == 0)
+            .map_or(f64::NAN, |(_, _, m)| m.peak_torque);
+        println!(
+            "hold {:+} mm, {}: base amplitude after 1 s {:.1}% of the start, largest tip error {:.2e} m, peak torque {:.2}× the undamped run's",
+            5.0 * sign,
+            if *k == 1 { "RNS" } else { "no base damping" },
+            100.0 * h.amplitude_after_1s,
+            h.tip_error_max,
+            h.peak_torque / off
+        );
     }
-    println!(
-        "hold, no base damping: base amplitude after 1 s {:.1}% of the start",
-        100.0 * holds[0].2.amplitude_after_1s
-    );
 
     // ---- Pareto sweep on the step ----
     let point = |run: &[Sample<2, 1>]| {
