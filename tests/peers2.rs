@@ -313,6 +313,35 @@ mod rns {
     }
 
     #[test]
+    fn without_the_return_terms_the_arm_drifts_along_its_self_motion() {
+        // The same base pair with the return pair almost at rest: the law is then nearly
+        // damping alone, and the arm's centre of mass is left where the spring's impulse
+        // put it.
+        let com_drift = |return_omega: f64| {
+            let options = RnsOptions {
+                null_space: basedamp::control::NullSpaceLaw::Damping(NullSpaceDamping {
+                    return_omega,
+                    ..NullSpaceDamping::default()
+                }),
+                ..RnsOptions::default()
+            };
+            let (_, run) = hold(5e-3, options);
+            let plant = RedundantArm::default().build().unwrap();
+            let com = |s: &Sample<3, 1>| {
+                let p = plant.com_positions(&s.state.q, &SVector::zeros());
+                let m = [0.3872, 0.1194, 0.05];
+                (0..3).map(|i| m[i] * p[i].y).sum::<f64>() / m.iter().sum::<f64>()
+            };
+            (com(run.last().unwrap()) - com(&run[0])).abs()
+        };
+        let (with, almost_without) = (com_drift(3.0), com_drift(0.05));
+        eprintln!(
+            "COM end − start: return pair 3 rad/s {with:.2e} m, 0.05 rad/s {almost_without:.2e} m"
+        );
+        assert!(almost_without > 5.0 * with, "{almost_without} vs {with}");
+    }
+
+    #[test]
     fn on_the_circle_the_world_tip_is_within_1e_3_of_the_radius() {
         let arm = RedundantArm::default();
         let plant = arm.build().unwrap();
