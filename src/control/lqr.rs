@@ -93,7 +93,8 @@ pub struct FullStateGain<const N: usize, const P: usize> {
 }
 
 /// The full-state LQR controller with the eq. (9) feedforward, rescheduled when the
-/// reference posture changes (the CARE is re-solved only when `q_d` changes bit for bit).
+/// reference posture changes (the Riccati equation is re-solved only when `q_d` changes bit
+/// for bit).
 /// A step that reuses the gain allocates nothing; a re-solve allocates (dense matrices).
 #[derive(Debug, Clone)]
 pub struct FullStateLqr<M, const N: usize, const P: usize> {
