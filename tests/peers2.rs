@@ -397,3 +397,72 @@ mod rns {
         assert_eq!(n, 0);
     }
 }
+
+mod rns_any_n {
+    use basedamp::control::{ReactionNullSpace, Reference, RnsOptions};
+    use basedamp::experiments::RedundantArm;
+    use basedamp::experiments::metrics::rms;
+    use basedamp::model::{BaseOrigin, Link, PlanarArmOnBase, SeedPaper, State};
+    use basedamp::sim::{LoopOptions, Rk4Stepper, Testbed, simulate};
+    use nalgebra::{SVector, Vector2, Vector4};
+
+    #[test]
+    fn it_refuses_an_arm_with_no_null_space() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let e = ReactionNullSpace::new(plant, RnsOptions::default()).unwrap_err();
+        assert_eq!(e.name, "ReactionNullSpace joints N");
+        assert_eq!(e.value, 2.0);
+    }
+
+    #[test]
+    fn a_four_link_arm_damps_its_base_too() {
+        let p = SeedPaper::default();
+        let three = RedundantArm::default().build().unwrap();
+        let links = [
+            Link::point_mass(p.a1, p.m1),
+            Link::point_mass(p.a2, p.m2),
+            Link::point_mass(0.06, 0.03),
+            Link::point_mass(0.04, 0.02),
+        ];
+        let plant = PlanarArmOnBase::new(links, *three.base(), Vector2::new(0.0, -p.g))
+            .unwrap()
+            .with_origin(BaseOrigin::StaticEquilibrium {
+                q: Vector4::new(-std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0),
+            })
+            .unwrap();
+        let posture = Vector4::new(0.5, -0.9, -0.5, 0.4);
+        let x0 = State::at_rest(posture, SVector::<f64, 1>::new(5e-3));
+        let testbed = Testbed::ideal(LoopOptions {
+            duration: 4.0,
+            ..LoopOptions::default()
+        });
+        let run = |o: RnsOptions| {
+            let mut c = ReactionNullSpace::new(plant.clone(), o).unwrap();
+            simulate(
+                &plant,
+                &mut Rk4Stepper,
+                &mut c,
+                &Reference::hold(posture),
+                x0,
+                &testbed,
+            )
+            .unwrap()
+        };
+        let off = run(RnsOptions::default().without_base_damping());
+        let on = run(RnsOptions::default());
+        let base = |r: &[basedamp::sim::Sample<4, 1>]| rms(r.iter().map(|s| s.state.xb[0]));
+        let tip_end = |r: &[basedamp::sim::Sample<4, 1>]| {
+            let s = r.last().unwrap();
+            (s.tip - s.tip_d).norm()
+        };
+        eprintln!(
+            "4-link hold: base rms {:.3e} → {:.3e} m, final tip error {:.2e} → {:.2e} m",
+            base(&off),
+            base(&on),
+            tip_end(&off),
+            tip_end(&on)
+        );
+        assert!(base(&on) < 0.5 * base(&off));
+        assert!(tip_end(&on) < 1e-5);
+    }
+}
