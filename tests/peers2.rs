@@ -379,7 +379,9 @@ mod rns {
     #[test]
     fn its_step_allocates_nothing_after_the_first() {
         let plant = RedundantArm::default().build().unwrap();
-        let mut c = ReactionNullSpace::new(plant, RnsOptions::default()).unwrap();
+        let mut c = ReactionNullSpace::new(plant.clone(), RnsOptions::default()).unwrap();
+        let mut posture =
+            ReactionNullSpace::new(plant, RnsOptions::default().without_base_damping()).unwrap();
         let s = State {
             q: Vector3::new(0.3, 0.8, -0.5),
             xb: SVector::<f64, 1>::new(0.004),
@@ -389,9 +391,11 @@ mod rns {
         let m = basedamp::control::Measurement::exact(&s);
         let r = basedamp::control::Reference::hold(Vector3::new(0.3, 0.8, -0.5));
         c.control(0.0, &m, &r).unwrap();
+        posture.control(0.0, &m, &r).unwrap();
         let n = super::allocations_in(|| {
             for k in 1..4 {
                 c.control(k as f64 * 1e-3, &m, &r).unwrap();
+                posture.control(k as f64 * 1e-3, &m, &r).unwrap();
             }
         });
         assert_eq!(n, 0);
