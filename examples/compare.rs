@@ -88,7 +88,14 @@ impl Setting {
             simulate(&truth, &mut Rk4Stepper, &mut *c, traj, x0, &testbed)?
         } else {
             let truth = self.e.build_plant()?;
-            simulate(&truth, &mut CarriedTrigRk4, &mut *c, traj, x0, &testbed)?
+            simulate(
+                &truth,
+                &mut CarriedTrigRk4::default(),
+                &mut *c,
+                traj,
+                x0,
+                &testbed,
+            )?
         })
     }
 

@@ -94,7 +94,15 @@ mod discrete_lqr {
         });
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let step = StepPulse::paper(SVector::<f64, 2>::zeros());
-        simulate(&plant, &mut CarriedTrigRk4, &mut c, &step, x0, &testbed).unwrap()
+        simulate(
+            &plant,
+            &mut CarriedTrigRk4::default(),
+            &mut c,
+            &step,
+            x0,
+            &testbed,
+        )
+        .unwrap()
     }
 
     #[test]
