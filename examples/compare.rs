@@ -88,14 +88,10 @@ impl Setting {
             simulate(&truth, &mut Rk4Stepper, &mut *c, traj, x0, &testbed)?
         } else {
             let truth = self.e.build_plant()?;
-            simulate(
-                &truth,
-                &mut CarriedTrigRk4::default(),
-                &mut *c,
-                traj,
-                x0,
-                &testbed,
-            )?
+            // By `Default`: a unit struct here, a stateful stepper on newer trees.
+            #[allow(clippy::default_constructed_unit_structs)]
+            let mut stepper = CarriedTrigRk4::default();
+            simulate(&truth, &mut stepper, &mut *c, traj, x0, &testbed)?
         })
     }
 

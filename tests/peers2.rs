@@ -94,15 +94,10 @@ mod discrete_lqr {
         });
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let step = StepPulse::paper(SVector::<f64, 2>::zeros());
-        simulate(
-            &plant,
-            &mut CarriedTrigRk4::default(),
-            &mut c,
-            &step,
-            x0,
-            &testbed,
-        )
-        .unwrap()
+        // By `Default`: a unit struct here, a stateful stepper on newer trees.
+        #[allow(clippy::default_constructed_unit_structs)]
+        let mut stepper = CarriedTrigRk4::default();
+        simulate(&plant, &mut stepper, &mut c, &step, x0, &testbed).unwrap()
     }
 
     #[test]
