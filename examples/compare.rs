@@ -21,7 +21,7 @@ use basedamp::experiments::output::{Panel, Series, svg};
 use basedamp::experiments::{
     BaseRate, HoldExperiment, JointSweep, PaperExperiment, RedundantArm, StepPulse,
 };
-use basedamp::model::State;
+use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State};
 use basedamp::sim::{
     Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, Trajectory, simulate,
 };
@@ -84,7 +84,7 @@ impl Setting {
         let testbed = self.testbed::<2>(duration);
         let mut c = self.wrap(c)?;
         Ok(if self.e.friction.is_some() {
-            let truth = self.e.truth_chain()?;
+            let truth = self.truth_with_friction()?;
             simulate(&truth, &mut Rk4Stepper, &mut *c, traj, x0, &testbed)?
         } else {
             let truth = self.e.build_plant()?;
@@ -95,7 +95,23 @@ impl Setting {
         })
     }
 
-    fn arm3(&self) -> Res<basedamp::model::PlanarArmOnBase<3, 1>> {
+    /// Table 1's plant with the preset's joint friction, as the general chain (built here
+    /// from the public model API, so that it does not depend on how `PaperExperiment`
+    /// builds its own truth plant).
+    fn truth_with_friction(&self) -> Res<PlanarArmOnBase<2, 1>> {
+        let f = self.e.friction.ok_or("no joint friction configured")?;
+        let general = self.e.plant.build()?;
+        let links = (*general.links()).map(|l| l.with_friction(f.viscous, f.coulomb, f.sharpness));
+        Ok(
+            PlanarArmOnBase::new(links, *general.base(), general.gravity())?.with_origin(
+                BaseOrigin::StaticEquilibrium {
+                    q: SeedPaper::hanging(),
+                },
+            )?,
+        )
+    }
+
+    fn arm3(&self) -> Res<PlanarArmOnBase<3, 1>> {
         let arm = RedundantArm::default();
         Ok(match self.e.friction {
             Some(f) => arm.build_with_friction(f.viscous, f.coulomb, f.sharpness)?,
