@@ -648,3 +648,44 @@ mod world {
         assert!(world <= 0.6 * joint, "{world} vs {joint}");
     }
 }
+
+/// With the step's two postures scheduled beforehand, every LQR step allocates nothing,
+/// the steps at the switches included; and the scheduled gains are the on-the-spot ones.
+#[test]
+fn a_scheduled_lqr_allocates_nothing_at_the_switches() {
+    use basedamp::control::{Controller, FullStateLqr, FullStateWeights, Measurement};
+    use basedamp::experiments::StepPulse;
+    use basedamp::sim::Trajectory;
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let weights = FullStateWeights::new(8.0, 1e8, 1e5).unwrap();
+    let traj = StepPulse::paper(SVector::<f64, 2>::zeros());
+    let postures = [traj.at(0.0).q, traj.at(1.5).q];
+    let mut lqr = FullStateLqr::new(&plant, weights)
+        .unwrap()
+        .with_schedule(&postures)
+        .unwrap();
+    let mut plain = FullStateLqr::new(&plant, weights).unwrap();
+    let s = State {
+        q: Vector2::new(0.3, 0.4),
+        xb: SVector::<f64, 1>::new(0.01),
+        qd: Vector2::new(0.5, 0.3),
+        xbd: SVector::<f64, 1>::new(0.1),
+    };
+    let m = Measurement::exact(&s);
+    let mut outputs = Vec::with_capacity(4000);
+    let n = allocations_in(|| {
+        for k in 0..4000 {
+            let t = k as f64 * 1e-3;
+            outputs.push(lqr.control(t, &m, &traj.at(t)).unwrap().tau);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations over 4 s of steps (3 switches)");
+    for (k, tau) in outputs.iter().enumerate().step_by(250) {
+        let t = k as f64 * 1e-3;
+        assert_eq!(
+            *tau,
+            plain.control(t, &m, &traj.at(t)).unwrap().tau,
+            "t = {t}"
+        );
+    }
+}

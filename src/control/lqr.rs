@@ -93,9 +93,10 @@ pub struct FullStateGain<const N: usize, const P: usize> {
 }
 
 /// The full-state LQR controller with the eq. (9) feedforward, rescheduled when the
-/// reference posture changes (the Riccati equation is re-solved only when `q_d` changes bit
-/// for bit).
-/// A step that reuses the gain allocates nothing; a re-solve allocates (dense matrices).
+/// reference posture changes. The gains of the postures given to
+/// [`with_schedule`](Self::with_schedule) are designed beforehand, and a step at one of
+/// them allocates nothing; at any other posture the Riccati equation is solved on the spot
+/// (dense matrices: that step allocates) and kept until `q_d` changes bit for bit.
 #[derive(Debug, Clone)]
 pub struct FullStateLqr<M, const N: usize, const P: usize> {
     /// The controller's model of the plant.
@@ -103,6 +104,8 @@ pub struct FullStateLqr<M, const N: usize, const P: usize> {
     weights: FullStateWeights,
     /// `Some(T)`: the gain is the discrete LQR's at sample time `T` (s).
     sample_time: Option<f64>,
+    /// Gains designed beforehand, by posture.
+    schedule: Vec<(SVector<f64, N>, FullStateGain<N, P>)>,
     scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
 }
 
@@ -114,8 +117,19 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
             model,
             weights,
             sample_time: None,
+            schedule: Vec::new(),
             scheduled: None,
         })
+    }
+
+    /// Design the gains at `postures` now (the distinct postures of a step reference, say),
+    /// so that the steps at them allocate nothing. Errors as [`gain_at`](Self::gain_at).
+    pub fn with_schedule(mut self, postures: &[SVector<f64, N>]) -> Result<Self, ControlError> {
+        for q in postures {
+            let g = self.gain_at(q)?;
+            self.schedule.push((*q, g));
+        }
+        Ok(self)
     }
 
     /// The discrete LQR at the loop's sample time `sample_time` (s): the gain minimizes the
@@ -248,8 +262,17 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         let state = measurement.state()?;
         check_state(&state)?;
         reference.check()?;
-        let g = match &self.scheduled {
-            Some((q, g)) if crate::linalg::same_bits(q, &reference.q) => *g,
+        let designed = self
+            .schedule
+            .iter()
+            .find(|(q, _)| crate::linalg::same_bits(q, &reference.q));
+        let g = match (designed, &self.scheduled) {
+            (Some((_, g)), _) => {
+                let g = *g;
+                self.scheduled = Some((reference.q, g));
+                g
+            }
+            (None, Some((q, g))) if crate::linalg::same_bits(q, &reference.q) => *g,
             _ => {
                 let g = self.gain_at(&reference.q)?;
                 self.scheduled = Some((reference.q, g));
