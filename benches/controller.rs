@@ -1,5 +1,9 @@
 //! One composite controller step (eq. 19 through eq. 9) against the literal baseline: the
-//! Table 1 model with PD and with two 25-rule fuzzy slow parts (the literal step with the
+//! same controller written as eqs. (5)–(9) read, on stack matrices (`literal_*`: the full
+//! 3×3 inverse for Table 1, the block-inversion formula for the sweeps) and on heap matrices
+//! (`literal_heap_*`), asserted equal to the fast step in `tests/baseline.rs`. Every row runs
+//! at a state with the base moving (`x_b, ẋ_b ≠ 0`), where the fast control is not zero:
+//! the Table 1 model with PD and with two 25-rule fuzzy slow parts (the literal step with the
 //! library's fuzzy evaluation, and with the straightforward one), and sweeps over N and P.
 
 mod support;
@@ -9,14 +13,16 @@ use basedamp::model::{BaseManipulator, SeedPaper};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
-use support::{NaiveFuzzy, chain, fuzzy_pair, literal_step, state};
+use support::{
+    NaiveFuzzy, chain, fuzzy_pair, literal_step, literal_step_3x3, literal_step_heap, moving_state,
+};
 
 fn bench_pd<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     c: &mut Criterion,
     label: &str,
     model: &M,
 ) {
-    let s = state::<N, P>();
+    let s = moving_state::<N, P>();
     let r = Reference::hold(SVector::<f64, N>::repeat(0.5));
     let st = Stabilizer::damping(0.7);
     let pd = Pd::from_poles(5.0, 1.0);
@@ -24,8 +30,13 @@ fn bench_pd<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
     c.bench_with_input(BenchmarkId::new("composite_pd", label), &s, |b, s| {
         b.iter(|| ctrl.step(black_box(s), black_box(&r)))
     });
-    c.bench_with_input(BenchmarkId::new("literal_pd", label), &s, |b, s| {
-        b.iter(|| literal_step(model, &pd, &st, black_box(s), black_box(&r)))
+    c.bench_with_input(
+        BenchmarkId::new("literal_blockwise_pd", label),
+        &s,
+        |b, s| b.iter(|| literal_step(model, &pd, &st, black_box(s), black_box(&r))),
+    );
+    c.bench_with_input(BenchmarkId::new("literal_heap_pd", label), &s, |b, s| {
+        b.iter(|| literal_step_heap(model, &pd, &st, black_box(s), black_box(&r)))
     });
 }
 
@@ -38,21 +49,31 @@ macro_rules! sweep {
 fn controller(c: &mut Criterion) {
     let plant = SeedPaper::default().build().unwrap();
     bench_pd(c, "table1", &plant);
-    let fuzzy = fuzzy_pair();
-    let s = state::<2, 1>();
+    let s = moving_state::<2, 1>();
     let r = Reference::hold(SVector::<f64, 2>::repeat(0.5));
     let st = Stabilizer::damping(0.7);
+    let pd = Pd::from_poles(5.0, 1.0);
+    c.bench_function("literal_pd/table1", |b| {
+        b.iter(|| literal_step_3x3(&plant, &pd, &st, black_box(&s), black_box(&r)))
+    });
+    let fuzzy = fuzzy_pair();
     let ctrl = CompositeController::new(&plant, &fuzzy, st);
     c.bench_function("composite_fuzzy/table1", |b| {
         b.iter(|| ctrl.step(black_box(&s), black_box(&r)))
     });
     c.bench_function("literal_fuzzy/table1", |b| {
+        b.iter(|| literal_step_3x3(&plant, &fuzzy, &st, black_box(&s), black_box(&r)))
+    });
+    c.bench_function("literal_blockwise_fuzzy/table1", |b| {
         b.iter(|| literal_step(&plant, &fuzzy, &st, black_box(&s), black_box(&r)))
+    });
+    c.bench_function("literal_heap_fuzzy/table1", |b| {
+        b.iter(|| literal_step_heap(&plant, &fuzzy, &st, black_box(&s), black_box(&r)))
     });
     // The fully straightforward step: literal eqs. (5)–(9) and one powf per bell.
     let naive = NaiveFuzzy(&fuzzy);
     c.bench_function("literal_naive_fuzzy/table1", |b| {
-        b.iter(|| literal_step(&plant, &naive, &st, black_box(&s), black_box(&r)))
+        b.iter(|| literal_step_3x3(&plant, &naive, &st, black_box(&s), black_box(&r)))
     });
     let rel = CompositeController::new(
         &plant,
@@ -71,7 +92,7 @@ fn controller(c: &mut Criterion) {
         b.iter(|| ctrl.step(black_box(&s), black_box(&r)))
     });
     c.bench_function("literal_fuzzy/appendix_a", |b| {
-        b.iter(|| literal_step(&closed, &fuzzy, &st, black_box(&s), black_box(&r)))
+        b.iter(|| literal_step_3x3(&closed, &fuzzy, &st, black_box(&s), black_box(&r)))
     });
     sweep!(c; (1, 1), (2, 1), (4, 1), (8, 1), (16, 1), (32, 1), (6, 1), (6, 2), (6, 3));
 }
