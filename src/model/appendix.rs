@@ -180,6 +180,10 @@ impl AppendixA {
     /// Forward dynamics at state `s` whose posture's functions are `t`: the bias of
     /// [`bias_at`](Self::bias_at), solved by the adjugate of the 3×3 mass matrix (one
     /// division; the cofactors and `1/det M` depend on the posture alone).
+    ///
+    /// Every field of the bias is subtracted from the input, the posture-only ones first
+    /// (gravity, spring) so that the velocity terms pass through few operations: an RK4
+    /// step is a chain of four of these, bound by latency.
     #[inline(always)]
     pub fn forward_dynamics_at(
         &self,
@@ -189,9 +193,9 @@ impl AppendixA {
         f_d: &SVector<f64, 1>,
     ) -> Accelerations<2, 1> {
         let p = self.posture(t);
-        let bias = self.bias_at(t, s);
-        let r = tau - bias.arm.total();
-        let rb = f_d[0] - bias.base.total()[0];
+        let Bias { arm, base } = self.bias_at(t, s);
+        let r = (((tau - arm.gravity) - arm.coupling) - arm.friction) - arm.coriolis;
+        let rb = ((((f_d - base.gravity) - base.stiffness) - base.damping) - base.coupling)[0];
         let [[c11, c12, c1b], [_, c22, c2b], [_, _, cbb]] = p.cofactors;
         Accelerations {
             qdd: Vector2::new(

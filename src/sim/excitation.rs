@@ -300,6 +300,7 @@ impl<const P: usize> Excitation<P> {
     }
 
     /// The force at time `t` (s). Allocates nothing.
+    #[inline]
     pub fn force(&self, t: f64) -> SVector<f64, P> {
         match self {
             Self::None => SVector::zeros(),

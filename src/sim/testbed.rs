@@ -165,13 +165,40 @@ where
         )
     };
     testbed.validate()?;
+    // Without excitation the stepper integrates the zero force, which the compiler folds
+    // away (evaluating the enum at every RK4 stage costs 12% of an ideal run).
+    match &testbed.excitation {
+        Excitation::None => run(plant, stepper, controller, trajectory, x0, testbed, |_t| {
+            SVector::zeros()
+        }),
+        excitation => run(plant, stepper, controller, trajectory, x0, testbed, |t| {
+            excitation.force(t)
+        }),
+    }
+}
+
+/// The loop of [`simulate`] under the base force `f_d(t)`.
+fn run<M, S, C, T, F, const N: usize, const PT: usize, const PC: usize>(
+    plant: &M,
+    stepper: &mut S,
+    controller: &mut C,
+    trajectory: &T,
+    x0: State<N, PT>,
+    testbed: &Testbed<N, PT>,
+    f_d: F,
+) -> Result<Vec<Sample<N, PT>>, SimulationError>
+where
+    M: BaseManipulator<N, PT> + TipPosition<N, PT>,
+    S: PlantStepper<M, N, PT>,
+    C: Controller<N, PC> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+    F: Fn(f64) -> SVector<f64, PT>,
+{
     let (n_samples, substeps, h) = testbed.timing.plan()?;
     let period = 1.0 / testbed.timing.sample_rate;
     if !x0.is_finite() {
         return Err(diverged(0.0, &x0, &x0));
     }
-    let excitation = &testbed.excitation;
-    let f_d = |t: f64| excitation.force(t);
     let mut actuators = ActuatorState::new(&testbed.actuators, h);
     let dynamic = testbed.actuators.dynamic();
     let mut sensors = SensorState::new(&testbed.sensors);
