@@ -261,3 +261,17 @@ fn damping_gain_keeps_frequencies_and_sets_the_damping_ratio() {
     }
     assert!(damping_ratios(&acl).iter().all(|z| (z - 0.7).abs() < 1e-8));
 }
+
+/// A base stiffness that is not positive definite has no time scale (a mutant that
+/// accepted one survived the mutation shard).
+#[test]
+fn a_stiffness_that_is_not_positive_definite_has_no_time_scale() {
+    use nalgebra::Matrix1;
+    assert!(TimeScale::from_blocks(&Matrix1::new(1.0), &Matrix1::new(-1.0)).is_err());
+    assert!(TimeScale::from_blocks(&Matrix1::new(1.0), &Matrix1::new(0.0)).is_err());
+    assert!(TimeScale::from_blocks(&Matrix1::new(-1.0), &Matrix1::new(1.0)).is_err());
+    assert!(
+        TimeScale::from_blocks(&Matrix1::new(2.0), &Matrix1::new(8.0))
+            .is_ok_and(|t| (t.kappa - 4.0).abs() < 1e-12)
+    );
+}

@@ -51,6 +51,8 @@ pub struct AppendixA {
     weight: f64,
     /// Joint friction `(F_v, F_d, k)`: `F_v q̇ + F_d tanh(k q̇)` on each joint.
     friction: (f64, f64, f64),
+    /// `F_v = F_d = 0` (Table 1).
+    frictionless: bool,
 }
 
 /// The trigonometric functions of one posture of the two-link arm: `cos`, `sin` of `θ₁`,
@@ -113,6 +115,7 @@ impl SeedPaper {
             spring_rest: general.spring_rest()[0],
             weight: m_bb * self.g,
             friction: self.friction,
+            frictionless: self.friction.0 == 0.0 && self.friction.1 == 0.0,
         })
     }
 }
@@ -156,7 +159,9 @@ impl AppendixA {
         let lift1 = (self.k1 * t.s1) * (w[0] * w[0]);
         let lift2 = (self.k2 * t.s12) * (w12 * w12);
         let (viscous, coulomb, sharpness) = self.friction;
-        let friction = if coulomb == 0.0 {
+        let friction = if self.frictionless {
+            Vector2::zeros()
+        } else if coulomb == 0.0 {
             w * viscous
         } else {
             w.map(|v| viscous * v + coulomb * (sharpness * v).tanh())
@@ -194,7 +199,13 @@ impl AppendixA {
     ) -> Accelerations<2, 1> {
         let p = self.posture(t);
         let Bias { arm, base } = self.bias_at(t, s);
-        let r = (((tau - arm.gravity) - arm.coupling) - arm.friction) - arm.coriolis;
+        // Without friction its (zero) field stays off the velocity chain.
+        let posture = (tau - arm.gravity) - arm.coupling;
+        let r = if self.frictionless {
+            posture - arm.coriolis
+        } else {
+            (posture - arm.friction) - arm.coriolis
+        };
         let rb = ((((f_d - base.gravity) - base.stiffness) - base.damping) - base.coupling)[0];
         let [[c11, c12, c1b], [_, c22, c2b], [_, _, cbb]] = p.cofactors;
         Accelerations {
