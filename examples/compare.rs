@@ -273,23 +273,13 @@ fn run() -> Res<()> {
     let lqr_w = FullStateWeights::new(8.0, 1e8, 1e5)?;
     type Make<'a> = Box<dyn Fn() -> Res<Box<dyn Controller<2, 1> + 'a>> + 'a>;
     let m = &model;
+    // The paper's composite controller with stabilizer `st`, made anew for each run.
+    let composite = move |st: Stabilizer<2, 1>| -> Make {
+        Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), st))))
+    };
     let step_set: Vec<(&str, Make, &dyn Trajectory<2>)> = vec![
-        (
-            "no damping",
-            Box::new(move || {
-                Ok(Box::new(CompositeController::new(
-                    m,
-                    pd(),
-                    Stabilizer::off(),
-                )))
-            }),
-            &step,
-        ),
-        (
-            "composite, stabilizer ζ 0.3",
-            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
-            &step,
-        ),
+        ("no damping", composite(Stabilizer::off()), &step),
+        ("composite, stabilizer ζ 0.3", composite(stab(0.3)), &step),
         (
             "add-on, stabilizer ζ 0.3",
             Box::new(move || {
@@ -301,20 +291,10 @@ fn run() -> Res<()> {
             }),
             &step,
         ),
-        (
-            "ZVD shaper alone",
-            Box::new(move || {
-                Ok(Box::new(CompositeController::new(
-                    m,
-                    pd(),
-                    Stabilizer::off(),
-                )))
-            }),
-            &zvd_traj,
-        ),
+        ("ZVD shaper alone", composite(Stabilizer::off()), &zvd_traj),
         (
             "ZVD shaper + stabilizer ζ 0.3",
-            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
+            composite(stab(0.3)),
             &zvd_traj,
         ),
         (
