@@ -367,6 +367,38 @@ pub struct Training<const I: usize, const M: usize> {
     pub termination: Termination,
 }
 
+/// MATLAB's step-size rule: after two oscillations of the training error (down, up,
+/// down, up over the last five epochs) the step shrinks by `step_decrease`; after four
+/// decreases in a row it grows by `step_increase`; each change waits four epochs after
+/// the last of its kind, and a decrease is looked for first.
+#[derive(Debug, Default)]
+struct StepRule {
+    last_increase: usize,
+    last_decrease: usize,
+}
+
+impl StepRule {
+    /// The factor on the step after epoch `epoch` (0-based), `errors` holding the
+    /// training errors of epochs `0..=epoch`.
+    fn after(&mut self, epoch: usize, errors: &[f64], o: &AnfisOptions) -> f64 {
+        if epoch < 4 {
+            return 1.0;
+        }
+        let e = &errors[epoch - 4..=epoch];
+        let oscillating = e[4] < e[3] && e[3] > e[2] && e[2] < e[1] && e[1] > e[0];
+        let descending = e[4] < e[3] && e[3] < e[2] && e[2] < e[1] && e[1] < e[0];
+        if epoch - self.last_decrease >= 4 && oscillating {
+            self.last_decrease = epoch;
+            o.step_decrease
+        } else if epoch - self.last_increase >= 4 && descending {
+            self.last_increase = epoch;
+            o.step_increase
+        } else {
+            1.0
+        }
+    }
+}
+
 /// Train `initial` on `data` by hybrid learning.
 ///
 /// Errors: invalid options ([`FuzzyError::InvalidOption`], see
@@ -406,7 +438,7 @@ pub fn train<const I: usize, const M: usize>(
     // Capacity bounded so that a large epoch count does not allocate up front.
     let mut history: Vec<EpochReport> = Vec::with_capacity(o.epochs.min(1024));
     let mut errors = Vec::with_capacity(o.epochs.min(1024));
-    let (mut last_inc, mut last_dec) = (0usize, 0usize);
+    let mut rule = StepRule::default();
     let mut best: Option<(f64, usize, Tsk<I, M>)> = None;
     let mut termination = Termination::EpochLimit;
     for epoch in 0..o.epochs {
@@ -454,22 +486,7 @@ pub fn train<const I: usize, const M: usize>(
             let delta: Vec<f64> = g.iter().map(|v| -step * v / norm).collect();
             apply_premise_step(&mut sys, &delta)?;
         }
-        // MATLAB's rule: decrease on oscillation first, else increase on steady descent.
-        if epoch >= 4 {
-            let e = &errors[epoch - 4..=epoch];
-            if epoch - last_dec >= 4 && e[4] < e[3] && e[3] > e[2] && e[2] < e[1] && e[1] > e[0] {
-                step *= o.step_decrease;
-                last_dec = epoch;
-            } else if epoch - last_inc >= 4
-                && e[4] < e[3]
-                && e[3] < e[2]
-                && e[2] < e[1]
-                && e[1] < e[0]
-            {
-                step *= o.step_increase;
-                last_inc = epoch;
-            }
-        }
+        step *= rule.after(epoch, &errors, o);
     }
     let (_, best_epoch, system) = best.ok_or_else(|| FuzzyError::Data {
         row: 0,
@@ -779,6 +796,7 @@ fn premise_gradient_with<const I: usize, const M: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fuzzy::{Linear, Rule};
 
     /// `n` rows of a smooth surface; `x₂` constant when `degenerate` (collinear regressor
     /// columns: the truncated SVD path).
@@ -834,5 +852,115 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Errors from a start of 10 by steps of sign `signs` (+1 up, −1 down, 0 level).
+    fn errors_from(signs: &[i32]) -> Vec<f64> {
+        let mut e = vec![10.0];
+        for (k, s) in signs.iter().enumerate() {
+            e.push(e[k] + *s as f64 * (1.0 + 0.1 * k as f64));
+        }
+        e
+    }
+
+    /// Every pattern of four moves: the step shrinks after exactly up, down, up, down
+    /// (two oscillations), grows after exactly four decreases, else stays.
+    #[test]
+    fn step_rule_reads_the_last_four_moves_as_matlab_does() {
+        let o = AnfisOptions::default();
+        for code in 0..81 {
+            let signs: Vec<i32> = (0..4).map(|k| (code / 3i32.pow(k)) % 3 - 1).collect();
+            let want = match signs.as_slice() {
+                [1, -1, 1, -1] => o.step_decrease,
+                [-1, -1, -1, -1] => o.step_increase,
+                _ => 1.0,
+            };
+            let factor = StepRule::default().after(4, &errors_from(&signs), &o);
+            assert_eq!(factor, want, "moves {signs:?}");
+        }
+    }
+
+    /// Nothing changes before five errors are known, and a change of either kind waits
+    /// four epochs after the last of its kind.
+    #[test]
+    fn step_rule_spaces_its_changes_four_epochs_apart() {
+        let o = AnfisOptions::default();
+        let changes = |signs: &[i32]| -> Vec<(usize, f64)> {
+            let e = errors_from(signs);
+            let mut rule = StepRule::default();
+            (0..e.len())
+                .map(|epoch| (epoch, rule.after(epoch, &e, &o)))
+                .filter(|(_, f)| *f != 1.0)
+                .collect()
+        };
+        // Oscillating throughout: a pattern at every even epoch, a decrease every fourth.
+        let zigzag: Vec<i32> = (0..12).map(|k| if k % 2 == 0 { 1 } else { -1 }).collect();
+        let d = o.step_decrease;
+        assert_eq!(changes(&zigzag), vec![(4, d), (8, d), (12, d)]);
+        // Falling throughout: a pattern at every epoch from the fourth, an increase every
+        // fourth.
+        let i = o.step_increase;
+        assert_eq!(changes(&[-1; 11]), vec![(4, i), (8, i)]);
+        // A decrease does not hold back an increase: oscillation, then a steady fall (four
+        // decreases by epoch 7, three epochs after the decrease).
+        let mixed = [1, -1, 1, -1, -1, -1, -1, -1];
+        assert_eq!(changes(&mixed), vec![(4, d), (7, i)]);
+    }
+
+    fn train_for(
+        initial: &Tsk<2, 3>,
+        data: &Dataset<2>,
+        epochs: usize,
+    ) -> Result<Training<2, 3>, FuzzyError> {
+        let options = AnfisOptions {
+            epochs,
+            ..Default::default()
+        };
+        train(initial, data, None, &options, |_: &_| Flow::Continue)
+    }
+
+    /// As many patterns as consequent parameters (9 rules × 3) is enough: the least
+    /// squares is square and fits them; one fewer is an error.
+    #[test]
+    fn training_needs_exactly_one_pattern_per_consequent_parameter() {
+        let initial = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        let fit = train_for(&initial, &surface(27, false), 1).unwrap();
+        assert!(fit.history[0].training_rmse < 1e-9, "{:?}", fit.history[0]);
+        assert!(matches!(
+            train_for(&initial, &surface(26, false), 1),
+            Err(FuzzyError::Data { .. })
+        ));
+    }
+
+    /// A rule that cares about no input fires with its weight whatever the memberships
+    /// are: the premise gradient is exactly zero though the error is not, and training
+    /// leaves the bells where they were.
+    #[test]
+    fn a_premise_the_output_ignores_is_left_alone() {
+        let bells = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        let initial = Tsk::new(
+            "flat",
+            bells.inputs().clone(),
+            "y",
+            [-2.0, 2.0],
+            vec!["plane".into()],
+            vec![Linear {
+                coeffs: [0.0; 2],
+                constant: 0.0,
+            }],
+            vec![Rule {
+                antecedent: [None; 2],
+                consequent: 0,
+                weight: 1.0,
+            }],
+        )
+        .unwrap();
+        let fit = train_for(&initial, &surface(50, false), 3).unwrap();
+        assert!(
+            fit.history.iter().all(|r| r.training_rmse > 0.1),
+            "{:?}",
+            fit.history
+        );
+        assert_eq!(fit.system.inputs(), initial.inputs());
     }
 }
