@@ -599,7 +599,7 @@ fn fit_consequents<const I: usize, const M: usize>(
             }
         }
         let y = DVector::from_column_slice(&data.targets);
-        least_squares(a, &y)
+        least_squares(a, &y)?
     } else {
         // `[R | z]`, (cols + 1) rows, on top of the next block's `[A_b | y_b]`.
         let mut stack = DMatrix::<f64>::zeros(cols + 1 + dense, cols + 1);
@@ -629,7 +629,7 @@ fn fit_consequents<const I: usize, const M: usize>(
         }
         let r = stack.view((0, 0), (cols, cols)).clone_owned();
         let z = stack.view((0, cols), (cols, 1)).clone_owned();
-        triangular_least_squares(r, &z)
+        triangular_least_squares(r, &z)?
     };
     sys.update_consequents(|c, cons| {
         let base = c * (I + 1);
@@ -647,38 +647,65 @@ fn fit_consequents<const I: usize, const M: usize>(
 
 /// `argmin ‖A θ − y‖` by Householder QR, or a truncated SVD (minimum-norm solution) when
 /// `A` is rank deficient.
-fn least_squares(a: DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
+fn least_squares(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>, FuzzyError> {
     let qr = a.clone().qr();
     let r = qr.r();
+    all_finite(r.as_slice())?;
     let diag = r.diagonal().map(f64::abs);
     if diag.min() > 1e-10 * diag.max() {
         let qty = qr.q().transpose() * y;
+        all_finite(qty.as_slice())?;
         if let Some(theta) = r.solve_upper_triangular(&qty) {
-            return theta;
+            return Ok(theta);
         }
     }
     truncated_svd_solve(a, y)
 }
 
+/// `Ok` if the factors of the consequents' least squares are finite: the regressor is
+/// bounded by the inputs, but its column norms overflow for data near `1e154` and beyond,
+/// and a NaN would send the SVD below into an endless iteration.
+fn all_finite(factor: &[f64]) -> Result<(), FuzzyError> {
+    if factor.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(FuzzyError::Data {
+            row: 0,
+            reason: "the consequents' least squares overflowed: inputs or targets too large \
+                     (scale the data)"
+                .into(),
+        })
+    }
+}
+
 /// The minimum-norm least-squares solution, singular values below `1e-12` of the largest
-/// dropped.
-fn truncated_svd_solve(a: DMatrix<f64>, y: &DVector<f64>) -> DVector<f64> {
+/// dropped; an error if the SVD does not converge.
+fn truncated_svd_solve(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>, FuzzyError> {
     let n = a.ncols();
-    let svd = a.svd(true, true);
+    // Bounded: nalgebra's own default iterates until convergence.
+    let max_iterations = 100 * (a.nrows() + n).max(1);
+    let svd = a
+        .try_svd(true, true, f64::EPSILON, max_iterations)
+        .ok_or_else(|| FuzzyError::Data {
+            row: 0,
+            reason: "the consequents' least squares did not converge (SVD)".into(),
+        })?;
     let tol = 1e-12 * svd.singular_values.max();
-    svd.solve(y, tol).unwrap_or_else(|_| DVector::zeros(n))
+    Ok(svd.solve(y, tol).unwrap_or_else(|_| DVector::zeros(n)))
 }
 
 /// `argmin ‖A θ − y‖` from the triangular factor `R` of `A = QR` and `z = Qᵀy`
 /// (`‖Aθ − y‖² = ‖Rθ − z‖² + const`): back substitution, or the truncated SVD of `R`
 /// (whose singular values are `A`'s) when it is rank deficient.
-fn triangular_least_squares(r: DMatrix<f64>, z: &DMatrix<f64>) -> DVector<f64> {
+fn triangular_least_squares(r: DMatrix<f64>, z: &DMatrix<f64>) -> Result<DVector<f64>, FuzzyError> {
+    all_finite(r.as_slice())?;
+    all_finite(z.as_slice())?;
     let z = DVector::from_column_slice(z.as_slice());
     let diag = r.diagonal().map(f64::abs);
     if diag.min() > 1e-10 * diag.max()
         && let Some(theta) = r.solve_upper_triangular(&z)
     {
-        return theta;
+        return Ok(theta);
     }
     truncated_svd_solve(r, &z)
 }
@@ -962,5 +989,39 @@ mod tests {
             fit.history
         );
         assert_eq!(fit.system.inputs(), initial.inputs());
+    }
+
+    /// Data so large that the least squares overflows (inputs near `1e200`: the regressor's
+    /// column norms; targets near `1e308`: `Qᵀy`) is an error naming it, in one QR and
+    /// block by block, not consequents silently set to zero (nor a NaN sent into the SVD,
+    /// which does not return).
+    #[test]
+    fn overflowing_least_squares_is_an_error() {
+        let normal = surface(300, false);
+        let scaled = |sx: f64, sy: f64| {
+            let x = normal
+                .inputs
+                .iter()
+                .map(|[a, b]| [a * sx, b * sx])
+                .collect();
+            let y = normal.targets.iter().map(|y| (y + 2.0) * sy).collect();
+            Dataset::new(x, y).unwrap()
+        };
+        for (data, sx) in [(scaled(1e200, 1.0), 1e200), (scaled(1.0, 4e307), 1.0)] {
+            let initial = Tsk::<2, 3>::grid([[-sx, sx], [-2.0 * sx, 2.0 * sx]]).unwrap();
+            for dense in [usize::MAX, 100] {
+                let mut sys = initial.clone();
+                match fit_consequents(&mut sys, &data, dense, &mut |_, _, _| {}) {
+                    Err(FuzzyError::Data { reason, .. }) => {
+                        assert!(reason.contains("overflowed"), "{reason}")
+                    }
+                    other => panic!("scale {sx:e}, blocks of {dense}: {other:?}"),
+                }
+            }
+        }
+        // The same data at ordinary scale fits.
+        let mut sys = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        fit_consequents(&mut sys, &scaled(1.0, 1.0), 100, &mut |_, _, _| {}).unwrap();
+        assert!(rmse(&sys, &scaled(1.0, 1.0)) < 0.1);
     }
 }
