@@ -8,11 +8,12 @@ mod common;
 
 use basedamp::integrate::{OdeState, Rk4};
 use basedamp::model::{
-    AppendixA, BaseManipulator, Bias, PlanarArmOnBase, SeedPaper, State, TipKinematics,
+    AppendixA, BaseJoint, BaseManipulator, Bias, Link, PlanarArmOnBase, PlanarBase, SeedPaper,
+    State, TipKinematics,
 };
 use basedamp::sim::{CarriedTrigRk4, DrivenPlant, NonFiniteStep, PlantStepper, Rk4Stepper};
 use common::*;
-use nalgebra::{DMatrix, DVector, SVector, Vector2};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 use proptest::prelude::*;
 
 const FD: f64 = 1e-6;
@@ -467,4 +468,31 @@ fn appendix_matches_general(
     prop_assert_eq!(closed.base_compliance(), general.base_compliance());
     prop_assert!(closed.base_translational() && general.base_translational());
     Ok(())
+}
+
+/// A uniform rod swinging about its end: `m l²/3`, the textbook value (`m l²/12` about its
+/// centre plus `m (l/2)²`), and its centre of mass at mid-length.
+#[test]
+fn a_uniform_rod_has_the_textbook_inertia() {
+    let (l, m) = (0.8, 2.5);
+    let rod = Link::uniform_rod(l, m);
+    assert_eq!(rod.com, 0.5 * l);
+    let base = PlanarBase {
+        joints: [BaseJoint::Translation {
+            direction: Vector2::new(0.0, 1.0),
+        }],
+        inertia: SMatrix::identity(),
+        damping: SMatrix::identity(),
+        stiffness: SMatrix::identity() * 100.0,
+        own_weight: SVector::zeros(),
+        mount: Vector2::zeros(),
+    };
+    let arm = PlanarArmOnBase::new([rod], base, Vector2::new(0.0, -9.81)).unwrap();
+    let mass = arm.mass_blocks(&SVector::from([0.4]), &SVector::zeros());
+    let want = m * l * l / 3.0;
+    assert!(
+        (mass.m_r[(0, 0)] - want).abs() < 1e-14 * want,
+        "{}",
+        mass.m_r[(0, 0)]
+    );
 }

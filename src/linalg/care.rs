@@ -161,3 +161,19 @@ pub fn care_residual(
         * b.transpose();
     a.transpose() * x + x * a - x * g * x + q
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scalar case by hand, `a = g = q = 1` at `x = 2`: the residual
+    /// `2·2 − 4 + 1 = 1` against the terms' norms `2·2 + 4 + 1 = 9`; at `x = 0`, `Q` is the
+    /// whole residual (relative 1).
+    #[test]
+    fn relative_residual_is_relative_to_the_sum_of_the_terms() {
+        let m = |v| DMatrix::from_element(1, 1, v);
+        let (one, zero) = (m(1.0), m(0.0));
+        assert_eq!(relative_residual(&one, &one, &one, &m(2.0)), 1.0 / 9.0);
+        assert_eq!(relative_residual(&zero, &zero, &m(0.5), &zero), 1.0);
+    }
+}

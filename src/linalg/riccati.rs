@@ -356,3 +356,31 @@ pub(crate) fn verify_solution(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A solution is accepted up to the residual tolerance, not beyond it, and never with
+    /// a NaN residual.
+    #[test]
+    fn verification_holds_the_residual_to_its_tolerance() {
+        let one = DMatrix::from_element(1, 1, 1.0);
+        let p = Problem {
+            g: one.clone(),
+            b_r: one.clone(),
+            q_half: one.clone(),
+            q_psd: false,
+        };
+        assert!(verify_solution(&one, RESIDUAL_TOL, &p).is_ok());
+        for r in [2.0 * RESIDUAL_TOL, 1.0, f64::INFINITY, f64::NAN] {
+            assert!(
+                matches!(
+                    verify_solution(&one, r, &p),
+                    Err(RiccatiError::VerificationFailed { .. })
+                ),
+                "residual {r}"
+            );
+        }
+    }
+}
