@@ -242,14 +242,13 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         if ldlt(&(hht - SMatrix::<f64, P, P>::identity() * threshold)).is_some() {
             return 0.0;
         }
-        // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding.
+        // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding. Past the LDLᵀ test σ_min is
+        // below 2λ_max but for rounding, which the ramp's clamp at 0 absorbs.
         let sigma = symmetric_eigenvalues(hht)[0].max(0.0).sqrt();
         if sigma <= lambda_max {
             lambda_max * lambda_max
-        } else if sigma < 2.0 * lambda_max {
-            sigma * (2.0 * lambda_max - sigma)
         } else {
-            0.0
+            (sigma * (2.0 * lambda_max - sigma)).max(0.0)
         }
     }
 
