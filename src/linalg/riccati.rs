@@ -383,4 +383,40 @@ mod tests {
             );
         }
     }
+
+    /// With `Q ⪰ 0`, `X` must be positive semidefinite to `1e-10` of its size (its
+    /// largest eigenvalue magnitude); without, its sign is not looked at.
+    #[test]
+    fn verification_holds_x_semidefinite_relative_to_its_size() {
+        let diag =
+            |a: f64, b: f64| DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![a, b]));
+        let problem = |q_psd| Problem {
+            g: DMatrix::identity(2, 2),
+            b_r: DMatrix::identity(2, 2),
+            q_half: DMatrix::identity(2, 2),
+            q_psd,
+        };
+        let (psd, any) = (problem(true), problem(false));
+        for x in [
+            diag(1.0, 0.0),
+            diag(0.0, 0.0),
+            diag(1.0, -RESIDUAL_TOL),
+            diag(1e12, -1.0),
+        ] {
+            assert!(verify_solution(&x, 0.0, &psd).is_ok(), "{x}");
+        }
+        for x in [diag(1.0, -0.5), diag(4.0, -4e-9), diag(1e12, -1e3)] {
+            assert!(
+                matches!(
+                    verify_solution(&x, 0.0, &psd),
+                    Err(RiccatiError::VerificationFailed {
+                        what: "smallest eigenvalue of X / ‖X‖",
+                        ..
+                    })
+                ),
+                "{x}"
+            );
+            assert!(verify_solution(&x, 0.0, &any).is_ok(), "{x}");
+        }
+    }
 }
