@@ -10,7 +10,7 @@ use basedamp::control::{
 };
 use basedamp::experiments::metrics::base_rms;
 use basedamp::experiments::{PaperExperiment, Rocking, StepPulse};
-use basedamp::model::{SeedPaper, State};
+use basedamp::model::{BaseManipulator, SeedPaper, State};
 use basedamp::sim::{
     Actuators, CarriedTrigRk4, Excitation, LoopOptions, Rk4Stepper, Sensors, Spectrum, Testbed,
     simulate,
@@ -660,4 +660,70 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
     let e_kf = rms_error(&kf.controller.rates, &run.unwrap());
     println!("base rate estimate rms error: difference {e_diff:.3e}, Kalman {e_kf:.3e} m/s");
     assert!(e_kf < 0.5 * e_diff, "{e_kf} vs {e_diff}");
+}
+
+/// Commands a torque profile of time and keeps what the accelerometer read.
+struct Recording<F> {
+    torque: F,
+    read: Vec<SVector<f64, 1>>,
+}
+
+impl<F: Fn(f64) -> Vector2<f64>> Controller<2, 1> for Recording<F> {
+    fn control(
+        &mut self,
+        t: f64,
+        m: &Measurement<2, 1>,
+        r: &Reference<2>,
+    ) -> Result<ControlOutput<2, 1>, ControlError> {
+        self.read.push(m.xbdd.expect("an accelerometer"));
+        Open(&self.torque).control(t, m, r)
+    }
+}
+
+/// The accelerometer reads the base's acceleration at the sample under the torque applied
+/// over the last plant step: with actuators that pass the command through (or delay it),
+/// the previous sample's applied torque, recorded as `tau` (zero before the first).
+#[test]
+fn the_accelerometer_reads_the_acceleration_under_the_torque_applied() {
+    let plant = SeedPaper::default().closed_form().unwrap();
+    for delay in [0, 2] {
+        let testbed = Testbed {
+            timing: timing(0.05),
+            actuators: Actuators {
+                delay,
+                ..Actuators::default()
+            },
+            sensors: Sensors {
+                accelerometer: Some(0.0),
+                ..Sensors::default()
+            },
+            ..Testbed::default()
+        };
+        let mut ctrl = Recording {
+            torque: |t: f64| Vector2::new(2.0 + 30.0 * t, -1.0 + 10.0 * t),
+            read: Vec::new(),
+        };
+        let run = simulate(
+            &plant,
+            &mut CarriedTrigRk4::new(),
+            &mut ctrl,
+            &hold(),
+            x0(),
+            &testbed,
+        )
+        .unwrap();
+        assert_eq!(ctrl.read.len(), run.len());
+        for (k, s) in run.iter().enumerate() {
+            let applied = if k == 0 { Vector2::zeros() } else { run[k - 1].tau };
+            let want = plant
+                .forward_dynamics(&s.state, &applied, &Vector1::zeros())
+                .xbdd;
+            assert!(
+                (ctrl.read[k] - want).amax() <= 1e-12 * want.amax().max(1.0),
+                "delay {delay}, sample {k}: read {} want {}",
+                ctrl.read[k],
+                want
+            );
+        }
+    }
 }

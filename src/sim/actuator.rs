@@ -83,6 +83,8 @@ pub(crate) struct ActuatorState<const N: usize> {
     target: SVector<f64, N>,
     applied: SVector<f64, N>,
     started: bool,
+    /// [`Actuators::dynamic`].
+    dynamic: bool,
 }
 
 impl<const N: usize> ActuatorState<N> {
@@ -97,6 +99,7 @@ impl<const N: usize> ActuatorState<N> {
             target: SVector::zeros(),
             applied: SVector::zeros(),
             started: false,
+            dynamic: spec.dynamic(),
         }
     }
 
@@ -115,10 +118,12 @@ impl<const N: usize> ActuatorState<N> {
         }
         let limit = &self.spec.torque_limit;
         self.target = arriving.zip_map(limit, |v, l| v.clamp(-l, l));
-        if !self.started {
+        // Without a lag or a rate limit the actuators apply the target at once; with them,
+        // from the first command on, only `advance` moves the applied torque.
+        if !self.started || !self.dynamic {
             self.applied = self.target;
-            self.started = true;
         }
+        self.started = true;
         self.target
     }
 
