@@ -714,7 +714,11 @@ fn the_accelerometer_reads_the_acceleration_under_the_torque_applied() {
         .unwrap();
         assert_eq!(ctrl.read.len(), run.len());
         for (k, s) in run.iter().enumerate() {
-            let applied = if k == 0 { Vector2::zeros() } else { run[k - 1].tau };
+            let applied = if k == 0 {
+                Vector2::zeros()
+            } else {
+                run[k - 1].tau
+            };
             let want = plant
                 .forward_dynamics(&s.state, &applied, &Vector1::zeros())
                 .xbdd;

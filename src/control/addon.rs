@@ -68,6 +68,7 @@ where
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
     ) -> Result<ControlOutput<N, P>, ControlError> {
-        self.step(&measurement.state()?, reference)
+        // `step` checks the state.
+        self.step(&measurement.assembled()?, reference)
     }
 }

@@ -24,7 +24,7 @@
 //! with the same `Q`, `R` (a sum over samples of the continuous integrand, so that the
 //! discrete gain tends to the continuous one as `T → 0`).
 
-use super::{ControlOutput, Controller, Measurement, Reference, check_state};
+use super::{ControlOutput, Controller, Measurement, Reference};
 use crate::error::{ControlError, ParameterError, check};
 use crate::inverse::FeedbackLinearization;
 use crate::model::{BaseManipulator, ldlt};
@@ -260,7 +260,6 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         reference: &Reference<N>,
     ) -> Result<ControlOutput<N, P>, ControlError> {
         let state = measurement.state()?;
-        check_state(&state)?;
         reference.check()?;
         let designed = self
             .schedule

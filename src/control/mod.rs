@@ -66,17 +66,23 @@ impl<const N: usize, const P: usize> Measurement<N, P> {
     /// The measured state. Errors if the base rate is not measured or a reading is not
     /// finite.
     pub fn state(&self) -> Result<State<N, P>, ControlError> {
+        let state = self.assembled()?;
+        check_state(&state)?;
+        Ok(state)
+    }
+
+    /// The measured state, not yet checked for finite readings: for the controllers whose
+    /// step checks its state itself (once).
+    pub(crate) fn assembled(&self) -> Result<State<N, P>, ControlError> {
         let xbd = self.xbd.ok_or(ControlError::Unmeasured {
             what: "base rate ẋ_b",
         })?;
-        let state = State {
+        Ok(State {
             q: self.q,
             xb: self.xb,
             qd: self.qd,
             xbd,
-        };
-        check_state(&state)?;
-        Ok(state)
+        })
     }
 }
 

@@ -85,6 +85,8 @@ pub(crate) struct ActuatorState<const N: usize> {
     started: bool,
     /// [`Actuators::dynamic`].
     dynamic: bool,
+    /// No delay, no saturation and not dynamic: the command is applied as it is.
+    ideal: bool,
 }
 
 impl<const N: usize> ActuatorState<N> {
@@ -100,12 +102,19 @@ impl<const N: usize> ActuatorState<N> {
             applied: SVector::zeros(),
             started: false,
             dynamic: spec.dynamic(),
+            ideal: spec.delay == 0
+                && !spec.dynamic()
+                && spec.torque_limit.iter().all(|l| *l == f64::INFINITY),
         }
     }
 
     /// Take the controller's command at a sample; returns the saturated command that now
     /// reaches the actuators (the one from `delay` samples ago).
     pub fn command(&mut self, tau: &SVector<f64, N>) -> SVector<f64, N> {
+        if self.ideal {
+            (self.target, self.applied, self.started) = (*tau, *tau, true);
+            return *tau;
+        }
         if !self.started {
             self.line.iter_mut().for_each(|slot| *slot = *tau);
         }
