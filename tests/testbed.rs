@@ -10,10 +10,10 @@ use basedamp::control::{
 };
 use basedamp::experiments::metrics::base_rms;
 use basedamp::experiments::{PaperExperiment, Rocking, StepPulse};
-use basedamp::model::{BaseManipulator, SeedPaper, State};
+use basedamp::model::{AppendixA, BaseManipulator, SeedPaper, State};
 use basedamp::sim::{
-    Actuators, CarriedTrigRk4, Excitation, LoopOptions, Rk4Stepper, Sensors, Spectrum, Testbed,
-    simulate,
+    Actuators, CarriedTrigRk4, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum,
+    Testbed, simulate,
 };
 use nalgebra::{SVector, Vector1, Vector2};
 
@@ -48,6 +48,23 @@ fn hold() -> Reference<2> {
     Reference::hold(Vector2::new(0.3, 0.4))
 }
 
+/// A run of the closed form on its carried-trigonometry stepper, holding [`hold`]'s
+/// posture from rest there ([`x0`]).
+fn run_held<C: Controller<2, 1>>(
+    plant: &AppendixA,
+    ctrl: &mut C,
+    testbed: &Testbed<2, 1>,
+) -> Result<Vec<Sample<2, 1>>, SimulationError> {
+    simulate(
+        plant,
+        &mut CarriedTrigRk4::new(),
+        ctrl,
+        &hold(),
+        x0(),
+        testbed,
+    )
+}
+
 fn x0() -> State<2, 1> {
     State::at_rest(Vector2::new(0.3, 0.4), Vector1::zeros())
 }
@@ -71,15 +88,7 @@ fn lag_gives_the_first_order_step_response() {
             Vector2::zeros()
         }
     });
-    let run = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut step,
-        &hold(),
-        x0(),
-        &testbed,
-    )
-    .unwrap();
+    let run = run_held(&plant, &mut step, &testbed).unwrap();
     // The applied torque advances once at each record and then every plant step: at
     // record k ≥ 1 it has seen (k − 1)·10 + 1 plant steps of the lag's exact decay.
     let a = (-1e-4 / lag).exp();
@@ -110,15 +119,7 @@ fn delay_shifts_the_command_by_whole_samples() {
         ..Testbed::default()
     };
     let mut ramp = Open(|t: f64| Vector2::new(0.5 + t, 0.2));
-    let run = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut ramp,
-        &hold(),
-        x0(),
-        &testbed,
-    )
-    .unwrap();
+    let run = run_held(&plant, &mut ramp, &testbed).unwrap();
     for (k, s) in run.iter().enumerate() {
         let source = k.saturating_sub(3);
         assert_eq!(s.tau, run[source].tau_command, "k = {k}");
@@ -180,15 +181,7 @@ fn a_constant_base_force_deflects_the_base_by_force_over_stiffness() {
     };
     let mut ctrl =
         CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.5));
-    let run = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut ctrl,
-        &hold(),
-        x0(),
-        &testbed,
-    )
-    .unwrap();
+    let run = run_held(&plant, &mut ctrl, &testbed).unwrap();
     let last = run.last().unwrap();
     assert!(
         (last.state.xb[0] - force / paper.kb).abs() < 1e-8,
@@ -296,14 +289,7 @@ fn unmeasured_rate_without_an_estimator_is_a_typed_error() {
         },
         ..Testbed::default()
     };
-    let r = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut ctrl,
-        &hold(),
-        x0(),
-        &testbed,
-    );
+    let r = run_held(&plant, &mut ctrl, &testbed);
     match r {
         Err(SimulationError::Control { time, error }) => {
             assert_eq!(time, 0.0);
@@ -452,14 +438,7 @@ fn bad_options_are_typed_errors_before_the_run() {
     ];
     for (testbed, name) in cases {
         let mut ctrl = Open(|_t: f64| -> Vector2<f64> { panic!("the run must not start") });
-        match simulate(
-            &plant,
-            &mut CarriedTrigRk4::new(),
-            &mut ctrl,
-            &hold(),
-            x0(),
-            &testbed,
-        ) {
+        match run_held(&plant, &mut ctrl, &testbed) {
             Err(SimulationError::Parameter(e)) => assert_eq!(e.name, name, "{e}"),
             other => panic!("{name}: {other:?}"),
         }
@@ -495,14 +474,7 @@ fn runs_too_long_for_their_steps_are_refused() {
         plant_step: 1e-12,
         ..timing(10.0)
     });
-    let r = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut ctrl,
-        &hold(),
-        x0(),
-        &tiny,
-    );
+    let r = run_held(&plant, &mut ctrl, &tiny);
     assert!(
         matches!(r, Err(SimulationError::TooManySteps { .. })),
         "{r:?}"
@@ -511,14 +483,7 @@ fn runs_too_long_for_their_steps_are_refused() {
         sample_rate: 1e9,
         ..timing(10.0)
     });
-    let r = simulate(
-        &plant,
-        &mut CarriedTrigRk4::new(),
-        &mut ctrl,
-        &hold(),
-        x0(),
-        &fast,
-    );
+    let r = run_held(&plant, &mut ctrl, &fast);
     assert!(
         matches!(r, Err(SimulationError::TooManySamples { .. })),
         "{r:?}"
@@ -703,15 +668,7 @@ fn the_accelerometer_reads_the_acceleration_under_the_torque_applied() {
             torque: |t: f64| Vector2::new(2.0 + 30.0 * t, -1.0 + 10.0 * t),
             read: Vec::new(),
         };
-        let run = simulate(
-            &plant,
-            &mut CarriedTrigRk4::new(),
-            &mut ctrl,
-            &hold(),
-            x0(),
-            &testbed,
-        )
-        .unwrap();
+        let run = run_held(&plant, &mut ctrl, &testbed).unwrap();
         assert_eq!(ctrl.read.len(), run.len());
         for (k, s) in run.iter().enumerate() {
             let applied = if k == 0 {

@@ -650,11 +650,11 @@ fn fit_consequents<const I: usize, const M: usize>(
 fn least_squares(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>, FuzzyError> {
     let qr = a.clone().qr();
     let r = qr.r();
-    all_finite(r.as_slice())?;
+    finite_factor(r.as_slice())?;
     let diag = r.diagonal().map(f64::abs);
     if diag.min() > 1e-10 * diag.max() {
         let qty = qr.q().transpose() * y;
-        all_finite(qty.as_slice())?;
+        finite_factor(qty.as_slice())?;
         if let Some(theta) = r.solve_upper_triangular(&qty) {
             return Ok(theta);
         }
@@ -665,7 +665,7 @@ fn least_squares(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>, Fuzz
 /// `Ok` if the factors of the consequents' least squares are finite: the regressor is
 /// bounded by the inputs, but its column norms overflow for data near `1e154` and beyond,
 /// and a NaN would send the SVD below into an endless iteration.
-fn all_finite(factor: &[f64]) -> Result<(), FuzzyError> {
+fn finite_factor(factor: &[f64]) -> Result<(), FuzzyError> {
     if factor.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
@@ -698,8 +698,8 @@ fn truncated_svd_solve(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>
 /// (`‖Aθ − y‖² = ‖Rθ − z‖² + const`): back substitution, or the truncated SVD of `R`
 /// (whose singular values are `A`'s) when it is rank deficient.
 fn triangular_least_squares(r: DMatrix<f64>, z: &DMatrix<f64>) -> Result<DVector<f64>, FuzzyError> {
-    all_finite(r.as_slice())?;
-    all_finite(z.as_slice())?;
+    finite_factor(r.as_slice())?;
+    finite_factor(z.as_slice())?;
     let z = DVector::from_column_slice(z.as_slice());
     let diag = r.diagonal().map(f64::abs);
     if diag.min() > 1e-10 * diag.max()
