@@ -101,6 +101,8 @@ impl<const N: usize, const P: usize> TwoTimeScaleParts<N, P> {
 /// `ū` from the joint error, the terms and linearization at the state, the slow manifold
 /// and `η`, and the stabilizer's `u_f` (eqs. 19–28). Checks the state and the reference
 /// first, so that a non-finite reading is reported rather than turned into a torque.
+/// Inlined into the step, which would otherwise receive its large result by a copy.
+#[inline(always)]
 pub(crate) fn two_time_scale_parts<M, T, const N: usize, const P: usize>(
     model: &M,
     tracking: &T,

@@ -18,6 +18,7 @@ mod appendix;
 mod mass;
 mod paper;
 mod planar;
+mod sincos;
 pub mod spatial;
 mod validate;
 
