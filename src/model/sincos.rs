@@ -19,36 +19,37 @@
 
 use wide::f64x2;
 
-/// `π/2` in three parts: the first 33 bits, the next 33 bits, the rest.
-const P1: f64 = 1.570_796_326_734_125_614_17;
-const P2: f64 = 6.077_100_506_303_965_976_6e-11;
-const P3: f64 = 2.022_266_248_795_950_631_54e-21;
+/// `π/2` in three parts: the first 33 bits, the next 33 bits (note the zero low words),
+/// the rest; fdlibm's `pio2_1`, `pio2_2`, `pio2_2t`, by their bits.
+const P1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000);
+const P2: f64 = f64::from_bits(0x3dd0_b461_1a60_0000);
+const P3: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
 
 /// `1.5 · 2⁵²`: added to a value below `2⁵¹` in magnitude, it rounds it to an integer
 /// whose low bits are the sum's low mantissa bits.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// Arguments below which `n < 2²⁰` (so that `n P₁`, `n P₂` are exact): `2¹⁹ π`.
+/// Arguments below which `n ≤ 2²⁰` (so that `n P₁`, `n P₂` are exact): `2¹⁹ π`.
 const LIMIT: f64 = 1_647_099.0;
 
 /// `sin r = r + r³ (S₁ + r² S₂ + … + r¹⁰ S₆)` on `|r| ≤ π/4` (fdlibm's `__kernel_sin`).
 const S: [f64; 6] = [
-    -1.666_666_666_666_663_243_48e-1,
-    8.333_333_333_322_489_461_24e-3,
-    -1.984_126_982_985_794_931_34e-4,
-    2.755_731_370_707_006_767_89e-6,
-    -2.505_076_025_340_686_341_95e-8,
-    1.589_690_995_211_550_102_21e-10,
+    f64::from_bits(0xbfc5_5555_5555_5549),
+    f64::from_bits(0x3f81_1111_1110_f8a6),
+    f64::from_bits(0xbf2a_01a0_19c1_61d5),
+    f64::from_bits(0x3ec7_1de3_57b1_fe7d),
+    f64::from_bits(0xbe5a_e5e6_8a2b_9ceb),
+    f64::from_bits(0x3de5_d93a_5acf_d57c),
 ];
 
 /// `cos r = 1 − r²/2 + r⁴ (C₁ + r² C₂ + … + r¹⁰ C₆)` on `|r| ≤ π/4` (fdlibm's `__kernel_cos`).
 const C: [f64; 6] = [
-    4.166_666_666_666_660_190_37e-2,
-    -1.388_888_888_887_410_957_49e-3,
-    2.480_158_728_947_672_941_78e-5,
-    -2.755_731_435_139_066_330_35e-7,
-    2.087_572_321_298_174_827_90e-9,
-    -1.135_964_755_778_819_482_65e-11,
+    f64::from_bits(0x3fa5_5555_5555_554c),
+    f64::from_bits(0xbf56_c16c_16c1_5177),
+    f64::from_bits(0x3efa_01a0_19cb_1590),
+    f64::from_bits(0xbe92_7e4f_809c_52ad),
+    f64::from_bits(0x3e21_ee9e_bdb4_b1c4),
+    f64::from_bits(0xbda8_fae9_be88_38d4),
 ];
 
 /// `(sin a, cos a)` and `(sin b, cos b)`.
@@ -110,6 +111,15 @@ mod tests {
         [ulps(sa, ea), ulps(ca, fa), ulps(sb, eb), ulps(cb, fb)]
             .into_iter()
             .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_parts_of_a_quarter_turn_sum_to_it_and_the_first_two_multiply_exactly() {
+        assert_eq!(P1 + P2, std::f64::consts::FRAC_PI_2);
+        // 33 significant bits: the low 20 of the 52 stored are zero.
+        assert!([P1, P2].iter().all(|p| p.to_bits() & 0xf_ffff == 0));
+        // The rest is below the last of the 33 bits of `P₂`.
+        assert!(P3 > 0.0 && P3 < P2 * 2f64.powi(-32));
     }
 
     #[test]
