@@ -5,10 +5,10 @@
 mod support;
 
 use basedamp::integrate::Rk4;
-use basedamp::model::{BaseManipulator, PostureTrig, SeedPaper};
+use basedamp::model::{BaseManipulator, SeedPaper};
 use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use nalgebra::{SVector, Vector2};
+use nalgebra::SVector;
 use std::hint::black_box;
 use support::{chain, state};
 
@@ -90,54 +90,6 @@ where
     );
 }
 
-/// A posture's functions: the two-lane kernel of `PostureTrig::new` against the platform's
-/// `sin_cos` per joint (`PostureTrig::of_joints`), asserted equal to 2 ulp first. Over 100
-/// postures (independent, so calls overlap) and along a chain of 100 (each posture moved by
-/// the last one's functions, as a stepper's re-anchoring waits on them).
-fn bench_posture_trig(c: &mut Criterion) {
-    let platform = |q: &Vector2<f64>| PostureTrig::of_joints(q[0].sin_cos(), q[1].sin_cos());
-    let kernel = |q: &Vector2<f64>| PostureTrig::new(q);
-    let postures: Vec<Vector2<f64>> = (0..100)
-        .map(|i| Vector2::new(0.07 * i as f64 - 3.0, 2.5 - 0.05 * i as f64))
-        .collect();
-    for q in &postures {
-        let (a, b) = (kernel(q), platform(q));
-        let pairs = [(a.c1, b.c1), (a.s1, b.s1), (a.c2, b.c2), (a.s2, b.s2)];
-        assert!(pairs.iter().all(|(x, y)| (x - y).abs() <= 4.5e-16), "{q:?}");
-    }
-    bench_trig(c, "two_lane", &postures, kernel);
-    bench_trig(c, "platform", &postures, platform);
-}
-
-fn bench_trig<F: Fn(&Vector2<f64>) -> PostureTrig>(
-    c: &mut Criterion,
-    label: &str,
-    postures: &[Vector2<f64>],
-    f: F,
-) {
-    c.bench_function(&format!("posture_trig_100/{label}"), |b| {
-        b.iter(|| {
-            black_box(postures)
-                .iter()
-                .map(|q| {
-                    let t = f(q);
-                    t.s1 + t.c2
-                })
-                .sum::<f64>()
-        })
-    });
-    c.bench_function(&format!("posture_trig_100_chained/{label}"), |b| {
-        b.iter(|| {
-            let mut q = black_box(Vector2::new(0.3, 1.2));
-            for _ in 0..100 {
-                let t = f(&q);
-                q += Vector2::new(t.s12, t.c12) * 1e-3;
-            }
-            q
-        })
-    });
-}
-
 macro_rules! sweep {
     ($c:expr; $(($n:literal, $p:literal)),*) => {
         $( bench_model(&mut *$c, concat!("N", $n, "_P", $p), &chain::<$n, $p>()); )*
@@ -149,7 +101,6 @@ fn plant(c: &mut Criterion) {
         SeedPaper::default().build().unwrap(),
         SeedPaper::default().closed_form().unwrap(),
     );
-    bench_posture_trig(c);
     bench_model(c, "table1", &general);
     bench_model(c, "appendix_a", &closed);
     bench_chained(c, "table1", &general, Rk4Stepper);

@@ -3,7 +3,7 @@
 //!
 //! It is the same dynamics as the [`PlanarArmOnBase`](super::PlanarArmOnBase) that
 //! [`SeedPaper::build`] gives, term by term (held to it to 1e-12 in `tests/dynamics.rs`),
-//! at a fraction of the cost: one two-lane `sin_cos` for both joints, no kinematic recursion, and a 3×3
+//! at a fraction of the cost: one `sin_cos` per joint, no kinematic recursion, and a 3×3
 //! solve by the adjugate with one division (`M_bb` is constant). Its terms are also
 //! available at given trigonometric functions ([`PostureTrig`]), which lets a stepper carry
 //! them from stage to stage instead of calling `sin_cos` again
@@ -74,13 +74,10 @@ pub struct PostureTrig {
 }
 
 impl PostureTrig {
-    /// The functions at joint angles `q`: both joints' `sin_cos` at once, in packed
-    /// instructions (within 2 ulp of the platform's, whose
-    /// [`of_joints`](Self::of_joints)`(q[0].sin_cos(), q[1].sin_cos())` is the plain form).
+    /// The functions at joint angles `q` (one `sin_cos` per joint).
     #[inline(always)]
     pub fn new(q: &Vector2<f64>) -> Self {
-        let (first, second) = super::sincos::sin_cos_pair(q[0], q[1]);
-        Self::of_joints(first, second)
+        Self::of_joints(q[0].sin_cos(), q[1].sin_cos())
     }
 
     /// From each joint's `(sin, cos)`; the absolute angle `θ₁ + θ₂` by the addition formulas.
@@ -285,7 +282,7 @@ impl BaseManipulator<2, 1> for AppendixA {
             + 0.5 * self.paper.kb * stretch * stretch
     }
 
-    /// See [`AppendixA::forward_dynamics_at`] (one two-lane `sin_cos`, one division).
+    /// See [`AppendixA::forward_dynamics_at`] (one `sin_cos` per joint, one division).
     fn forward_dynamics(
         &self,
         s: &State<2, 1>,

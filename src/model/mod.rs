@@ -18,7 +18,6 @@ mod appendix;
 mod mass;
 mod paper;
 mod planar;
-mod sincos;
 pub mod spatial;
 mod validate;
 
