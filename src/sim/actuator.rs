@@ -92,6 +92,7 @@ pub(crate) struct ActuatorState<const N: usize> {
 impl<const N: usize> ActuatorState<N> {
     /// Ready for a run with plant step `h` (allocates the delay line once).
     pub fn new(spec: &Actuators<N>, h: f64) -> Self {
+        let dynamic = spec.dynamic();
         Self {
             spec: *spec,
             decay: spec.lag.map(|t| if t > 0.0 { (-h / t).exp() } else { 0.0 }),
@@ -101,9 +102,9 @@ impl<const N: usize> ActuatorState<N> {
             target: SVector::zeros(),
             applied: SVector::zeros(),
             started: false,
-            dynamic: spec.dynamic(),
+            dynamic,
             ideal: spec.delay == 0
-                && !spec.dynamic()
+                && !dynamic
                 && spec.torque_limit.iter().all(|l| *l == f64::INFINITY),
         }
     }
@@ -134,6 +135,12 @@ impl<const N: usize> ActuatorState<N> {
         }
         self.started = true;
         self.target
+    }
+
+    /// Whether the applied torque moves between samples ([`Actuators::dynamic`]), so that
+    /// the loop must [`advance`](Self::advance) it plant step by plant step.
+    pub fn dynamic(&self) -> bool {
+        self.dynamic
     }
 
     /// The torque applied now.

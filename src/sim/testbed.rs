@@ -200,7 +200,7 @@ where
         return Err(diverged(0.0, &x0, &x0));
     }
     let mut actuators = ActuatorState::new(&testbed.actuators, h);
-    let dynamic = testbed.actuators.dynamic();
+    let dynamic = actuators.dynamic();
     let mut sensors = SensorState::new(&testbed.sensors);
     controller.reset();
     let mut samples = Vec::with_capacity(n_samples + 1);
