@@ -8,8 +8,9 @@
 
 mod support;
 
-use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
+use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::model::{BaseManipulator, SeedPaper};
+use basedamp::reference::Reference;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;

@@ -3,11 +3,11 @@
 //! test-bed preset, and the whole example's work (training both fuzzy controllers and
 //! running both runs).
 
-use basedamp::control::{
-    BaseEstimator, CompositeController, FilteredDifference, Measurement, Reference,
-};
-use basedamp::experiments::{BaseRate, PaperExperiment, StepPulse};
+use basedamp::control::{BaseEstimator, CompositeController, FilteredDifference, Measurement};
+use basedamp::experiments::{BaseRate, PaperExperiment};
 use basedamp::model::State;
+use basedamp::reference::Reference;
+use basedamp::reference::StepPulse;
 use basedamp::sim::{CarriedTrigRk4, PlantStepper};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector2};

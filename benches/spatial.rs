@@ -9,11 +9,12 @@
 
 mod support;
 
-use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
+use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::model::spatial::{
     Joint, JointFriction, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialLink,
 };
 use basedamp::model::{Accelerations, BaseManipulator, State};
+use basedamp::reference::Reference;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3};
 use std::hint::black_box;

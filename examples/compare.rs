@@ -8,22 +8,25 @@
 //! controller tracks with the same PD (8 rad/s, critically damped) rather than the
 //! trained fuzzy controllers, so that the families differ only in how they treat the base.
 
+mod common;
+
 use basedamp::analysis::fast_subsystem_modes;
 use basedamp::control::{
     AddOnController, CompositeController, Controller, DampedLeastSquares, Estimated,
     FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd, ReactionNullSpace,
-    Reference, RnsOptions, ShapedTrajectory, Shaper, ShaperKind, Stabilizer, WorldTipTracking,
+    RnsOptions, Stabilizer, WorldTipTracking,
 };
 use basedamp::experiments::metrics::{
     base_peak, normalized_base_rms, normalized_tip_error, overshoot, rms, steady_state_error,
 };
 use basedamp::experiments::output::{Panel, Series, svg};
-use basedamp::experiments::{
-    BaseRate, HoldExperiment, JointSweep, PaperExperiment, RedundantArm, StepPulse,
-};
+use basedamp::experiments::{BaseRate, HoldExperiment, PaperExperiment, RedundantArm};
 use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State};
+use basedamp::reference::Trajectory;
+use basedamp::reference::{JointSweep, StepPulse};
+use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
 use basedamp::sim::{
-    Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, Trajectory, simulate,
+    Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, simulate,
 };
 use nalgebra::{SVector, Vector2};
 use std::error::Error;
@@ -215,7 +218,7 @@ fn main() -> ExitCode {
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("compare: {e}");
+            eprintln!("compare: {}", common::causes(&*e));
             ExitCode::FAILURE
         }
     }

@@ -16,10 +16,10 @@
 use basedamp::control::{
     CompositeController, Estimated, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
 };
-use basedamp::experiments::StepPulse;
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State};
+use basedamp::reference::StepPulse;
 use basedamp::sim::{
     Actuators, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum, Testbed, simulate,
 };

@@ -7,6 +7,8 @@
 //! `cargo run --release --example sensitivity` (about 2 s). The fuzzy tracking controllers
 //! are trained once and shared by every row.
 
+mod common;
+
 use basedamp::experiments::{
     BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
 };
@@ -105,7 +107,7 @@ fn main() -> ExitCode {
     let tracking = match ideal.fuzzy_tracking() {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("sensitivity: {e}");
+            eprintln!("sensitivity: {}", common::causes(&e));
             return ExitCode::FAILURE;
         }
     };
@@ -142,7 +144,7 @@ fn main() -> ExitCode {
                     r.tip.1
                 ),
                 Err(err) => {
-                    eprintln!("sensitivity: {label}: {err}");
+                    eprintln!("sensitivity: {label}: {}", common::causes(&err));
                     return ExitCode::FAILURE;
                 }
             }

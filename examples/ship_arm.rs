@@ -9,12 +9,12 @@
 //! `with_stabilizer.csv`, `without_stabilizer.csv` and `deck.svg` to `out/ship_arm`.
 
 use basedamp::control::{CompositeController, Pd, Stabilizer};
-use basedamp::experiments::StepPulse;
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::spatial::urdf::{parse_arm, read_arm};
 use basedamp::model::spatial::{Joint, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase};
 use basedamp::model::{BaseManipulator, BaseOrigin, State};
+use basedamp::reference::StepPulse;
 use basedamp::sim::{Excitation, LoopOptions, Rk4Stepper, Sample, Spectrum, Testbed, simulate};
 use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3};
 use std::error::Error;

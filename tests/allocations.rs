@@ -2,10 +2,11 @@
 //! allocations per controller step (PD and fuzzy slow parts, both stabilizer laws, the
 //! add-on structure), per RK4 plant step, and per forward-dynamics and fuzzy evaluation.
 
-use basedamp::control::{AddOnController, CompositeController, Pd, Reference, Stabilizer};
+use basedamp::control::{AddOnController, CompositeController, Pd, Stabilizer};
 use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
 use basedamp::integrate::Rk4;
 use basedamp::model::{BaseManipulator, SeedPaper, State};
+use basedamp::reference::Reference;
 use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use nalgebra::{Vector1, Vector2};
 
@@ -108,7 +109,8 @@ fn hot_paths_allocate_nothing() {
 #[test]
 fn a_test_bed_loop_step_allocates_nothing() {
     use basedamp::control::{Estimated, FilteredDifference};
-    use basedamp::experiments::{PaperExperiment, Rocking, StepPulse};
+    use basedamp::experiments::{PaperExperiment, Rocking};
+    use basedamp::reference::StepPulse;
     use basedamp::sim::{Actuators, Excitation, LoopOptions, Sensors, Spectrum, Testbed, simulate};
     use nalgebra::SVector;
     let e = PaperExperiment::default();

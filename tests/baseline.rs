@@ -6,8 +6,9 @@
 #[path = "../benches/support/mod.rs"]
 mod support;
 
-use basedamp::control::{CompositeController, Pd, Reference, Stabilizer, TrackingController};
+use basedamp::control::{CompositeController, Pd, Stabilizer, TrackingController};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
+use basedamp::reference::Reference;
 use nalgebra::SVector;
 
 /// A small deterministic generator (xorshift64*), uniform on `[lo, hi)`.

@@ -1,14 +1,13 @@
 //! The paper's experiments on the Table 1 plant: what physics guarantees, the metrics'
 //! definitions on signals with known answers, and the closed loop's options.
 
-use basedamp::SimulationError;
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::*;
 use basedamp::experiments::*;
 use basedamp::model::{SeedPaper, State, TipKinematics};
-use basedamp::sim::{
-    Actuators, LoopOptions, Rk4Stepper, Sample, Sensors, Testbed, Trajectory, simulate,
-};
+use basedamp::reference::{JointSweep, StepPulse, Trajectory};
+use basedamp::sim::SimulationError;
+use basedamp::sim::{Actuators, LoopOptions, Rk4Stepper, Sample, Sensors, Testbed, simulate};
 use nalgebra::{SVector, Vector1, Vector2, Vector3};
 
 fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {

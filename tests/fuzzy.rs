@@ -11,13 +11,14 @@
 #[path = "../benches/support/mod.rs"]
 mod support;
 
-use basedamp::control::{Pd, Reference, TrackingController};
+use basedamp::control::{Pd, TrackingController};
 use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
     sum_squared_error, train,
 };
 use basedamp::fuzzy::{DynTsk, FuzzyError, Linear, MembershipFn, Tsk, fis};
 use basedamp::integrate::Flow;
+use basedamp::reference::Reference;
 use nalgebra::Vector2;
 use std::path::PathBuf;
 

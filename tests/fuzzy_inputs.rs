@@ -7,10 +7,11 @@ mod fis_eval;
 #[path = "../examples/train_fuzzy.rs"]
 mod train_fuzzy;
 
-use basedamp::control::{Reference, TrackingController};
+use basedamp::control::TrackingController;
 use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};
 use basedamp::fuzzy::{FuzzyError, FuzzyTracking, Linear, Rule, Tsk, fis};
 use basedamp::integrate::Flow;
+use basedamp::reference::Reference;
 use nalgebra::Vector2;
 use std::path::{Path, PathBuf};
 

@@ -1,6 +1,6 @@
 //! RK4 convergence order on the plant, early stop, and divergence reporting.
 
-use basedamp::SimulationError;
+use basedamp::integrate::IntegrationError;
 use basedamp::integrate::{Flow, OdeState, integrate};
 use basedamp::model::{SeedPaper, State};
 use basedamp::sim::DrivenPlant;
@@ -88,7 +88,7 @@ fn divergence_names_time_and_state() {
     )
     .unwrap_err();
     match &err {
-        SimulationError::Diverged {
+        IntegrationError::Diverged {
             time,
             state,
             last_finite_state,
@@ -121,7 +121,7 @@ fn bad_steps_are_errors() {
             |_t, _x: &_| Flow::Continue,
         );
         assert!(
-            matches!(r, Err(SimulationError::BadStep { .. })),
+            matches!(r, Err(IntegrationError::BadStep { .. })),
             "h {h} t_end {t_end}"
         );
     }
@@ -145,5 +145,5 @@ fn plant_blowing_up_is_reported_not_panicking() {
         0.01,
         |_t, _s: &State<2, 1>| Flow::Continue,
     );
-    assert!(matches!(r, Err(SimulationError::Diverged { .. })), "{r:?}");
+    assert!(matches!(r, Err(IntegrationError::Diverged { .. })), "{r:?}");
 }

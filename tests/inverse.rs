@@ -89,16 +89,16 @@ fn linearized_loop_has_exactly_linear_error_dynamics() {
 fn llt_matches_nalgebra<const D: usize>(v: &[f64]) -> Result<(), TestCaseError> {
     let b = nalgebra::SMatrix::<f64, D, D>::from_fn(|i, j| v[i * D + j]);
     let a = b * b.transpose() + nalgebra::SMatrix::<f64, D, D>::identity() * 0.1;
-    let ours = basedamp::model::ldlt(&a).unwrap();
+    let ours = basedamp::linalg::ldlt(&a).unwrap();
     let theirs = a.cholesky().unwrap();
     prop_assert!((ours.cholesky_factor() - theirs.l()).amax() < 1e-12 * a.amax().sqrt());
     let rhs = nalgebra::SVector::<f64, D>::from_fn(|i, _| v[i] - 0.5);
     prop_assert!((a * ours.solve(&rhs) - rhs).amax() < 1e-9 * (1.0 + rhs.amax()));
     // Not positive definite, or NaN: None, never a panic.
-    prop_assert!(basedamp::model::ldlt(&(-a)).is_none());
+    prop_assert!(basedamp::linalg::ldlt(&(-a)).is_none());
     let mut nan = a;
     nan[(0, 0)] = f64::NAN;
-    prop_assert!(basedamp::model::ldlt(&nan).is_none());
+    prop_assert!(basedamp::linalg::ldlt(&nan).is_none());
     Ok(())
 }
 

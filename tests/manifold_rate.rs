@@ -5,9 +5,10 @@
 //! `q̇ δ`, its rate `ū δ`, the slow control's rate `dū/dt δ`) carries a term of `dx̄_b/dt`
 //! that is a sizeable share of it at these states, so flipping one fails the comparison.
 
-use basedamp::control::{CompositeController, Pd, Reference, Stabilizer, TrackingController};
+use basedamp::control::{CompositeController, Pd, Stabilizer, TrackingController};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use basedamp::perturbation::SlowFast;
+use basedamp::reference::Reference;
 use nalgebra::{SVector, Vector1, Vector2};
 
 /// A reference at constant acceleration: `q_d(t) = q₀ + v t + ½ a t²`.

@@ -2,8 +2,8 @@
 
 mod common;
 
-use basedamp::ModelError;
 use basedamp::integrate::{Flow, integrate};
+use basedamp::model::ModelError;
 use basedamp::model::{
     BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, SeedPaper, State,
 };

@@ -8,11 +8,12 @@ use counting::allocations_in;
 #[test]
 fn controller_steps_allocate_nothing_after_the_first() {
     use basedamp::control::{
-        Controller, DampedLeastSquares, FullStateLqr, FullStateWeights, Measurement, Pd, Reference,
-        ShapedTrajectory, Shaper, ShaperKind, Stabilizer, WorldTipTracking,
+        Controller, DampedLeastSquares, FullStateLqr, FullStateWeights, Measurement, Pd,
+        Stabilizer, WorldTipTracking,
     };
-    use basedamp::experiments::StepPulse;
-    use basedamp::sim::Trajectory;
+    use basedamp::reference::StepPulse;
+    use basedamp::reference::Trajectory;
+    use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
     let plant = SeedPaper::default().closed_form().unwrap();
     let s = State {
         q: Vector2::new(0.3, 0.4),
@@ -212,12 +213,12 @@ fn two_dof_modes_match_the_closed_form() {
 
 mod shaping {
     use basedamp::analysis::fast_subsystem_modes;
-    use basedamp::control::{
-        CompositeController, Pd, ShapedTrajectory, Shaper, ShaperKind, Stabilizer,
-    };
-    use basedamp::experiments::StepPulse;
+    use basedamp::control::{CompositeController, Pd, Stabilizer};
     use basedamp::model::{SeedPaper, State};
-    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, Trajectory, simulate};
+    use basedamp::reference::StepPulse;
+    use basedamp::reference::Trajectory;
+    use basedamp::reference::{ShapedTrajectory, Shaper, ShaperKind};
+    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, simulate};
     use nalgebra::{SVector, Vector2};
 
     /// Closed-form unit-step response of `ẍ + 2ζωẋ + ω²x = ω²u`.
@@ -413,10 +414,11 @@ mod lqr {
     use basedamp::control::{
         CompositeController, Controller, FullStateLqr, FullStateWeights, Pd, Stabilizer,
     };
-    use basedamp::experiments::StepPulse;
     use basedamp::experiments::metrics::{base_peak, normalized_base_rms, rms};
     use basedamp::model::{SeedPaper, State};
-    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, Trajectory, simulate};
+    use basedamp::reference::StepPulse;
+    use basedamp::reference::Trajectory;
+    use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, simulate};
     use nalgebra::{SVector, Vector2};
 
     #[test]
@@ -543,12 +545,13 @@ mod lqr {
 
 mod world {
     use basedamp::control::{
-        CompositeController, Controller, DampedLeastSquares, Pd, Reference, Stabilizer,
-        WorldTipTracking, tip_jacobian,
+        CompositeController, Controller, DampedLeastSquares, Pd, Stabilizer, WorldTipTracking,
+        tip_jacobian,
     };
-    use basedamp::experiments::JointSweep;
     use basedamp::experiments::metrics::normalized_tip_error;
     use basedamp::model::{SeedPaper, State, TipKinematics};
+    use basedamp::reference::JointSweep;
+    use basedamp::reference::Reference;
     use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, simulate};
     use nalgebra::{Matrix2, SVector, Vector2};
 
@@ -654,8 +657,8 @@ mod world {
 #[test]
 fn a_scheduled_lqr_allocates_nothing_at_the_switches() {
     use basedamp::control::{Controller, FullStateLqr, FullStateWeights, Measurement};
-    use basedamp::experiments::StepPulse;
-    use basedamp::sim::Trajectory;
+    use basedamp::reference::StepPulse;
+    use basedamp::reference::Trajectory;
     let plant = SeedPaper::default().closed_form().unwrap();
     let weights = FullStateWeights::new(8.0, 1e8, 1e5).unwrap();
     let traj = StepPulse::paper(SVector::<f64, 2>::zeros());

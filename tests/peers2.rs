@@ -10,9 +10,9 @@ mod discrete_lqr {
         CompositeController, Controller, FullStateGain, FullStateLqr, FullStateWeights, Pd,
         Stabilizer,
     };
-    use basedamp::experiments::StepPulse;
     use basedamp::experiments::metrics::{base_peak, normalized_base_rms};
     use basedamp::model::{SeedPaper, State};
+    use basedamp::reference::StepPulse;
     use basedamp::sim::{CarriedTrigRk4, LoopOptions, Sample, Testbed, simulate};
     use nalgebra::{DMatrix, SVector, Vector2};
 
@@ -93,8 +93,9 @@ mod discrete_lqr {
 
 #[test]
 fn controller_steps_allocate_nothing_after_the_first() {
-    use basedamp::control::{Controller, FullStateLqr, FullStateWeights, Measurement, Reference};
+    use basedamp::control::{Controller, FullStateLqr, FullStateWeights, Measurement};
     use basedamp::model::{SeedPaper, State};
+    use basedamp::reference::Reference;
     use nalgebra::{SVector, Vector2};
     let plant = SeedPaper::default().closed_form().unwrap();
     let s = State {
@@ -157,8 +158,9 @@ mod rns {
         Controller, NullSpaceDamping, ReactionNullSpace, RnsOptions, tip_jacobian,
     };
     use basedamp::experiments::metrics::{normalized_tip_error, rms};
-    use basedamp::experiments::{HoldExperiment, HoldMetrics, JointSweep, RedundantArm};
+    use basedamp::experiments::{HoldExperiment, HoldMetrics, RedundantArm};
     use basedamp::model::State;
+    use basedamp::reference::JointSweep;
     use basedamp::sim::{LoopOptions, Rk4Stepper, Sample, Testbed, simulate};
     use nalgebra::{SVector, Vector2, Vector3};
 
@@ -360,7 +362,7 @@ mod rns {
             xbd: SVector::<f64, 1>::new(0.05),
         };
         let m = basedamp::control::Measurement::exact(&s);
-        let r = basedamp::control::Reference::hold(Vector3::new(0.3, 0.8, -0.5));
+        let r = basedamp::reference::Reference::hold(Vector3::new(0.3, 0.8, -0.5));
         c.control(0.0, &m, &r).unwrap();
         posture.control(0.0, &m, &r).unwrap();
         let n = super::allocations_in(|| {
@@ -374,10 +376,11 @@ mod rns {
 }
 
 mod rns_any_n {
-    use basedamp::control::{ReactionNullSpace, Reference, RnsOptions};
+    use basedamp::control::{ReactionNullSpace, RnsOptions};
     use basedamp::experiments::RedundantArm;
     use basedamp::experiments::metrics::rms;
     use basedamp::model::{BaseOrigin, Link, PlanarArmOnBase, SeedPaper, State};
+    use basedamp::reference::Reference;
     use basedamp::sim::{LoopOptions, Rk4Stepper, Testbed, simulate};
     use nalgebra::{SVector, Vector2, Vector4};
 

@@ -1,6 +1,6 @@
 //! The CARE solver against known solutions and its own residual.
 
-use basedamp::control::riccati::{RiccatiError, care, care_residual, lqr};
+use basedamp::linalg::{RiccatiError, care, care_residual, lqr};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 

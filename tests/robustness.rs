@@ -6,12 +6,14 @@
 #[path = "../examples/common/mod.rs"]
 mod common;
 
-use basedamp::control::{CompositeController, ControlError, Pd, Reference, Stabilizer};
+use basedamp::control::{CompositeController, ControlError, Pd, Stabilizer};
 use basedamp::experiments::output::{Panel, Series, svg};
+use basedamp::integrate::IntegrationError;
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, SeedPaper, State};
+use basedamp::model::{DynamicsError, ModelError};
+use basedamp::reference::Reference;
 use basedamp::sim::{Actuators, CarriedTrigRk4, LoopOptions, Sensors, Testbed, simulate};
-use basedamp::{ModelError, SimulationError};
 use nalgebra::{Matrix1, Vector1, Vector2};
 use proptest::prelude::*;
 
@@ -54,26 +56,28 @@ fn non_finite_readings_and_references_are_errors_not_nan_torques() {
     ];
     for (s, what) in cases {
         match ctrl.step(&s, &r) {
-            Err(ControlError::NotFinite { what: w, .. }) => assert_eq!(w, what),
+            Err(ControlError::Dynamics(DynamicsError::NotFinite { what: w, .. })) => {
+                assert_eq!(w, what)
+            }
             other => panic!("{what}: {other:?}"),
         }
     }
     let bad_reference = Reference::hold(Vector2::new(f64::NAN, 0.0));
     assert!(matches!(
         ctrl.step(&state(), &bad_reference),
-        Err(ControlError::NotFinite {
+        Err(ControlError::Dynamics(DynamicsError::NotFinite {
             what: "reference q_d",
             ..
-        })
+        }))
     ));
     // A PD law built from NaN poles gives a NaN slow control: reported, not applied.
     let nan_pd = CompositeController::new(&plant, Pd::from_poles(f64::NAN, 1.0), Stabilizer::off());
     assert!(matches!(
         nan_pd.step(&state(), &r),
-        Err(ControlError::NotFinite {
+        Err(ControlError::Dynamics(DynamicsError::NotFinite {
             what: "slow control ū",
             ..
-        })
+        }))
     ));
 }
 
@@ -114,7 +118,7 @@ fn an_integration_step_too_small_for_its_interval_is_refused() {
         Flow::Continue
     });
     assert!(
-        matches!(r, Err(SimulationError::TooManySteps { .. })),
+        matches!(r, Err(IntegrationError::TooManySteps { .. })),
         "{r:?}"
     );
 }

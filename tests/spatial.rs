@@ -575,7 +575,7 @@ fn invalid_models_are_rejected_with_the_joint_or_body_named() {
     bad.links[0].body.mass = -1.0;
     assert!(matches!(
         SpatialArmOnBase::new(bad, base, g).unwrap_err(),
-        SpatialError::Model(basedamp::error::ModelError::NotPositive { index: 0, .. })
+        SpatialError::Model(basedamp::model::ModelError::NotPositive { index: 0, .. })
     ));
     let mut bad = arm;
     bad.links[1].body.inertia = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 3.0));
@@ -596,13 +596,13 @@ fn invalid_models_are_rejected_with_the_joint_or_body_named() {
     bad_base.stiffness[(0, 0)] = -1.0;
     assert!(matches!(
         SpatialArmOnBase::new(arm, bad_base, g).unwrap_err(),
-        SpatialError::Model(basedamp::error::ModelError::NotPositiveDefinite { .. })
+        SpatialError::Model(basedamp::model::ModelError::NotPositiveDefinite { .. })
     ));
     let mut bad_base = base;
     bad_base.joints[1].placement.translation.vector.x = f64::NAN;
     assert!(matches!(
         SpatialArmOnBase::new(arm, bad_base, g).unwrap_err(),
-        SpatialError::Model(basedamp::error::ModelError::NotFinite { index: 1, .. })
+        SpatialError::Model(basedamp::model::ModelError::NotFinite { index: 1, .. })
     ));
     assert!(SpatialArmOnBase::new(arm, base, Vector3::new(0.0, f64::INFINITY, 0.0)).is_err());
     // A point mass on its own revolute axis at the end of the chain moves nothing.

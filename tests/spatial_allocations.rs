@@ -79,7 +79,7 @@ fn spatial_hot_paths_allocate_nothing() {
     });
     assert_eq!(n, 0, "spatial hot paths allocated {n} times");
     // The composite controller on the 12-DOF system (both stabilizer laws).
-    let r = basedamp::control::Reference::hold(SVector::<f64, 6>::repeat(0.4));
+    let r = basedamp::reference::Reference::hold(SVector::<f64, 6>::repeat(0.4));
     for st in [
         basedamp::control::Stabilizer::damping(0.3),
         basedamp::control::Stabilizer::pole_placement(10.0, 0.7),

@@ -54,7 +54,7 @@ fn lqr_at_the_hanging_posture_is_an_error() {
 
 #[test]
 fn invalid_settings_are_named() {
-    let name = |r: Result<(), basedamp::ParameterError>| r.unwrap_err().name;
+    let name = |r: Result<(), basedamp::error::ParameterError>| r.unwrap_err().name;
     assert_eq!(
         name(Stabilizer::<2, 1>::damping(f64::NAN).validate()),
         "FastGain::Damping::zeta"

@@ -2,15 +2,18 @@
 //! checked against closed forms (a first-order lag's step response, a delay line, a
 //! static deflection, a spectrum's moments), and every option is validated.
 
-use basedamp::SimulationError;
 use basedamp::control::FilteredDifference;
 use basedamp::control::{
     BaseEstimator, CompositeController, ControlError, ControlOutput, Controller, Measurement, Pd,
-    Reference, Stabilizer,
+    Stabilizer,
 };
 use basedamp::experiments::metrics::base_rms;
-use basedamp::experiments::{PaperExperiment, Rocking, StepPulse};
+use basedamp::experiments::{PaperExperiment, Rocking};
+use basedamp::integrate::IntegrationError;
 use basedamp::model::{AppendixA, BaseManipulator, SeedPaper, State};
+use basedamp::reference::Reference;
+use basedamp::reference::StepPulse;
+use basedamp::sim::SimulationError;
 use basedamp::sim::{
     Actuators, CarriedTrigRk4, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum,
     Testbed, simulate,
@@ -476,7 +479,12 @@ fn runs_too_long_for_their_steps_are_refused() {
     });
     let r = run_held(&plant, &mut ctrl, &tiny);
     assert!(
-        matches!(r, Err(SimulationError::TooManySteps { .. })),
+        matches!(
+            r,
+            Err(SimulationError::Integration(
+                IntegrationError::TooManySteps { .. }
+            ))
+        ),
         "{r:?}"
     );
     let fast = Testbed::ideal(LoopOptions {

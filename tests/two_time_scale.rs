@@ -4,10 +4,11 @@
 
 mod common;
 
-use basedamp::control::{CompositeController, Pd, Reference, Stabilizer};
+use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, PlanarBase, SeedPaper, State};
 use basedamp::perturbation::TimeScale;
+use basedamp::reference::Reference;
 use basedamp::sim::ClosedLoop;
 use nalgebra::{SVector, Vector1, Vector2};
 

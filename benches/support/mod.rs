@@ -1,13 +1,14 @@
 //! Shared bench models and the naive baselines the optimized paths are measured against.
 #![allow(dead_code)]
 
-use basedamp::control::{Reference, Stabilizer, TrackingController};
+use basedamp::control::{Stabilizer, TrackingController};
 use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};
 use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
 use basedamp::integrate::Flow;
 use basedamp::model::MassBlocks;
 use basedamp::model::{BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, State};
 use basedamp::perturbation::SlowFast;
+use basedamp::reference::Reference;
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector2};
 
 /// A chain of uniform rods on a base alternating translations and rotations.

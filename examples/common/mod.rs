@@ -7,6 +7,19 @@ use basedamp::sim::{Excitation, Spectrum};
 use nalgebra::SVector;
 use std::path::PathBuf;
 
+/// An error and its causes, outermost first: `the simulation failed: the controller gave no
+/// command at t = 0 s: the base rate ẋ_b is not measured: …`.
+pub fn causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(inner) = source {
+        text.push_str(": ");
+        text.push_str(&inner.to_string());
+        source = inner.source();
+    }
+    text
+}
+
 pub const HELP: &str = "\
 options (defaults reproduce the paper's setting; each checked before the run):
  loop
@@ -181,7 +194,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
     e.excitation = match (sine, sea) {
         (Some(_), Some(_)) => return Err("--sine and --sea: give one excitation".into()),
         (Some((amp, hz)), None) => {
-            Excitation::sinusoid(SVector::repeat(amp), hz, 0.0).map_err(|e| e.to_string())?
+            Excitation::sinusoid(SVector::repeat(amp), hz, 0.0).map_err(|e| causes(&e))?
         }
         (None, Some((hs, tp))) => Excitation::random(
             &Spectrum::Jonswap { hs, tp, gamma: 3.3 },
@@ -189,7 +202,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
             256,
             seed,
         )
-        .map_err(|e| e.to_string())?,
+        .map_err(|e| causes(&e))?,
         (None, None) => Excitation::None,
     };
     let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
@@ -203,7 +216,7 @@ pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Opti
         relative_rate: relative,
         ..gain
     };
-    e.validate().map_err(|e| e.to_string())?;
+    e.validate().map_err(|e| causes(&e))?;
     Ok(Some(Cli { experiment: e, out }))
 }
 
@@ -250,7 +263,7 @@ pub fn run(
     let report = match experiment(&cli.experiment) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("{program}: {e}");
+            eprintln!("{program}: {}", causes(&e));
             return ExitCode::FAILURE;
         }
     };

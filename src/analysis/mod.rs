@@ -7,8 +7,9 @@
 //! (`P`). These functions allocate (they return `DMatrix`); they are for design time, not
 //! for a controller's step.
 
-use crate::error::ControlError;
-use crate::model::{BaseManipulator, State, ldlt};
+use crate::linalg::ldlt;
+use crate::model::DynamicsError;
+use crate::model::{BaseManipulator, State};
 use nalgebra::{DMatrix, DVector, SVector};
 
 /// The plant linearized at one operating point: `δẋ = A δx + B δτ + E δf_d`.
@@ -74,20 +75,20 @@ fn accel_column<const N: usize, const P: usize>(
 /// each variable, `ε^(1/3) max(1, |x|)`; error `O(h²)`, about 1e-10 relative for smooth
 /// models). The kinematic rows are exact: `d q/dt = q̇`, `d x_b/dt = ẋ_b`.
 ///
-/// Errors with [`ControlError::NotFinite`] naming the first non-finite input or derivative
+/// Errors with [`DynamicsError::NotFinite`] naming the first non-finite input or derivative
 /// (a mass matrix that cannot be factored gives NaN accelerations).
 pub fn linearize<M, const N: usize, const P: usize>(
     model: &M,
     state: &State<N, P>,
     tau: &SVector<f64, N>,
     f_d: &SVector<f64, P>,
-) -> Result<Linearization, ControlError>
+) -> Result<Linearization, DynamicsError>
 where
     M: BaseManipulator<N, P> + ?Sized,
 {
-    crate::control::check_state(state)?;
-    ControlError::check_finite("torque τ", tau.iter())?;
-    ControlError::check_finite("excitation f_d", f_d.iter())?;
+    state.check()?;
+    DynamicsError::check_finite("torque τ", tau.iter())?;
+    DynamicsError::check_finite("excitation f_d", f_d.iter())?;
     let n = 2 * (N + P);
     let acc = |s: &State<N, P>, t: &SVector<f64, N>, f: &SVector<f64, P>| {
         let a = model.forward_dynamics(s, t, f);
@@ -126,9 +127,9 @@ where
         down[j] -= h;
         accel_column(&mut e, j, acc(state, tau, &up), acc(state, tau, &down), h);
     }
-    ControlError::check_finite("linearization A", a.iter())?;
-    ControlError::check_finite("linearization B", b.iter())?;
-    ControlError::check_finite("linearization E", e.iter())?;
+    DynamicsError::check_finite("linearization A", a.iter())?;
+    DynamicsError::check_finite("linearization B", b.iter())?;
+    DynamicsError::check_finite("linearization E", e.iter())?;
     Ok(Linearization { a, b, e })
 }
 
@@ -160,18 +161,18 @@ pub struct BaseMode {
 /// displacement to linearize at (the static deflection at `q` for a rotational base; any
 /// value for a translational one).
 ///
-/// Errors with [`ControlError::Singular`] if `M_bb` or the stiffness is not positive
-/// definite, or [`ControlError::NotFinite`] for a non-finite posture.
+/// Errors with [`DynamicsError::Singular`] if `M_bb` or the stiffness is not positive
+/// definite, or [`DynamicsError::NotFinite`] for a non-finite posture.
 pub fn base_modes<M, const N: usize, const P: usize>(
     model: &M,
     q: &SVector<f64, N>,
     xb: &SVector<f64, P>,
-) -> Result<Vec<BaseMode>, ControlError>
+) -> Result<Vec<BaseMode>, DynamicsError>
 where
     M: BaseManipulator<N, P> + ?Sized,
 {
-    ControlError::check_finite("posture q", q.iter())?;
-    ControlError::check_finite("base displacement x_b", xb.iter())?;
+    DynamicsError::check_finite("posture q", q.iter())?;
+    DynamicsError::check_finite("base displacement x_b", xb.iter())?;
     let rest = State::at_rest(*q, *xb);
     let mass = model.mass_blocks(q, xb).m_bb;
     let base_force = |s: &State<N, P>| model.bias(s).base.total();
@@ -203,12 +204,12 @@ pub fn modes_of(
     m: &DMatrix<f64>,
     k: &DMatrix<f64>,
     c: &DMatrix<f64>,
-) -> Result<Vec<BaseMode>, ControlError> {
+) -> Result<Vec<BaseMode>, DynamicsError> {
     let p = m.nrows();
-    ControlError::check_finite("mass M", m.iter())?;
-    ControlError::check_finite("stiffness K", k.iter())?;
-    ControlError::check_finite("damping C", c.iter())?;
-    let chol = m.clone().cholesky().ok_or(ControlError::Singular {
+    DynamicsError::check_finite("mass M", m.iter())?;
+    DynamicsError::check_finite("stiffness K", k.iter())?;
+    DynamicsError::check_finite("damping C", c.iter())?;
+    let chol = m.clone().cholesky().ok_or(DynamicsError::Singular {
         what: "base mass M_bb",
     })?;
     let m_inv = chol.inverse();
@@ -243,13 +244,13 @@ pub fn modes_of(
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
     // Undamped shapes: L⁻¹ K L⁻ᵀ ψ = ω² ψ, φ = L⁻ᵀ ψ.
     let l = chol.l();
-    let l_inv = l.clone().try_inverse().ok_or(ControlError::Singular {
+    let l_inv = l.clone().try_inverse().ok_or(DynamicsError::Singular {
         what: "base mass M_bb",
     })?;
     let sym = &l_inv * &ks * l_inv.transpose();
     let se = sym.symmetric_eigen();
     if se.eigenvalues.iter().any(|v| v.is_nan() || *v <= 0.0) {
-        return Err(ControlError::Singular {
+        return Err(DynamicsError::Singular {
             what: "base stiffness K",
         });
     }
@@ -281,13 +282,13 @@ pub fn modes_of(
 pub fn fast_subsystem_modes<M, const N: usize, const P: usize>(
     model: &M,
     q: &SVector<f64, N>,
-) -> Result<Vec<BaseMode>, ControlError>
+) -> Result<Vec<BaseMode>, DynamicsError>
 where
     M: BaseManipulator<N, P> + ?Sized,
 {
-    ControlError::check_finite("posture q", q.iter())?;
+    DynamicsError::check_finite("posture q", q.iter())?;
     let m_bb = model.mass_blocks(q, &SVector::zeros()).m_bb;
-    ldlt(&m_bb).ok_or(ControlError::Singular {
+    ldlt(&m_bb).ok_or(DynamicsError::Singular {
         what: "base mass block M_bb",
     })?;
     let d = |x: &nalgebra::SMatrix<f64, P, P>| DMatrix::from_iterator(P, P, x.iter().copied());

@@ -3,9 +3,10 @@
 //! boundary-layer stabilizer's torque added on top.
 
 use super::composite::two_time_scale_parts;
-use super::{ControlOutput, Controller, Measurement, Reference, Stabilizer, TrackingController};
-use crate::error::ControlError;
+use super::{ControlOutput, Controller, Measurement, Stabilizer, TrackingController};
+use crate::control::ControlError;
 use crate::model::{BaseManipulator, State};
+use crate::reference::Reference;
 
 /// `τ = M_r(q) ū + V(q, q̇) + G(q) + F(q̇)` from the tracking law alone (the base treated as
 /// rigid and at rest), plus `S(q) u_f`, the torque that realises the stabilizer's joint

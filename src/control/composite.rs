@@ -1,10 +1,12 @@
 //! The composite controller `u = ū + u_f` (eq. 19) realised by the torque of eq. (9).
 
-use super::{Controller, Measurement, Reference, Stabilizer, TrackingController, check_state};
-use crate::error::ControlError;
+use super::{Controller, Measurement, Stabilizer, TrackingController};
+use crate::control::ControlError;
 use crate::inverse::FeedbackLinearization;
+use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, Terms};
 use crate::perturbation::SlowFast;
+use crate::reference::Reference;
 use nalgebra::SVector;
 
 /// What one controller step computed.
@@ -114,7 +116,7 @@ where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
-    check_state(state)?;
+    state.check()?;
     reference.check()?;
     stabilizer.validate().map_err(ControlError::Parameter)?;
     let e = reference.q - state.q;
@@ -135,8 +137,8 @@ where
         None => state.xbd,
     };
     let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
-    ControlError::check_finite("slow control ū", u_bar.iter())?;
-    ControlError::check_finite("fast control u_f", u_f.iter())?;
+    DynamicsError::check_finite("slow control ū", u_bar.iter())?;
+    DynamicsError::check_finite("fast control u_f", u_f.iter())?;
     Ok(TwoTimeScaleParts {
         terms,
         linearization,

@@ -7,10 +7,13 @@
 //! [`SteadyStateKalman`] filter on the base model. [`Estimated`] puts one in front of any
 //! [`Controller`].
 
-use super::{ControlOutput, Controller, Measurement, Reference};
-use crate::error::{ControlError, ParameterError, check};
+use super::{ControlOutput, Controller, Measurement};
+use crate::control::ControlError;
+use crate::error::{ParameterError, check};
 use crate::linalg::{MatrixError, RiccatiError, dare, ldlt, zoh};
+use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State};
+use crate::reference::Reference;
 use nalgebra::{DMatrix, SMatrix, SVector};
 use std::fmt;
 
@@ -64,7 +67,7 @@ impl<const N: usize, const P: usize> BaseEstimator<N, P> for FilteredDifference<
         m: &Measurement<N, P>,
         _qdd_command: &SVector<f64, N>,
     ) -> Result<(SVector<f64, P>, SVector<f64, P>), ControlError> {
-        ControlError::check_finite("measured base displacement x_b", m.xb.iter())?;
+        DynamicsError::check_finite("measured base displacement x_b", m.xb.iter())?;
         if let Some((t0, x0)) = self.last {
             let dt = t - t0;
             if dt > 0.0 {
@@ -141,7 +144,7 @@ pub enum EstimatorError {
     /// An option is invalid.
     Parameter(ParameterError),
     /// The model's blocks at the nominal posture cannot be used (singular or not finite).
-    Model(ControlError),
+    Model(DynamicsError),
     /// The discretization failed.
     Discretization(MatrixError),
     /// The filter's Riccati equation has no stabilizing solution.
@@ -152,14 +155,23 @@ impl fmt::Display for EstimatorError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Parameter(e) => write!(f, "{e}"),
-            Self::Model(e) => write!(f, "base model: {e}"),
-            Self::Discretization(e) => write!(f, "discretization: {e}"),
-            Self::Design(e) => write!(f, "Kalman design: {e}"),
+            Self::Model(_) => write!(f, "the base model at the nominal posture cannot be used"),
+            Self::Discretization(_) => write!(f, "the discretization of the base model failed"),
+            Self::Design(_) => write!(f, "the Kalman filter's design failed"),
         }
     }
 }
 
-impl std::error::Error for EstimatorError {}
+impl std::error::Error for EstimatorError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Parameter(e) => e.source(),
+            Self::Model(e) => Some(e),
+            Self::Discretization(e) => Some(e),
+            Self::Design(e) => Some(e),
+        }
+    }
+}
 
 impl From<ParameterError> for EstimatorError {
     fn from(e: ParameterError) -> Self {
@@ -222,10 +234,10 @@ where
             options.measurement_noise,
         )?;
         let sigma_w = check::positive("KalmanOptions::process_noise", options.process_noise)?;
-        ControlError::check_finite("nominal posture q", q_nominal.iter())
+        DynamicsError::check_finite("nominal posture q", q_nominal.iter())
             .map_err(EstimatorError::Model)?;
         let m_bb = model.mass_blocks(q_nominal, &SVector::zeros()).m_bb;
-        let ldl = ldlt(&m_bb).ok_or(EstimatorError::Model(ControlError::Singular {
+        let ldl = ldlt(&m_bb).ok_or(EstimatorError::Model(DynamicsError::Singular {
             what: "base mass block M_bb",
         }))?;
         let k = ldl.solve(model.base_stiffness());
@@ -291,7 +303,7 @@ where
         };
         let terms = self.model.terms(&at);
         let linear = self.model.base_stiffness() * x + self.model.base_damping() * v;
-        let ldl = ldlt(&terms.mass.m_bb).ok_or(ControlError::Singular {
+        let ldl = ldlt(&terms.mass.m_bb).ok_or(DynamicsError::Singular {
             what: "base mass block M_bb",
         })?;
         Ok(ldl.solve(&(-(terms.mass.m_rb.transpose() * qdd) - (terms.base.total() - linear))))
@@ -308,9 +320,9 @@ where
         m: &Measurement<N, P>,
         qdd_command: &SVector<f64, N>,
     ) -> Result<(SVector<f64, P>, SVector<f64, P>), ControlError> {
-        ControlError::check_finite("measured base displacement x_b", m.xb.iter())?;
-        ControlError::check_finite("measured joint angle q", m.q.iter())?;
-        ControlError::check_finite("measured joint rate q̇", m.qd.iter())?;
+        DynamicsError::check_finite("measured base displacement x_b", m.xb.iter())?;
+        DynamicsError::check_finite("measured joint angle q", m.q.iter())?;
+        DynamicsError::check_finite("measured joint rate q̇", m.qd.iter())?;
         let (x_prior, v_prior) = match &self.last {
             None => (m.xb, SVector::zeros()),
             Some((x, v, before)) => {

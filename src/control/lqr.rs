@@ -14,7 +14,7 @@
 //! integrator, stabilizable wherever the base's input matrix `H̄^a` vanishes (a straight arm
 //! along the base's motion); the base block is then left to its own damping `C_b`, which
 //! must be positive there for the Riccati equation to have a stabilizing solution.
-//! `v = −K z` with `K` from the CARE (`crate::control::riccati::lqr`); `η̇` is taken as the
+//! `v = −K z` with `K` from the CARE (`crate::linalg::lqr`); `η̇` is taken as the
 //! measured `ẋ_b` (the manifold's rate neglected, as the linearization about a fixed
 //! reference neglects it).
 //!
@@ -24,11 +24,15 @@
 //! with the same `Q`, `R` (a sum over samples of the continuous integrand, so that the
 //! discrete gain tends to the continuous one as `T → 0`).
 
-use super::{ControlOutput, Controller, Measurement, Reference};
-use crate::error::{ControlError, ParameterError, check};
+use super::{ControlOutput, Controller, Measurement};
+use crate::control::ControlError;
+use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
-use crate::model::{BaseManipulator, ldlt};
+use crate::linalg::ldlt;
+use crate::model::BaseManipulator;
+use crate::model::DynamicsError;
 use crate::perturbation::SlowFast;
+use crate::reference::Reference;
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The weights of [`FullStateLqr`]: `Q = diag(joint·I, joint_rate·I, base·I, base_rate·I)`
@@ -159,8 +163,9 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
         sample_time: f64,
     ) -> Result<(DMatrix<f64>, DMatrix<f64>), ControlError> {
         let (a, b) = self.linear_model(q_d)?;
-        crate::linalg::zoh(&a, &b, sample_time).map_err(|_| ControlError::Singular {
+        crate::linalg::zoh(&a, &b, sample_time).map_err(|source| ControlError::Matrix {
             what: "zero-order-hold discretization of the linear model",
+            source,
         })
     }
 
@@ -174,12 +179,12 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
         &self,
         q_d: &SVector<f64, N>,
     ) -> Result<(DMatrix<f64>, DMatrix<f64>), ControlError> {
-        ControlError::check_finite("reference q_d", q_d.iter())?;
+        DynamicsError::check_finite("reference q_d", q_d.iter())?;
         let zero = SVector::<f64, N>::zeros();
         let sf = SlowFast::new(&self.model, q_d, &zero, &zero)?;
         let m_bb = self.model.mass_blocks(q_d, &SVector::zeros()).m_bb;
         let c = ldlt(&m_bb)
-            .ok_or(ControlError::Singular {
+            .ok_or(DynamicsError::Singular {
                 what: "base mass block M_bb",
             })?
             .solve(self.model.base_damping());
@@ -205,7 +210,7 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
     }
 
     /// The LQR gain about posture `q_d` (from the CARE, or the DARE for a discrete design).
-    /// Errors with [`ControlError::Singular`] if the Riccati equation has no stabilizing
+    /// Errors with [`DynamicsError::Singular`] if the Riccati equation has no stabilizing
     /// solution (an undamped base where `H̄^a` vanishes).
     pub fn gain_at(&self, q_d: &SVector<f64, N>) -> Result<FullStateGain<N, P>, ControlError> {
         let (a, b) = match self.sample_time {
@@ -229,13 +234,14 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
         });
         let r = DMatrix::identity(N, N) * w.input;
         let solved = match self.sample_time {
-            None => super::riccati::lqr(&a, &b, &q, &r),
-            Some(_) => super::riccati::dlqr(&a, &b, &q, &r),
+            None => crate::linalg::lqr(&a, &b, &q, &r),
+            Some(_) => crate::linalg::dlqr(&a, &b, &q, &r),
         };
-        let (k, _) = solved.map_err(|_| ControlError::Singular {
-            what: "full-state LQR Riccati equation (no stabilizing solution)",
+        let (k, _) = solved.map_err(|source| ControlError::Riccati {
+            what: "full-state LQR",
+            source,
         })?;
-        ControlError::check_finite("full-state LQR gain", k.iter())?;
+        DynamicsError::check_finite("full-state LQR gain", k.iter())?;
         Ok(FullStateGain {
             k_q: SMatrix::from_fn(|i, j| k[(i, j)]),
             k_qd: SMatrix::from_fn(|i, j| k[(i, N + j)]),
@@ -286,7 +292,7 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         let terms = self.model.terms(&state);
         let fl = FeedbackLinearization::from_terms(&terms)?;
         let tau = fl.torque(&(u_bar + u_f));
-        ControlError::check_finite("full-state LQR torque", tau.iter())?;
+        DynamicsError::check_finite("full-state LQR torque", tau.iter())?;
         Ok(ControlOutput {
             tau,
             u_bar,

@@ -4,30 +4,28 @@
 
 mod addon;
 mod composite;
+mod error;
 mod estimate;
 mod lqr;
 mod pd;
-pub mod riccati;
 mod rns;
-mod shaping;
 mod stabilizer;
 mod world;
 
-pub use crate::error::ControlError;
 pub use addon::AddOnController;
 pub use composite::{CompositeController, ControlOutput};
+pub use error::ControlError;
 pub use estimate::{
     BaseEstimator, Estimated, EstimatorError, FilteredDifference, KalmanOptions, SteadyStateKalman,
 };
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
-pub use riccati::RiccatiError;
 pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions};
-pub use shaping::{MAX_IMPULSES, ShapedTrajectory, Shaper, ShaperKind};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::model::State;
+use crate::reference::Reference;
 use nalgebra::SVector;
 
 /// What a sampled controller sees: the sensors' readings, not the plant's state.
@@ -67,7 +65,7 @@ impl<const N: usize, const P: usize> Measurement<N, P> {
     /// finite.
     pub fn state(&self) -> Result<State<N, P>, ControlError> {
         let state = self.assembled()?;
-        check_state(&state)?;
+        state.check()?;
         Ok(state)
     }
 
@@ -84,16 +82,6 @@ impl<const N: usize, const P: usize> Measurement<N, P> {
             xbd,
         })
     }
-}
-
-/// `Ok` if every component of the state is finite, else the first that is not.
-pub(crate) fn check_state<const N: usize, const P: usize>(
-    s: &State<N, P>,
-) -> Result<(), ControlError> {
-    ControlError::check_finite("joint angle q", s.q.iter())?;
-    ControlError::check_finite("joint rate q̇", s.qd.iter())?;
-    ControlError::check_finite("base coordinate x_b", s.xb.iter())?;
-    ControlError::check_finite("base rate ẋ_b", s.xbd.iter())
 }
 
 /// A sampled joint-torque controller of the arm on its base: what the test-bed loop calls
@@ -126,35 +114,6 @@ impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N,
 
     fn reset(&mut self) {
         (**self).reset()
-    }
-}
-
-/// A desired joint trajectory sample: `q_d`, `q̇_d`, `q̈_d`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Reference<const N: usize> {
-    /// Desired joint angles.
-    pub q: SVector<f64, N>,
-    /// Desired joint rates.
-    pub qd: SVector<f64, N>,
-    /// Desired joint accelerations.
-    pub qdd: SVector<f64, N>,
-}
-
-impl<const N: usize> Reference<N> {
-    /// `Ok` if every entry is finite, else the first that is not.
-    pub fn check(&self) -> Result<(), ControlError> {
-        ControlError::check_finite("reference q_d", self.q.iter())?;
-        ControlError::check_finite("reference q̇_d", self.qd.iter())?;
-        ControlError::check_finite("reference q̈_d", self.qdd.iter())
-    }
-
-    /// Hold a constant posture.
-    pub fn hold(q: SVector<f64, N>) -> Self {
-        Self {
-            q,
-            qd: SVector::zeros(),
-            qdd: SVector::zeros(),
-        }
     }
 }
 

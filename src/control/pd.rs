@@ -1,6 +1,7 @@
 //! A PD tracking law with acceleration feedforward.
 
-use super::{Reference, TrackingController};
+use super::TrackingController;
+use crate::reference::Reference;
 use nalgebra::SVector;
 
 /// `ū = q̈_d + K_p e + K_d ė` with diagonal gains: on the linearized joints (`q̈ = ū`) the

@@ -38,11 +38,14 @@
 //! null space holds the reference posture (the usual redundancy resolution).
 
 use super::world::{DampedLeastSquares, tip_jacobian};
-use super::{ControlOutput, Controller, Measurement, Reference};
-use crate::error::{ControlError, ParameterError, check};
+use super::{ControlOutput, Controller, Measurement};
+use crate::control::ControlError;
+use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
+use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, TipKinematics};
 use crate::perturbation::SlowFast;
+use crate::reference::Reference;
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
 /// The base-damping law in the null space (module docs): the poles of the base and of the
@@ -321,7 +324,7 @@ where
         let jjt = j_star * j_star.transpose();
         let inv = (jjt + Matrix2::identity() * self.options.dls.damping_squared(&jjt))
             .try_inverse()
-            .ok_or(ControlError::Singular {
+            .ok_or(DynamicsError::Singular {
                 what: "damped generalized Jacobian J*J*ᵀ + λ²I",
             })?;
         let proj = SMatrix::<f64, N, N>::identity() - j_star.transpose() * inv * j_star;
@@ -371,7 +374,7 @@ where
         let u = u_task + u_null;
         let fl = FeedbackLinearization::from_terms(&terms)?;
         let tau = fl.torque(&u);
-        ControlError::check_finite("reaction-null-space torque", tau.iter())?;
+        DynamicsError::check_finite("reaction-null-space torque", tau.iter())?;
         Ok(ControlOutput {
             tau,
             u_bar: u_task,

@@ -19,10 +19,13 @@
 //! reach: the solve then bends the elbow to pull it back, which only a warm start can find
 //! (at `q₂ = 0` the Jacobian has no radial direction).
 
-use super::{CompositeController, ControlOutput, Controller, Measurement, Reference};
+use super::{CompositeController, ControlOutput, Controller, Measurement};
 use super::{Stabilizer, TrackingController};
-use crate::error::{ControlError, ParameterError, check};
+use crate::control::ControlError;
+use crate::error::{ParameterError, check};
+use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, TipKinematics};
+use crate::reference::Reference;
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 
 /// The DLS options of [`WorldTipTracking`].
@@ -84,7 +87,7 @@ impl DampedLeastSquares {
         let jjt = j * j.transpose();
         let l2 = self.damping_squared(&jjt);
         let m = jjt + Matrix2::identity() * l2;
-        let inv = m.try_inverse().ok_or(ControlError::Singular {
+        let inv = m.try_inverse().ok_or(DynamicsError::Singular {
             what: "damped tip Jacobian JJᵀ + λ²I",
         })?;
         Ok(j.transpose() * (inv * v))

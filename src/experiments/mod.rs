@@ -5,15 +5,15 @@ pub mod metrics;
 pub mod output;
 pub mod paper;
 pub mod redundant;
-pub mod trajectory;
 
 pub use paper::{BaseRate, JointFriction, PaperExperiment, Report, Rocking, Structure};
 pub use redundant::{HoldExperiment, HoldMetrics, RedundantArm, SelfMotionPoint};
-pub use trajectory::{JointSweep, StepPulse};
 
 use crate::control::EstimatorError;
-use crate::error::{ModelError, ParameterError, SimulationError};
+use crate::error::ParameterError;
 use crate::fuzzy::FuzzyError;
+use crate::model::ModelError;
+use crate::sim::SimulationError;
 use std::fmt;
 
 /// Why an experiment could not run.
@@ -35,16 +35,26 @@ pub enum ExperimentError {
 impl fmt::Display for ExperimentError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Model(e) => write!(f, "model: {e}"),
-            Self::Fuzzy(e) => write!(f, "fuzzy controller: {e}"),
-            Self::Simulation(e) => write!(f, "simulation: {e}"),
+            Self::Model(_) => write!(f, "the plant or model parameters are invalid"),
+            Self::Fuzzy(_) => write!(f, "the fuzzy controllers could not be trained"),
+            Self::Simulation(_) => write!(f, "the simulation failed"),
             Self::Parameter(e) => write!(f, "{e}"),
-            Self::Estimator(e) => write!(f, "estimator: {e}"),
+            Self::Estimator(_) => write!(f, "the base-state estimator could not be designed"),
         }
     }
 }
 
-impl std::error::Error for ExperimentError {}
+impl std::error::Error for ExperimentError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Model(e) => Some(e),
+            Self::Fuzzy(e) => Some(e),
+            Self::Simulation(e) => Some(e),
+            Self::Parameter(e) => e.source(),
+            Self::Estimator(e) => Some(e),
+        }
+    }
+}
 
 impl From<ModelError> for ExperimentError {
     fn from(e: ModelError) -> Self {

@@ -7,7 +7,6 @@ use super::metrics::{
     base_peak, base_rms, normalized_base_rms, normalized_tip_error, normalized_tip_error_over,
     overshoot, reduction, steady_state_error,
 };
-use super::trajectory::{JointSweep, StepPulse};
 use crate::control::{
     AddOnController, CompositeController, Controller, Estimated, FilteredDifference, KalmanOptions,
     Stabilizer, SteadyStateKalman,
@@ -19,9 +18,11 @@ use crate::model::{
     AppendixA, BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase,
     SeedPaper, State, TipPosition,
 };
+use crate::reference::Trajectory;
+use crate::reference::{JointSweep, StepPulse};
 use crate::sim::{
     Actuators, CarriedTrigRk4, Excitation, LoopOptions, PlantStepper, Rk4Stepper, Sample, Sensors,
-    Testbed, Trajectory, simulate,
+    Testbed, simulate,
 };
 use nalgebra::{Matrix2, SVector, Vector2};
 

@@ -14,12 +14,14 @@
 
 use super::ExperimentError;
 use super::metrics::rms;
-use crate::control::{Controller, Reference};
-use crate::error::{ModelError, ParameterError, check};
+use crate::control::Controller;
+use crate::error::{ParameterError, check};
+use crate::model::ModelError;
 use crate::model::{
     BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, SeedPaper, State,
     TipKinematics,
 };
+use crate::reference::Reference;
 use crate::sim::{PlantStepper, Sample, Testbed, simulate};
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 

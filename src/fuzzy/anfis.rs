@@ -31,9 +31,9 @@ impl<const I: usize> Dataset<I> {
     /// Patterns from inputs and targets of equal length, all finite.
     pub fn new(inputs: Vec<[f64; I]>, targets: Vec<f64>) -> Result<Self, FuzzyError> {
         if inputs.len() != targets.len() {
-            return Err(FuzzyError::Data {
-                row: 0,
-                reason: format!("{} input rows but {} targets", inputs.len(), targets.len()),
+            return Err(FuzzyError::LengthMismatch {
+                inputs: inputs.len(),
+                targets: targets.len(),
             });
         }
         for (k, (x, y)) in inputs.iter().zip(&targets).enumerate() {
@@ -418,19 +418,13 @@ pub fn train<const I: usize, const M: usize>(
     options.validate()?;
     let n_params = initial.consequents().len() * (I + 1);
     if data.len() < n_params {
-        return Err(FuzzyError::Data {
-            row: 0,
-            reason: format!(
-                "{} patterns for {n_params} consequent parameters: need at least as many patterns",
-                data.len()
-            ),
+        return Err(FuzzyError::TooFewPatterns {
+            patterns: data.len(),
+            parameters: n_params,
         });
     }
     if checking.is_some_and(|c| c.is_empty()) {
-        return Err(FuzzyError::Data {
-            row: 0,
-            reason: "checking data is empty".into(),
-        });
+        return Err(FuzzyError::EmptyCheckingData);
     }
     let o = options;
     let mut sys = initial.clone();
@@ -488,10 +482,7 @@ pub fn train<const I: usize, const M: usize>(
         }
         step *= rule.after(epoch, &errors, o);
     }
-    let (_, best_epoch, system) = best.ok_or_else(|| FuzzyError::Data {
-        row: 0,
-        reason: "no epoch ran".into(),
-    })?;
+    let (_, best_epoch, system) = best.ok_or(FuzzyError::NoEpoch)?;
     Ok(Training {
         system,
         best_epoch,
@@ -669,11 +660,8 @@ fn finite_factor(factor: &[f64]) -> Result<(), FuzzyError> {
     if factor.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(FuzzyError::Data {
-            row: 0,
-            reason: "the consequents' least squares overflowed: inputs or targets too large \
-                     (scale the data)"
-                .into(),
+        Err(FuzzyError::LeastSquares {
+            reason: "it overflowed: inputs or targets too large (scale the data)",
         })
     }
 }
@@ -684,12 +672,11 @@ fn truncated_svd_solve(a: DMatrix<f64>, y: &DVector<f64>) -> Result<DVector<f64>
     let n = a.ncols();
     // Bounded: nalgebra's own default iterates until convergence.
     let max_iterations = 100 * (a.nrows() + n).max(1);
-    let svd = a
-        .try_svd(true, true, f64::EPSILON, max_iterations)
-        .ok_or_else(|| FuzzyError::Data {
-            row: 0,
-            reason: "the consequents' least squares did not converge (SVD)".into(),
-        })?;
+    let svd =
+        a.try_svd(true, true, f64::EPSILON, max_iterations)
+            .ok_or(FuzzyError::LeastSquares {
+                reason: "its SVD did not converge",
+            })?;
     let tol = 1e-12 * svd.singular_values.max();
     Ok(svd.solve(y, tol).unwrap_or_else(|_| DVector::zeros(n)))
 }
@@ -955,7 +942,10 @@ mod tests {
         assert!(fit.history[0].training_rmse < 1e-9, "{:?}", fit.history[0]);
         assert!(matches!(
             train_for(&initial, &surface(26, false), 1),
-            Err(FuzzyError::Data { .. })
+            Err(FuzzyError::TooFewPatterns {
+                patterns: 26,
+                parameters: 27
+            })
         ));
     }
 
@@ -1012,7 +1002,7 @@ mod tests {
             for dense in [usize::MAX, 100] {
                 let mut sys = initial.clone();
                 match fit_consequents(&mut sys, &data, dense, &mut |_, _, _| {}) {
-                    Err(FuzzyError::Data { reason, .. }) => {
+                    Err(FuzzyError::LeastSquares { reason }) => {
                         assert!(reason.contains("overflowed"), "{reason}")
                     }
                     other => panic!("scale {sx:e}, blocks of {dense}: {other:?}"),

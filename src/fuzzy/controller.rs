@@ -3,8 +3,9 @@
 
 use super::anfis::{AnfisOptions, Dataset, Training, train};
 use super::{FuzzyError, Tsk};
-use crate::control::{Reference, TrackingController};
+use crate::control::TrackingController;
 use crate::integrate::Flow;
+use crate::reference::Reference;
 use nalgebra::SVector;
 
 /// One two-input TSK system per joint, `ūᵢ = q̈_d,ᵢ + FLCᵢ(eᵢ, ėᵢ)` (the acceleration

@@ -5,7 +5,7 @@
 //! through this type.
 
 use super::fis::{FisFile, FisMembership, err, membership, system_value};
-use super::tsk::dominant;
+use super::rule::dominant;
 use super::{FuzzyError, MembershipFn};
 
 /// One input variable of a [`DynTsk`]: a name, a range and its membership functions.

@@ -7,7 +7,7 @@
 //! written lane by lane the compiler paired them the other way round, across `j`, with
 //! a shuffle per load (22 against 13 ns for the paper's 25 rules).
 
-use super::tsk::{Linear, Sums};
+use super::rule::{Linear, Sums};
 use wide::f64x2;
 
 /// The consequents' coefficients laid out for [`sums`](Self::sums): for each label `j`

@@ -13,14 +13,17 @@ mod controller;
 mod dynamic;
 pub mod fis;
 mod grid;
+mod interchange;
 mod membership;
 mod power;
+mod rule;
 mod tsk;
 
 pub use controller::FuzzyTracking;
 pub use dynamic::{DynInput, DynRule, DynTsk};
 pub use membership::MembershipFn;
-pub use tsk::{Input, Linear, PAPER_LABELS, Rule, Tsk};
+pub use rule::Linear;
+pub use tsk::{Input, PAPER_LABELS, Rule, Tsk};
 
 /// The power kernels behind the bells, for the accuracy tests and the benchmarks; not part
 /// of the supported API.
@@ -162,12 +165,36 @@ pub enum FuzzyError {
         /// What it found.
         found: String,
     },
-    /// Training data that cannot be used.
+    /// A row of training data that cannot be used.
     Data {
-        /// 1-based row (line) number, or 0 for the whole set.
+        /// 1-based row (line) number.
         row: usize,
         /// What is wrong.
         reason: String,
+    },
+    /// Inputs and targets of different lengths.
+    LengthMismatch {
+        /// Input rows.
+        inputs: usize,
+        /// Targets.
+        targets: usize,
+    },
+    /// Fewer training patterns than consequent parameters: the least squares is
+    /// underdetermined.
+    TooFewPatterns {
+        /// Patterns given.
+        patterns: usize,
+        /// Consequent parameters to fit.
+        parameters: usize,
+    },
+    /// Checking data was given, but empty.
+    EmptyCheckingData,
+    /// Training ended without completing an epoch.
+    NoEpoch,
+    /// The consequents' least squares could not be solved.
+    LeastSquares {
+        /// Why (overflow of data too large, an SVD that did not converge).
+        reason: &'static str,
     },
 }
 
@@ -266,10 +293,31 @@ impl fmt::Display for FuzzyError {
             } => {
                 write!(f, "line {line}: expected {expected}, found '{found}'")
             }
-            Self::Data { row, reason } if *row > 0 => write!(f, "data row {row}: {reason}"),
-            Self::Data { reason, .. } => write!(f, "data: {reason}"),
+            Self::Data { row, reason } => write!(f, "data row {row}: {reason}"),
+            Self::LengthMismatch { inputs, targets } => {
+                write!(f, "data: {inputs} input rows but {targets} targets")
+            }
+            Self::TooFewPatterns {
+                patterns,
+                parameters,
+            } => write!(
+                f,
+                "data: {patterns} patterns for {parameters} consequent parameters: need at least as many patterns"
+            ),
+            Self::EmptyCheckingData => write!(f, "data: the checking data is empty"),
+            Self::NoEpoch => write!(f, "training ended before its first epoch"),
+            Self::LeastSquares { reason } => {
+                write!(f, "the consequents' least squares failed: {reason}")
+            }
         }
     }
 }
 
-impl std::error::Error for FuzzyError {}
+impl std::error::Error for FuzzyError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::InvalidOption(e) => e.source(),
+            _ => None,
+        }
+    }
+}

@@ -4,8 +4,10 @@
 //! A plain ODE layer: it knows vectors and right-hand sides, not plants (the plant as an
 //! ODE, its steppers and the closed loop are in `crate::sim`).
 
+mod error;
 mod rk4;
 
+pub use error::IntegrationError;
 pub use rk4::{MAX_STEPS, Rk4, StageRate, classical_step, integrate};
 
 use nalgebra::SVector;

@@ -1,7 +1,7 @@
 //! The classical Runge–Kutta method of order four.
 
+use super::IntegrationError;
 use super::{Flow, Observer, OdeState, Outcome, System};
-use crate::error::SimulationError;
 
 /// Classical RK4 with a fixed step. Holds no buffers: the stages live on the stack, so a
 /// step allocates nothing for stack-sized states.
@@ -70,9 +70,9 @@ pub const MAX_STEPS: f64 = 1e9;
 /// Integrate `f` from `(t0, x0)` to `t_end` with fixed step `h` (the last step is shortened
 /// to land on `t_end`), calling `observer` at the start and after every step.
 ///
-/// Errors: [`SimulationError::BadStep`] for a non-positive or non-finite step or interval,
-/// [`SimulationError::TooManySteps`] when the interval needs more than [`MAX_STEPS`] steps,
-/// and [`SimulationError::Diverged`] with the time and state as soon as the state stops
+/// Errors: [`IntegrationError::BadStep`] for a non-positive or non-finite step or interval,
+/// [`IntegrationError::TooManySteps`] when the interval needs more than [`MAX_STEPS`] steps,
+/// and [`IntegrationError::Diverged`] with the time and state as soon as the state stops
 /// being finite.
 ///
 /// ```
@@ -91,7 +91,7 @@ pub fn integrate<S, F, O>(
     t_end: f64,
     h: f64,
     mut observer: O,
-) -> Result<Outcome<S>, SimulationError>
+) -> Result<Outcome<S>, IntegrationError>
 where
     S: OdeState,
     F: System<S> + ?Sized,
@@ -99,11 +99,11 @@ where
 {
     let span = t_end - t0;
     if !(h > 0.0 && h.is_finite() && span.is_finite() && span >= 0.0) {
-        return Err(SimulationError::BadStep { step: h, span });
+        return Err(IntegrationError::BadStep { step: h, span });
     }
     let steps = (span / h).ceil();
     if steps > MAX_STEPS {
-        return Err(SimulationError::TooManySteps {
+        return Err(IntegrationError::TooManySteps {
             steps,
             limit: MAX_STEPS,
         });
@@ -111,7 +111,7 @@ where
     let rk = Rk4::new(h);
     let mut x = x0;
     if !x.is_finite() {
-        return Err(SimulationError::Diverged {
+        return Err(IntegrationError::Diverged {
             time: t0,
             last_finite_state: Vec::new(),
             state: x.to_vec(),
@@ -138,7 +138,7 @@ where
         rk.step(f, t, &mut x, hi);
         let t_next = if i + 1 == n { t_end } else { t + hi };
         if !x.is_finite() {
-            return Err(SimulationError::Diverged {
+            return Err(IntegrationError::Diverged {
                 time: t_next,
                 last_finite_state: prev.to_vec(),
                 state: x.to_vec(),

@@ -18,8 +18,9 @@
 //! so the linearizing torque of eq. (9) is `τ = c_arm − M_rb M_bb⁻¹ c_base + S u`, needing
 //! only factorizations (LDLᵀ) of the SPD blocks `M_bb` and `S`.
 
-use crate::error::ControlError;
-use crate::model::{Bias, Ldlt, MassBlocks, MassFactor, Terms, ldlt};
+use crate::linalg::{Ldlt, ldlt};
+use crate::model::DynamicsError;
+use crate::model::{Bias, MassBlocks, MassFactor, Terms};
 use nalgebra::{SMatrix, SVector};
 
 /// The blocks of the inverse mass matrix, eq. (5).
@@ -77,7 +78,7 @@ pub struct FeedbackLinearization<const N: usize, const P: usize> {
 }
 
 /// The error of a base mass block that cannot be factored.
-pub(crate) const M_BB_SINGULAR: ControlError = ControlError::Singular {
+pub(crate) const M_BB_SINGULAR: DynamicsError = DynamicsError::Singular {
     what: "base mass block M_bb",
 };
 
@@ -98,13 +99,13 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
     }
 
     /// Build from the mass blocks and bias at a state. Errors with
-    /// [`ControlError::Singular`] if `M_bb` cannot be factored (a non-finite state).
-    pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Result<Self, ControlError> {
+    /// [`DynamicsError::Singular`] if `M_bb` cannot be factored (a non-finite state).
+    pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Result<Self, DynamicsError> {
         Self::from_parts(mass, &bias.arm.total(), &bias.base.total())
     }
 
     /// Build from [`Terms`].
-    pub fn from_terms(terms: &Terms<N, P>) -> Result<Self, ControlError> {
+    pub fn from_terms(terms: &Terms<N, P>) -> Result<Self, DynamicsError> {
         Self::from_parts(&terms.mass, &terms.arm, &terms.base.total())
     }
 
@@ -112,7 +113,7 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
         mass: &MassBlocks<N, P>,
         c_arm: &SVector<f64, N>,
         c_base: &SVector<f64, P>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let ldl_bb = ldlt(&mass.m_bb).ok_or(M_BB_SINGULAR)?;
         let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
         let base_drift = ldl_bb.solve(c_base);

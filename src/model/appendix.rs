@@ -13,7 +13,7 @@ use super::{
     Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, SeedPaper, State, Terms,
     TipKinematics, TipMotion,
 };
-use crate::error::ModelError;
+use crate::model::ModelError;
 use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
 
 /// The Table 1 plant (two point-mass links on a vertical spring–damper base) as closed-form

@@ -1,8 +1,6 @@
 //! The mass matrix of eq. (4) kept as its blocks, and its block (Schur) factorization.
 
-// The LDLᵀ lives with the rest of the linear algebra; re-exported so that
-// `crate::model::{Ldlt, ldlt}` keeps working.
-pub use crate::linalg::{Ldlt, ldlt};
+use crate::linalg::{Ldlt, ldlt};
 use nalgebra::{SMatrix, SVector};
 
 /// The blocks of the mass matrix `M(X) = [M_r M_rb; M_rbᵀ M_bb]` of eq. (4).

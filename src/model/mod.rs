@@ -15,17 +15,22 @@
 //! as a general chain or in the closed form of Appendix A ([`AppendixA`]).
 
 mod appendix;
+mod error;
 mod mass;
 mod paper;
 mod planar;
 pub mod spatial;
+mod spring;
 mod validate;
 
 pub use appendix::{AppendixA, PostureTrig};
-pub use mass::{Ldlt, MassBlocks, MassFactor, ldlt};
+pub use error::{DynamicsError, ModelError};
+pub use mass::{MassBlocks, MassFactor};
 pub use paper::SeedPaper;
-pub use planar::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, TipMotion};
+pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
+pub use spring::BaseOrigin;
 
+use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// The state `(q, x_b, q̇, ẋ_b)` of the arm on its base.
@@ -57,6 +62,14 @@ impl<const N: usize, const P: usize> State<N, P> {
     /// The all-zero state.
     pub fn zeros() -> Self {
         Self::at_rest(SVector::zeros(), SVector::zeros())
+    }
+
+    /// `Ok` if every component is finite, else the first that is not.
+    pub fn check(&self) -> Result<(), DynamicsError> {
+        DynamicsError::check_finite("joint angle q", self.q.iter())?;
+        DynamicsError::check_finite("joint rate q̇", self.qd.iter())?;
+        DynamicsError::check_finite("base coordinate x_b", self.xb.iter())?;
+        DynamicsError::check_finite("base rate ẋ_b", self.xbd.iter())
     }
 }
 
@@ -251,19 +264,29 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        let t = self.terms(state);
-        let rhs_arm = tau - t.arm;
-        let rhs_base = f_d - t.base.total();
-        match t.mass.factor() {
-            Some(f) => {
-                let (qdd, xbdd) = f.solve(&rhs_arm, &rhs_base);
-                Accelerations { qdd, xbdd }
-            }
-            None => Accelerations {
-                qdd: SVector::repeat(f64::NAN),
-                xbdd: SVector::repeat(f64::NAN),
-            },
+        solve_blocks(self, state, tau, f_d)
+    }
+}
+
+/// Forward dynamics by block elimination of eq. (4) on [`BaseManipulator::terms`]: the
+/// trait's default `forward_dynamics`, and the plain path of models whose own is
+/// articulated-body.
+pub(crate) fn solve_blocks<M: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize>(
+    model: &M,
+    state: &State<N, P>,
+    tau: &SVector<f64, N>,
+    f_d: &SVector<f64, P>,
+) -> Accelerations<N, P> {
+    let t = model.terms(state);
+    match t.mass.factor() {
+        Some(f) => {
+            let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
+            Accelerations { qdd, xbdd }
         }
+        None => Accelerations {
+            qdd: SVector::repeat(f64::NAN),
+            xbdd: SVector::repeat(f64::NAN),
+        },
     }
 }
 

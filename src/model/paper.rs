@@ -28,7 +28,7 @@
 //! base with the arm's mass on it (a parameter, [`SeedPaper::damping_ratio`]).
 
 use super::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase};
-use crate::error::ModelError;
+use crate::model::ModelError;
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Parameters of the seed paper's plant, with Table 1's values as defaults.

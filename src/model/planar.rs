@@ -6,12 +6,14 @@
 //! lies at the world origin; a revolute axis through point `a` has motion vector
 //! `[1, a_y, −a_x]`, a prismatic axis along unit `e` has `[0, e_x, e_y]`.
 
+use super::spring::{BaseOrigin, Spring};
 use super::validate::{finite, non_negative, positive, symmetric_definite};
 use super::{
-    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, Ldlt, MassBlocks, State, Terms,
-    TipKinematics, ldlt,
+    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms,
+    TipKinematics,
 };
-use crate::error::ModelError;
+use crate::linalg::ldlt;
+use crate::model::ModelError;
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
 type Vec2 = Vector2<f64>;
@@ -126,21 +128,6 @@ pub struct PlanarBase<const P: usize> {
     pub mount: Vector2<f64>,
 }
 
-/// Where `x_b = 0` lies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BaseOrigin<const N: usize> {
-    /// `x_b = 0` where the base spring is unstretched: under gravity the base then sags to
-    /// `x_b = −K_b⁻¹ g_b`, with `g_b` the gravity force on the base coordinates.
-    UnstretchedSpring,
-    /// `x_b = 0` at the static equilibrium under the total weight (base and arm) with the
-    /// arm at joint angles `q` (for a translational base the equilibrium does not depend on
-    /// `q`). The spring is preloaded accordingly: its rest position is `K_b⁻¹ g_b(q, 0)`.
-    StaticEquilibrium {
-        /// The arm posture at which the equilibrium is taken.
-        q: SVector<f64, N>,
-    },
-}
-
 /// Position and velocity of the arm's tip in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TipMotion {
@@ -166,9 +153,7 @@ pub struct PlanarArmOnBase<const N: usize, const P: usize> {
     links: [Link; N],
     base: PlanarBase<P>,
     gravity: Vec2,
-    spring_rest: SVector<f64, P>,
-    stiffness_ldl: Ldlt<P>,
-    compliance: SMatrix<f64, P, P>,
+    spring: Spring<P>,
 }
 
 /// A joint axis in world coordinates.
@@ -352,32 +337,19 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         finite("arm mount", 1, base.mount.y)?;
         finite("gravity", 0, gravity.x)?;
         finite("gravity", 1, gravity.y)?;
-        let stiffness_ldl = ldlt(&base.stiffness).ok_or(ModelError::NotPositiveDefinite {
-            what: "base stiffness K_b",
-            min_eigenvalue: 0.0,
-        })?;
         Ok(Self {
             links,
             base,
             gravity,
-            spring_rest: SVector::zeros(),
-            compliance: stiffness_ldl.inverse(),
-            stiffness_ldl,
+            spring: Spring::new(&base.stiffness)?,
         })
     }
 
     /// Choose where `x_b = 0` lies. Errors if the equilibrium posture is not finite.
     pub fn with_origin(mut self, origin: BaseOrigin<N>) -> Result<Self, ModelError> {
-        self.spring_rest = match origin {
-            BaseOrigin::UnstretchedSpring => SVector::zeros(),
-            BaseOrigin::StaticEquilibrium { q } => {
-                for (i, v) in q.iter().enumerate() {
-                    finite("equilibrium posture", i, *v)?;
-                }
-                let g_b = self.gravity_terms(&q, &SVector::zeros()).1;
-                self.stiffness_ldl.solve(&g_b)
-            }
-        };
+        let mut spring = self.spring;
+        spring.set_origin(origin, |q| self.gravity_terms(q, &SVector::zeros()).1)?;
+        self.spring = spring;
         Ok(self)
     }
 
@@ -398,7 +370,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
 
     /// The rest position of the base spring, `x_rest`, in the chosen origin convention.
     pub fn spring_rest(&self) -> &SVector<f64, P> {
-        &self.spring_rest
+        &self.spring.rest
     }
 
     /// The static base deflection at rest for posture `q` (the `x_b` with zero net force on
@@ -406,7 +378,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
     /// Exact for translational bases, where gravity on the base does not depend on `x_b`.
     pub fn static_deflection(&self, q: &SVector<f64, N>) -> SVector<f64, P> {
         let g_b = self.gravity_terms(q, &SVector::zeros()).1;
-        self.spring_rest - self.stiffness_ldl.solve(&g_b)
+        self.spring.rest - self.spring.ldl.solve(&g_b)
     }
 
     /// Tip position and velocity in the world frame (base motion included).
@@ -547,7 +519,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
             coupling,
             gravity,
             (&self.base.stiffness, &self.base.damping),
-            &self.spring_rest,
+            &self.spring.rest,
             (&s.xb, &s.xbd),
         )
     }
@@ -612,7 +584,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        super::spatial::solve_blocks(self, state, tau, f_d)
+        super::solve_blocks(self, state, tau, f_d)
     }
 
     /// The articulated-body algorithm over the arm, in world-frame planar spatial algebra,
@@ -684,7 +656,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         let lhs = self.base.inertia + jb.transpose() * ia_root * jb;
         let rhs = f_d
             - self.base.damping * s.xbd
-            - self.base.stiffness * (s.xb - self.spring_rest)
+            - self.base.stiffness * (s.xb - self.spring.rest)
             - self.base.own_weight
             - jb.transpose() * (ia_root * (c_base + a_g) + pa_root);
         let Some(f) = ldlt(&lhs) else {
@@ -731,7 +703,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
     }
 
     fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        self.compliance
+        self.spring.compliance
     }
 
     fn base_translational(&self) -> bool {
@@ -778,7 +750,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
             .zip(k.coms.iter())
             .map(|(l, c)| -l.mass * self.gravity.dot(c))
             .sum();
-        let stretch = xb - self.spring_rest;
+        let stretch = xb - self.spring.rest;
         gravity + self.base.own_weight.dot(xb) + 0.5 * stretch.dot(&(self.base.stiffness * stretch))
     }
 }

@@ -1,7 +1,7 @@
 //! Parameter checks shared by the model constructors.
 
-use crate::error::ModelError;
 use crate::linalg::{Definiteness, DefinitenessError};
+use crate::model::ModelError;
 use nalgebra::SMatrix;
 
 pub(crate) fn finite(what: &'static str, index: usize, v: f64) -> Result<f64, ModelError> {

@@ -19,9 +19,10 @@
 //! `M_bb = L Lᵀ`), the squared lowest natural frequency of the base with the joints held,
 //! so that `ε` is the slowest fast time scale and `K̃^cl` has eigenvalues `≥ 1`.
 
-use crate::error::ControlError;
 use crate::inverse::{FeedbackLinearization, M_BB_SINGULAR};
-use crate::model::{BaseManipulator, Ldlt, MassBlocks, State, Terms, ldlt};
+use crate::linalg::{Ldlt, ldlt};
+use crate::model::DynamicsError;
+use crate::model::{BaseManipulator, MassBlocks, State, Terms};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16).
@@ -35,11 +36,11 @@ pub struct TimeScale {
 
 impl TimeScale {
     /// `κ` as the smallest eigenvalue of `K^cl = M_bb⁻¹ K_b`. Errors with
-    /// [`ControlError::Singular`] if `M_bb` or `K_b` is not positive definite.
+    /// [`DynamicsError::Singular`] if `M_bb` or `K_b` is not positive definite.
     pub fn from_blocks<const P: usize>(
         m_bb: &SMatrix<f64, P, P>,
         k_b: &SMatrix<f64, P, P>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let l = m_bb.cholesky().ok_or(M_BB_SINGULAR)?.l();
         let l_inv = l.try_inverse().ok_or(M_BB_SINGULAR)?;
         let c = l_inv * k_b * l_inv.transpose();
@@ -59,7 +60,7 @@ impl TimeScale {
     pub fn of<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
         model: &M,
         q: &SVector<f64, N>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let m = model.mass_blocks(q, &SVector::zeros());
         Self::from_blocks(&m.m_bb, model.base_stiffness())
     }
@@ -95,7 +96,7 @@ fn authority<const N: usize, const P: usize>(mass: &MassBlocks<N, P>) -> f64 {
 }
 
 /// The error of a base stiffness that cannot be factored.
-const K_B_SINGULAR: ControlError = ControlError::Singular {
+const K_B_SINGULAR: DynamicsError = DynamicsError::Singular {
     what: "base stiffness K_b",
 };
 
@@ -155,13 +156,13 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
     }
 
     /// Evaluate at `(q, q̇)` with the fast states at zero, for slow control `ū`. Errors with
-    /// [`ControlError::Singular`] if a block is not positive definite (a non-finite state).
+    /// [`DynamicsError::Singular`] if a block is not positive definite (a non-finite state).
     pub fn new<M: BaseManipulator<N, P>>(
         model: &M,
         q: &SVector<f64, N>,
         qd: &SVector<f64, N>,
         u_bar: &SVector<f64, N>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let (t, c_br) = slow_terms(model, q, qd);
         Self::from_mass(
             &t.mass,
@@ -195,7 +196,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         terms: &Terms<N, P>,
         fl: &FeedbackLinearization<N, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         if model.base_translational() {
             let k_b = model.base_stiffness();
             let c_br =
@@ -221,7 +222,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         c_br: &SVector<f64, P>,
         k_b: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let compliance = ldlt(k_b).ok_or(K_B_SINGULAR)?.inverse();
         Self::from_mass(mass, c_br, k_b, &compliance, u_bar)
     }
@@ -233,7 +234,7 @@ impl<const N: usize, const P: usize> SlowFast<N, P> {
         k_b: &SMatrix<f64, P, P>,
         compliance: &SMatrix<f64, P, P>,
         u_bar: &SVector<f64, N>,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, DynamicsError> {
         let ldl_bb = ldlt(&mass.m_bb).ok_or(M_BB_SINGULAR)?;
         let bb_inv_rbt = ldl_bb.solve(&mass.m_rb.transpose());
         Ok(Self::from_factored(

@@ -14,6 +14,7 @@
 
 mod actuator;
 mod carried;
+mod error;
 mod excitation;
 pub(crate) mod noise;
 mod plant;
@@ -21,13 +22,12 @@ mod sensor;
 mod state;
 mod stepper;
 mod testbed;
-mod trajectory;
 
 pub use actuator::{Actuators, MAX_DELAY};
 pub use carried::{CarriedTrigRk4, REANCHOR};
+pub use error::SimulationError;
 pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
 pub use testbed::{LoopOptions, MAX_SAMPLES, Sample, Testbed, simulate};
-pub use trajectory::Trajectory;

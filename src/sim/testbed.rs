@@ -7,11 +7,12 @@ use super::actuator::{ActuatorState, Actuators};
 use super::excitation::Excitation;
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
-use super::trajectory::Trajectory;
 use crate::control::Controller;
-use crate::error::{ParameterError, SimulationError, check};
-use crate::integrate::{MAX_STEPS, OdeState};
+use crate::error::{ParameterError, check};
+use crate::integrate::{IntegrationError, MAX_STEPS, OdeState};
 use crate::model::{BaseManipulator, State, TipPosition};
+use crate::reference::Trajectory;
+use crate::sim::SimulationError;
 use nalgebra::{SVector, Vector3};
 
 /// Sampling and integration.
@@ -64,10 +65,11 @@ impl LoopOptions {
         }
         let substeps = (period / self.plant_step).ceil().max(1.0);
         if samples * substeps > MAX_STEPS {
-            return Err(SimulationError::TooManySteps {
+            return Err(IntegrationError::TooManySteps {
                 steps: samples * substeps,
                 limit: MAX_STEPS,
-            });
+            }
+            .into());
         }
         Ok((samples as usize, substeps as usize, period / substeps))
     }
@@ -140,10 +142,10 @@ impl<const N: usize, const P: usize> Sample<N, P> {
 /// in the loop `testbed` describes. The controller is reset first.
 ///
 /// Errors: a [`SimulationError::Parameter`] naming an invalid option, before anything
-/// runs; [`SimulationError::TooManySamples`] or [`SimulationError::TooManySteps`] for a
+/// runs; [`SimulationError::TooManySamples`] or [`IntegrationError::TooManySteps`] for a
 /// run too long for its steps; [`SimulationError::Control`] when the controller gives no
-/// command; [`SimulationError::Diverged`] naming the time and state when the state stops
-/// being finite. Allocates the record and the delay line once, nothing per step.
+/// command; [`IntegrationError::Diverged`] naming the time and state when the state stops
+/// being finite (both of these inside [`SimulationError::Integration`]). Allocates the record and the delay line once, nothing per step.
 pub fn simulate<M, S, C, T, const N: usize, const PT: usize, const PC: usize>(
     plant: &M,
     stepper: &mut S,
@@ -269,9 +271,10 @@ fn diverged<const N: usize, const P: usize>(
     last: &State<N, P>,
     x: &State<N, P>,
 ) -> SimulationError {
-    SimulationError::Diverged {
+    IntegrationError::Diverged {
         time: t,
         last_finite_state: last.to_vec(),
         state: x.to_vec(),
     }
+    .into()
 }

@@ -2,7 +2,7 @@
 
 use super::SpatialError;
 use super::algebra::{M3, V3, rotate_inertia};
-use crate::error::ModelError;
+use crate::model::ModelError;
 use crate::model::validate::{finite, non_negative, positive};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 

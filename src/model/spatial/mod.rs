@@ -22,12 +22,10 @@ pub use chain::{
     SpatialLink,
 };
 
+use super::spring::{BaseOrigin, Spring};
 use super::validate::{finite, symmetric_definite};
-use super::{
-    Accelerations, ArmBias, BaseBias, BaseManipulator, BaseOrigin, Bias, Ldlt, MassBlocks, State,
-    Terms, ldlt,
-};
-use crate::error::ModelError;
+use super::{Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms};
+use crate::model::ModelError;
 use algebra::{Inertia, M3, V3, V6, join, rotate_inertia, skew};
 use nalgebra::{Isometry3, Rotation3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3};
 use std::fmt;
@@ -107,26 +105,12 @@ impl fmt::Display for SpatialError {
     }
 }
 
-impl std::error::Error for SpatialError {}
-
-/// Forward dynamics by block elimination of eq. (4) on [`BaseManipulator::terms`] (what the
-/// trait's default `forward_dynamics` does), for models whose own is articulated-body.
-pub(crate) fn solve_blocks<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
-    model: &M,
-    state: &State<N, P>,
-    tau: &SVector<f64, N>,
-    f_d: &SVector<f64, P>,
-) -> Accelerations<N, P> {
-    let t = model.terms(state);
-    match t.mass.factor() {
-        Some(f) => {
-            let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
-            Accelerations { qdd, xbdd }
+impl std::error::Error for SpatialError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Model(e) => e.source(),
+            _ => None,
         }
-        None => Accelerations {
-            qdd: SVector::repeat(f64::NAN),
-            xbdd: SVector::repeat(f64::NAN),
-        },
     }
 }
 
@@ -249,9 +233,7 @@ pub struct SpatialArmOnBase<const N: usize, const P: usize> {
     gravity: V3,
     joints: Split<JointData, N, P>,
     friction: [JointFriction; N],
-    spring_rest: SVector<f64, P>,
-    stiffness_ldl: Ldlt<P>,
-    compliance: SMatrix<f64, P, P>,
+    spring: Spring<P>,
 }
 
 /// The tip frame of a spatial arm and its motion, in world coordinates.
@@ -308,10 +290,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         }
         symmetric_definite("base stiffness K_b", &base.stiffness, true)?;
         symmetric_definite("base damping C_b", &base.damping, false)?;
-        let stiffness_ldl = ldlt(&base.stiffness).ok_or(ModelError::NotPositiveDefinite {
-            what: "base stiffness K_b",
-            min_eigenvalue: 0.0,
-        })?;
+        let spring = Spring::new(&base.stiffness)?;
 
         // The base body carries the arm's root mass; the first arm joint sits at the mount.
         let carried = base.body.merged(&arm.root, &base.mount);
@@ -336,9 +315,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
                 base: base_joints,
                 arm: arm_joints,
             },
-            spring_rest: SVector::zeros(),
-            compliance: stiffness_ldl.inverse(),
-            stiffness_ldl,
+            spring,
         };
         // Pivots at rounding level relative to the largest entry mean a joint that moves
         // (almost) no mass: rounding may leave them either side of zero.
@@ -356,16 +333,9 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     /// Choose where `x_b = 0` lies (as for the planar model: at the unstretched spring, or
     /// at the static equilibrium with the arm at rest at a posture, the spring preloaded).
     pub fn with_origin(mut self, origin: BaseOrigin<N>) -> Result<Self, SpatialError> {
-        self.spring_rest = match origin {
-            BaseOrigin::UnstretchedSpring => SVector::zeros(),
-            BaseOrigin::StaticEquilibrium { q } => {
-                for (i, v) in q.iter().enumerate() {
-                    finite("equilibrium posture", i, *v)?;
-                }
-                let g_b = self.gravity_forces(&q, &SVector::zeros()).1;
-                self.stiffness_ldl.solve(&g_b)
-            }
-        };
+        let mut spring = self.spring;
+        spring.set_origin(origin, |q| self.gravity_forces(q, &SVector::zeros()).1)?;
+        self.spring = spring;
         Ok(self)
     }
 
@@ -386,7 +356,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
 
     /// The spring's rest position `x_rest` in the chosen origin convention.
     pub fn spring_rest(&self) -> &SVector<f64, P> {
-        &self.spring_rest
+        &self.spring.rest
     }
 
     /// The posture pass: joint motion vectors and world body inertias.
@@ -450,7 +420,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
             coupling,
             gravity,
             (&self.base.stiffness, &self.base.damping),
-            &self.spring_rest,
+            &self.spring.rest,
             (&s.xb, &s.xbd),
         )
     }
@@ -481,7 +451,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        solve_blocks(self, state, tau, f_d)
+        super::solve_blocks(self, state, tau, f_d)
     }
 
     /// The tip frame ([`SpatialArm::tip`] on the last link) and its motion at `state`.
@@ -556,7 +526,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
     }
 
     fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        self.compliance
+        self.spring.compliance
     }
 
     fn base_translational(&self) -> bool {
@@ -572,7 +542,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         for k in 0..N + P {
             first_moment += pos.body[k].h;
         }
-        let stretch = xb - self.spring_rest;
+        let stretch = xb - self.spring.rest;
         -self.gravity.dot(&first_moment) + 0.5 * stretch.dot(&(self.base.stiffness * stretch))
     }
 

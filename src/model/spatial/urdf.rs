@@ -106,13 +106,20 @@ impl fmt::Display for UrdfError {
                 f,
                 "the URDF path to {end_link:?} has {found} moving joints, the arm has {expected}"
             ),
-            Self::InvalidLink { link, error } => write!(f, "URDF link {link:?}: {error}"),
-            Self::InvalidJoint { joint, error } => write!(f, "URDF joint {joint:?}: {error}"),
+            Self::InvalidLink { link, .. } => write!(f, "URDF link {link:?} is invalid"),
+            Self::InvalidJoint { joint, .. } => write!(f, "URDF joint {joint:?} is invalid"),
         }
     }
 }
 
-impl std::error::Error for UrdfError {}
+impl std::error::Error for UrdfError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::InvalidLink { error, .. } | Self::InvalidJoint { error, .. } => Some(error),
+            _ => None,
+        }
+    }
+}
 
 /// Read a URDF file and take the arm from its root to `end_link`.
 pub fn read_arm<const N: usize>(

@@ -1,8 +1,6 @@
-//! The paper's desired joint trajectories (the [`Trajectory`] trait is the loop's, in
-//! `crate::sim`).
+//! The paper's desired joint trajectories: the step pulse of Fig. 8 and the sweep of Fig. 12.
 
-use crate::control::Reference;
-use crate::sim::Trajectory;
+use super::{Reference, Trajectory};
 use nalgebra::SVector;
 
 /// The step pulse of Fig. 8: every joint's desired angle alternates between `offset +

@@ -17,9 +17,8 @@
 //! The base mode to design for is the one under the linearizing torque of eq. (9), the fast
 //! subsystem `K̄^cl = M̄_bb⁻¹K_b` with `C_b` (`crate::analysis::fast_subsystem_modes`).
 
-use super::Reference;
+use super::{Reference, Trajectory};
 use crate::error::{ParameterError, check};
-use crate::sim::Trajectory;
 use nalgebra::SVector;
 
 /// The most impulses a shaper here has.
