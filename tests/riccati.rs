@@ -207,3 +207,112 @@ proptest! {
         prop_assert!(eig.iter().all(|l| l.re < 0.0), "closed loop {eig}");
     }
 }
+
+/// A case of `fixtures/care_lightly_damped.txt` (written by `care_lightly_damped.py`).
+struct Fixture {
+    name: String,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+    x: DMatrix<f64>,
+    kappa: f64,
+    abscissa: f64,
+}
+
+fn lightly_damped_cases() -> Vec<Fixture> {
+    let text = include_str!("fixtures/care_lightly_damped.txt");
+    let mut cases = Vec::new();
+    let mut fields = std::collections::HashMap::<&str, Vec<f64>>::new();
+    let mut name = String::new();
+    let mut finish = |name: &str, f: &mut std::collections::HashMap<&str, Vec<f64>>| {
+        if name.is_empty() {
+            return;
+        }
+        let m = |k: &str, r: usize, c: usize| DMatrix::from_row_slice(r, c, &f[k]);
+        cases.push(Fixture {
+            name: name.to_owned(),
+            a: m("A", 8, 8),
+            b: m("B", 8, 2),
+            q: m("Q", 8, 8),
+            r: m("R", 2, 2),
+            x: m("X", 8, 8),
+            kappa: f["kappa"][0],
+            abscissa: f["abscissa"][0],
+        });
+        f.clear();
+    };
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let mut words = line.split_whitespace();
+        let Some(key) = words.next() else { continue };
+        if key == "case" {
+            finish(&name, &mut fields);
+            name = words.next().unwrap().to_owned();
+        } else {
+            fields.insert(key, words.map(|w| w.parse().unwrap()).collect());
+        }
+    }
+    finish(&name, &mut fields);
+    cases
+}
+
+/// The limit `care` holds the componentwise relative residual to, `4 (2n + 5) u` (see
+/// `care_residual_limit` in `src/linalg/riccati.rs`).
+fn care_limit(n: usize) -> f64 {
+    4.0 * (2 * n + 5) as f64 * f64::EPSILON / 2.0
+}
+
+/// Four lightly damped modes (ζ from 2e-6 to 4e-3, ω from 1.43 to 26), two strong, cheap
+/// inputs: well posed (Hamiltonian gap 0.80, `X ≻ 0`) but with `‖G‖‖X‖²` far above the
+/// terms `XGX` and `Q` it cancels into. The former check (`‖R‖_F` against
+/// `2‖AᵀX‖ + ‖XGX‖ + ‖Q‖` at most 1e-10) refused all three, at 2.57e-9, 1.95e-9 and
+/// 2.24e-9: the residual's own rounding is above that limit, as the exact solution rounded
+/// to f64 shows (asserted below). The solution agrees with the 50-digit reference far inside
+/// what the conditioning allows (`κ` times the residual limit).
+#[test]
+fn lightly_damped_plants_with_cheap_inputs_are_solved_to_their_conditioning() {
+    let cases = lightly_damped_cases();
+    assert_eq!(cases.len(), 3);
+    for c in &cases {
+        let (k, x) = lqr(&c.a, &c.b, &c.q, &c.r).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        let err = (&x - &c.x).norm() / c.x.norm();
+        let allowed = c.kappa * care_limit(8);
+        assert!(err <= allowed, "{}: error {err:e} > {allowed:e}", c.name);
+        let abscissa = (&c.a - &c.b * &k)
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (abscissa - c.abscissa).abs() <= 1e-6 * c.abscissa.abs(),
+            "{}: closed-loop abscissa {abscissa} vs {}",
+            c.name,
+            c.abscissa
+        );
+        // The former metric of the reference itself, evaluated in f64 as the solver does.
+        let g = &c.b * c.r.clone().try_inverse().unwrap() * c.b.transpose();
+        let ax = c.a.transpose() * &c.x;
+        let xgx = &c.x * &g * &c.x;
+        let res = &ax + ax.transpose() - &xgx + &c.q;
+        let old = res.norm() / (2.0 * ax.norm() + xgx.norm() + c.q.norm());
+        assert!(old > 1e-10, "{}: former metric {old:e}", c.name);
+        // The limit still refuses an X wrong by 1e-4, less than `allowed` (3.2e-4); 1e-6 is
+        // within the rounding noise here (componentwise 2.4e-15 against 3.4e-16 for `x`).
+        assert!(componentwise_residual(c, &x) <= care_limit(8), "{}", c.name);
+        let mut corner = DMatrix::zeros(8, 8);
+        corner[(0, 0)] = 1e-4 * c.x.norm();
+        for wrong in [&c.x * (1.0 + 1e-4), &c.x + corner] {
+            let eta = componentwise_residual(c, &wrong);
+            assert!(eta > 10.0 * care_limit(8), "{}: {eta:e}", c.name);
+        }
+    }
+}
+
+/// `‖AᵀX + XA − XGX + Q‖_F / ‖|Aᵀ||X| + |X||A| + |X||G||X| + |Q|‖_F`, the solver's metric.
+fn componentwise_residual(c: &Fixture, x: &DMatrix<f64>) -> f64 {
+    let g = &c.b * c.r.clone().try_inverse().unwrap() * c.b.transpose();
+    let res = care_residual(&c.a, &c.b, &c.q, &c.r, x);
+    let ax = c.a.abs().transpose() * x.abs();
+    let bound = &ax + ax.transpose() + x.abs() * g.abs() * x.abs() + c.q.abs();
+    res.norm() / bound.norm()
+}

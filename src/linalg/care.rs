@@ -9,7 +9,8 @@
 
 use super::lyapunov::lyap;
 use super::riccati::{
-    Domain, Problem, RiccatiError, check_modes, prepare, refine, stable_graph, verify_solution,
+    Domain, Problem, RiccatiError, care_residual_limit, check_modes, prepare, refine, stable_graph,
+    verify_solution,
 };
 use super::sign::matrix_sign;
 use super::{eigenvalues, symmetrize};
@@ -24,9 +25,12 @@ use nalgebra::DMatrix;
 /// with `Re λ ≥ 0`, with `B R^-½` and `Q^½` scaled to `‖A‖`, margin `1e-10`). An unstable
 /// mode that `Q` does not see is allowed: the stabilizing solution then mirrors it, which
 /// is the least-cost stabilizing control (`(Q^½, A)` detectable is sufficient, not
-/// necessary). The result is verified before it is returned: relative residual ≤ `1e-10`
-/// (against the sum of the terms' norms), `X ⪰ 0` to that tolerance, and the closed loop
-/// Hurwitz. An indefinite symmetric `Q` is accepted: then only stabilizability is checked
+/// necessary). The result is verified before it is returned: the residual within
+/// `4 (2n + 5) u` (`u = 2⁻⁵³`) of `‖|Aᵀ||X| + |X||A| + |X||G||X| + |Q|‖_F`, the bound on what
+/// rounding the exact solution and evaluating its residual can leave (so it holds however
+/// ill-conditioned the problem; what it guarantees about `X` is then the conditioning's
+/// part, `‖ΔX‖_F ≲ ‖R‖_F / sep(A_clᵀ, −A_cl)`), `X ⪰ 0` to `1e-10` of its size, and the
+/// closed loop Hurwitz. An indefinite symmetric `Q` is accepted: then only stabilizability is checked
 /// beforehand, and `X` need not be positive semidefinite (the residual and the closed loop
 /// are still verified).
 ///
@@ -84,7 +88,7 @@ fn solve_checked(
             lyap(&acl, &(q + x * g * x)).ok().map(|x| symmetrize(&x))
         },
     );
-    verify_solution(&x, residual, p)?;
+    verify_solution(&x, residual, care_residual_limit(n), p)?;
     let abscissa = eigenvalues(&(a - g * &x))
         .iter()
         .map(|l| l.re)
@@ -100,7 +104,10 @@ fn solve_checked(
     Ok(x)
 }
 
-/// `‖AᵀX + XA − XGX + Q‖_F` relative to the sum of its terms' norms.
+/// `‖AᵀX + XA − XGX + Q‖_F` relative to `‖|Aᵀ||X| + |X||A| + |X||G||X| + |Q|‖_F`, the
+/// componentwise bound on what rounding contributes to it (see [`care_residual_limit`]).
+/// Both are divided by the bound's largest entry first, so that squaring in the norms
+/// cannot overflow; an infinite or NaN bound gives an infinite ratio (refused).
 fn relative_residual(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
@@ -110,9 +117,15 @@ fn relative_residual(
     let ax = a.transpose() * x;
     let xgx = x * g * x;
     let res = &ax + ax.transpose() - &xgx + q;
-    let scale = 2.0 * ax.norm() + xgx.norm() + q.norm();
-    if scale > 0.0 {
-        res.norm() / scale
+    let (a_abs, g_abs, x_abs) = (a.abs(), g.abs(), x.abs());
+    let ax_abs = a_abs.transpose() * &x_abs;
+    let bound = &ax_abs + ax_abs.transpose() + &x_abs * g_abs * &x_abs + q.abs();
+    let s = bound.amax();
+    if !s.is_finite() {
+        return f64::INFINITY;
+    }
+    if s > 0.0 {
+        (res / s).norm() / (bound / s).norm()
     } else {
         res.norm()
     }
@@ -175,5 +188,37 @@ mod tests {
         let (one, zero) = (m(1.0), m(0.0));
         assert_eq!(relative_residual(&one, &one, &one, &m(2.0)), 1.0 / 9.0);
         assert_eq!(relative_residual(&zero, &zero, &m(0.5), &zero), 1.0);
+    }
+
+    /// The terms are bounded entry by entry: `A = [1 1; −1 −1]`, `X = I`, `G = 0`,
+    /// `Q = [1 0; 0 0]` give the residual `[3 0; 0 −2]` (norm √13) against
+    /// `|Aᵀ||X| + |X||A| + |Q| = [3 2; 2 2]` (norm √21), not against the norms of the terms
+    /// (`2‖AᵀX‖ + ‖Q‖ = 5`), which cancellation in `AᵀX` makes small.
+    #[test]
+    fn relative_residual_bounds_the_terms_entrywise() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, -1.0, -1.0]);
+        let x = DMatrix::identity(2, 2);
+        let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
+        let expected = (13.0f64 / 21.0).sqrt();
+        assert!((relative_residual(&a, &DMatrix::zeros(2, 2), &q, &x) - expected).abs() < 1e-15);
+    }
+
+    /// The double integrator (`X = [√3 1; 1 √3]`): its exact solution rounded passes the
+    /// limit, the same X off by 1e-9 in one entry does not.
+    #[test]
+    fn the_residual_limit_refuses_a_slightly_wrong_solution() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let g = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+        let q = DMatrix::identity(2, 2);
+        let s3 = 3f64.sqrt();
+        let x = DMatrix::from_row_slice(2, 2, &[s3, 1.0, 1.0, s3]);
+        let limit = care_residual_limit(2);
+        assert!(relative_residual(&a, &g, &q, &x) <= limit);
+        let mut wrong = x.clone();
+        wrong[(1, 1)] *= 1.0 + 1e-9;
+        assert!(relative_residual(&a, &g, &q, &wrong) > 100.0 * limit);
+        // Overflowing bounds are refused, not divided into.
+        let huge = &x * 1e300;
+        assert_eq!(relative_residual(&a, &g, &q, &huge), f64::INFINITY);
     }
 }

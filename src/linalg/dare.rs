@@ -11,7 +11,8 @@
 
 use super::lyapunov::dlyap;
 use super::riccati::{
-    Domain, Problem, RiccatiError, check_modes, prepare, refine, stable_graph, verify_solution,
+    Domain, Problem, RESIDUAL_TOL, RiccatiError, check_modes, prepare, refine, stable_graph,
+    verify_solution,
 };
 use super::sign::matrix_sign;
 use super::{eigenvalues, singular_values, symmetrize};
@@ -53,7 +54,7 @@ pub fn dare(
                 .map(|x| symmetrize(&x))
         },
     );
-    verify_solution(&x, residual, &p)?;
+    verify_solution(&x, residual, RESIDUAL_TOL, &p)?;
     let k = gain(a, b, r, &x).ok_or(RiccatiError::NoStabilizingSolution)?;
     let radius = eigenvalues(&(a - b * k))
         .iter()

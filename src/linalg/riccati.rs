@@ -117,8 +117,33 @@ impl fmt::Display for RiccatiError {
 
 impl std::error::Error for RiccatiError {}
 
-/// Relative residual a verified solution meets (rounding in the terms is ~1e-15).
+/// Relative residual a verified DARE solution meets (its terms' norms, rounding ~1e-15), and
+/// the relative size of a negative eigenvalue of `X` that counts as rounding.
 pub(crate) const RESIDUAL_TOL: f64 = 1e-10;
+
+/// Safety factor of [`care_residual_limit`] over the rounding bound `(2n + 5) u` (what
+/// rounding the exact solution to `f64` and evaluating its residual can reach).
+const CARE_RESIDUAL_FACTOR: f64 = 4.0;
+
+/// The componentwise relative residual a verified CARE solution of `n` states meets:
+/// `4 (2n + 5) u` (`u = 2⁻⁵³`), about 9.3e-15 at `n = 8` and 2.0e-14 at `n = 20`.
+///
+/// Derivation (the residual `R(X) = AᵀX + XA − XGX + Q` against
+/// `S = |Aᵀ||X| + |X||A| + |X||G||X| + |Q|`, see `care::relative_residual`): rounding the
+/// exact solution, `X̂ = X + E` with `|E| ≤ u|X|`, leaves the exact residual
+/// `A_clᵀE + EA_cl − EGE`, `|A_cl| ≤ |A| + |G||X|`, so at most `2u S`; evaluating it in
+/// floating point adds at most `γ_2n S` for the products and `3u S` for the sums. Hence
+/// `‖R‖_F ≤ (2n + 5) u ‖S‖_F` to first order, whatever the conditioning: a limit on this
+/// ratio never refuses a solution as good as the exact one rounded, unlike a fixed limit
+/// on the residual against the terms' norms, where cancellation in `AᵀX` or `XGX` can put
+/// the rounded exact solution far above it. The factor 4 leaves room for the Newton
+/// iterate, whose last Lyapunov solve is backward stable but not exactly the rounded
+/// solution (over the crate's tests and 3000 random lightly damped plants its ratio stayed
+/// below half the bound). What such a residual guarantees about `X` is the conditioning's
+/// part: to first order `‖ΔX‖_F ≤ ‖R‖_F / sep(A_clᵀ, −A_cl)`.
+pub(crate) fn care_residual_limit(n: usize) -> f64 {
+    CARE_RESIDUAL_FACTOR * (2 * n + 5) as f64 * (f64::EPSILON / 2.0)
+}
 
 /// Which Riccati equation: where the stable region and its boundary lie.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -326,18 +351,19 @@ pub(crate) fn refine(
     (x, best)
 }
 
-/// The checks of a solution common to both equations: the relative residual and, for
-/// `Q ⪰ 0`, `X ⪰ 0`.
+/// The checks of a solution common to both equations: the relative residual against
+/// `limit` and, for `Q ⪰ 0`, `X ⪰ 0`.
 pub(crate) fn verify_solution(
     x: &DMatrix<f64>,
     relative_residual: f64,
+    limit: f64,
     p: &Problem,
 ) -> Result<(), RiccatiError> {
-    if relative_residual.is_nan() || relative_residual > RESIDUAL_TOL {
+    if relative_residual.is_nan() || relative_residual > limit {
         return Err(RiccatiError::VerificationFailed {
             what: "relative residual",
             value: relative_residual,
-            limit: RESIDUAL_TOL,
+            limit,
         });
     }
     if !p.q_psd {
@@ -372,11 +398,11 @@ mod tests {
             q_half: one.clone(),
             q_psd: false,
         };
-        assert!(verify_solution(&one, RESIDUAL_TOL, &p).is_ok());
+        assert!(verify_solution(&one, RESIDUAL_TOL, RESIDUAL_TOL, &p).is_ok());
         for r in [2.0 * RESIDUAL_TOL, 1.0, f64::INFINITY, f64::NAN] {
             assert!(
                 matches!(
-                    verify_solution(&one, r, &p),
+                    verify_solution(&one, r, RESIDUAL_TOL, &p),
                     Err(RiccatiError::VerificationFailed { .. })
                 ),
                 "residual {r}"
@@ -403,12 +429,12 @@ mod tests {
             diag(1.0, -RESIDUAL_TOL),
             diag(1e12, -1.0),
         ] {
-            assert!(verify_solution(&x, 0.0, &psd).is_ok(), "{x}");
+            assert!(verify_solution(&x, 0.0, RESIDUAL_TOL, &psd).is_ok(), "{x}");
         }
         for x in [diag(1.0, -0.5), diag(4.0, -4e-9), diag(1e12, -1e3)] {
             assert!(
                 matches!(
-                    verify_solution(&x, 0.0, &psd),
+                    verify_solution(&x, 0.0, RESIDUAL_TOL, &psd),
                     Err(RiccatiError::VerificationFailed {
                         what: "smallest eigenvalue of X / ‖X‖",
                         ..
@@ -416,7 +442,7 @@ mod tests {
                 ),
                 "{x}"
             );
-            assert!(verify_solution(&x, 0.0, &any).is_ok(), "{x}");
+            assert!(verify_solution(&x, 0.0, RESIDUAL_TOL, &any).is_ok(), "{x}");
         }
     }
 }
