@@ -1,7 +1,7 @@
 //! One composite controller step (eq. 19 through eq. 9) against the literal baseline: the
 //! same controller written as eqs. (5)–(9) read, on stack matrices (`literal_*`: the full
 //! 3×3 inverse for Table 1, the block-inversion formula for the sweeps) and on heap matrices
-//! (`literal_heap_*`), asserted equal to the fast step in `tests/baseline.rs`. Every row runs
+//! (`literal_heap_*`), asserted equal to the fast step in `tests/suite/control/baseline.rs`. Every row runs
 //! at a state with the base moving (`x_b, ẋ_b ≠ 0`), where the fast control is not zero:
 //! the Table 1 model with PD and with two 25-rule fuzzy slow parts (the literal step with the
 //! library's fuzzy evaluation, and with the straightforward one), and sweeps over N and P.

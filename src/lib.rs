@@ -94,8 +94,8 @@
 //! # Architecture
 //!
 //! The modules form a one-way pipeline: each uses only the modules of lower layers (the
-//! test `layering` reads `src/` against this table and fails on any use of a module of the
-//! same or a higher layer). Each layer reports its own error type, and the errors above
+//! test `tests/suite/layering.rs` reads `src/` against this table and fails on any use of
+//! a module of the same or a higher layer). Each layer reports its own error type, and the errors above
 //! chain to the ones below through [`std::error::Error::source`].
 //!
 //! | layer | module | what it holds |

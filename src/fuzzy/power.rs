@@ -17,7 +17,7 @@
 //! two-part `ln 2` is needed. What is left is rounding: of `w = y log₂ x` itself, and of
 //! the tables (within 4 ulp, computed at compile time by series). The relative error of the
 //! result is at most `2e-15 + 6e-16 |y ln x|` (checked against the platform `pow` over
-//! three million cases in `tests/fuzzy.rs`): below `1e-14` for `|y ln x| ≤ 13` (a bell at
+//! three million cases in `tests/suite/fuzzy/inference.rs`): below `1e-14` for `|y ln x| ≤ 13` (a bell at
 //! `μ ≥ 2e-6`) and `4.2e-13` at the largest `|y ln x| = 700` of the fast path. Outside
 //! `e^±700`, and for `x` zero, subnormal, infinite or NaN, the platform `pow` is called.
 //!

@@ -10,7 +10,7 @@ use nalgebra::{SMatrix, SVector};
 /// No square roots: each pivot costs one division, and the pivots form a serial chain, so
 /// for the 1×1 to 6×6 blocks of the hot paths that chain's latency is most of the cost.
 /// Written as plain fixed-size loops, several times faster than nalgebra's general
-/// column-operation `Cholesky` (tested against it in `tests/inverse.rs`).
+/// column-operation `Cholesky` (tested against it in `tests/suite/inverse.rs`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ldlt<const D: usize> {
     /// The strict lower triangle of `L` (its unit diagonal and upper triangle are not stored

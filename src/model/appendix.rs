@@ -2,7 +2,7 @@
 //! (listed in [`SeedPaper`]'s module docs).
 //!
 //! It is the same dynamics as the [`PlanarArmOnBase`](super::PlanarArmOnBase) that
-//! [`SeedPaper::build`] gives, term by term (held to it to 1e-12 in `tests/dynamics.rs`),
+//! [`SeedPaper::build`] gives, term by term (held to it to 1e-12 in `tests/suite/model/dynamics.rs`),
 //! at a fraction of the cost: one `sin_cos` per joint, no kinematic recursion, and a 3×3
 //! solve by the adjugate with one division (`M_bb` is constant). Its terms are also
 //! available at given trigonometric functions ([`PostureTrig`]), which lets a stepper carry

@@ -6,7 +6,7 @@
 //! The general model ([`PlanarArmOnBase`]) is derived independently; its terms for this
 //! plant agree with Appendix A except at these misprints. The corrected closed form is
 //! [`AppendixA`](super::AppendixA) ([`SeedPaper::closed_form`]), held term by term to the
-//! general model in `tests/dynamics.rs`:
+//! general model in `tests/suite/model/dynamics.rs`:
 //!
 //! 1. `K₂` prints `2a₁a₂(θ̇₁ + θ̇₁θ̇₂)cos θ₂`; the correct term is `2a₁a₂(θ̇₁² + θ̇₁θ̇₂)cos θ₂`
 //!    (`M_r` as printed is consistent with the correct form).

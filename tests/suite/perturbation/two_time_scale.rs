@@ -2,7 +2,7 @@
 //! close to the reduced one when the boundary layer is exponentially stable), the faster
 //! decay of the base oscillation with the stabilizer, and tracking at several (N, P).
 
-mod common;
+use crate::common;
 
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::integrate::{Flow, integrate};

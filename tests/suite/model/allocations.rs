@@ -13,8 +13,7 @@ use basedamp::sim::DrivenPlant;
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use std::hint::black_box;
 
-#[path = "common/counting.rs"]
-mod counting;
+use crate::common::counting;
 use counting::allocations_in;
 
 #[test]

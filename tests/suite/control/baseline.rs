@@ -3,8 +3,7 @@
 //! control `u_f` is far from zero), the stack and heap literal steps of eqs. (5)–(9) give
 //! `CompositeController::step`'s torque to rounding.
 
-#[path = "../benches/support/mod.rs"]
-mod support;
+use crate::support;
 
 use basedamp::control::{CompositeController, Pd, Stabilizer, TrackingController};
 use basedamp::model::{BaseManipulator, SeedPaper, State};

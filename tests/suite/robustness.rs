@@ -1,10 +1,9 @@
 //! No panic, no hang, no silent NaN: each bad input of issue 17's table (outside the fuzzy
-//! code, which `tests/fuzzy*.rs` covers) gets a typed error naming it, or a documented
+//! code, which `tests/suite/fuzzy/` covers) gets a typed error naming it, or a documented
 //! finite result; and proptests throw arbitrary numbers at the model constructors, the
 //! loop's options and the SVG writer.
 
-#[path = "../examples/common/mod.rs"]
-mod common;
+use crate::cli as common;
 
 use basedamp::control::{CompositeController, ControlError, Pd, Stabilizer};
 use basedamp::experiments::output::{Panel, Series, svg};

@@ -1,8 +1,7 @@
 //! The peers of the paper's controller: linear analysis, input shaping, full-state LQR,
 //! world-frame tip tracking (issue 15).
 
-#[path = "common/counting.rs"]
-mod counting;
+use crate::common::counting;
 use counting::allocations_in;
 
 #[test]

@@ -1,7 +1,7 @@
 //! Energy: conserved by the undamped, unforced plant up to the RK4 error, which falls as h⁴;
 //! never increased by damping.
 
-mod common;
+use crate::common;
 
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State};

@@ -3,7 +3,7 @@
 //! CRBA + solve, RNEA inverting ABA, the Euler–Lagrange equations and Ṁ − 2C skew-symmetry
 //! from finite differences, energy conservation to fourth order under RK4.
 
-mod common;
+use crate::common;
 
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::spatial::{
@@ -550,7 +550,7 @@ fn undamped_spatial_chain_conserves_energy_to_fourth_order() {
         "energy {} J, drift {d:?}, fitted order {order:.3}",
         m.total_energy(&s0)
     );
-    // Halving h must cut the drift by about 2⁴ = 16 (or more, see tests/energy.rs).
+    // Halving h must cut the drift by about 2⁴ = 16 (or more, see tests/suite/model/energy.rs).
     assert!(
         (3.7..5.3).contains(&order),
         "fitted energy-drift order {order}"

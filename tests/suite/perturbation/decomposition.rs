@@ -1,6 +1,6 @@
 //! The two-time-scale decomposition (eqs. 13–26) and the stabilizer's fast poles (eq. 28).
 
-mod common;
+use crate::common;
 
 use basedamp::control::{LqrWeights, Stabilizer};
 use basedamp::inverse::FeedbackLinearization;

@@ -1,6 +1,6 @@
 //! The printed Appendix A against the plant. The corrected closed form is the library's
 //! `model::AppendixA`, held term by term to the general chain and to the dynamics
-//! identities in `tests/dynamics.rs`; here, what each misprint (src/model/paper.rs) would do
+//! identities in `tests/suite/model/dynamics.rs`; here, what each misprint (src/model/paper.rs) would do
 //! to the physics, measured on the plant: the printed `K₂` is not a kinetic energy, the
 //! printed `C_b/r` breaks the energy balance of the undamped plant, and the printed gravity
 //! term of `C_br` would stiffen the base spring.

@@ -221,7 +221,7 @@ struct Fixture {
 }
 
 fn lightly_damped_cases() -> Vec<Fixture> {
-    let text = include_str!("fixtures/care_lightly_damped.txt");
+    let text = include_str!("../../fixtures/care_lightly_damped.txt");
     let mut cases = Vec::new();
     let mut fields = std::collections::HashMap::<&str, Vec<f64>>::new();
     let mut name = String::new();

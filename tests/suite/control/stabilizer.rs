@@ -3,7 +3,7 @@
 //! damping wherever the fast subsystem is well conditioned while bounding the command near
 //! singular postures.
 
-mod common;
+use crate::common;
 
 use basedamp::control::{FastGain, LqrWeights, Stabilizer};
 use basedamp::linalg::RiccatiError;

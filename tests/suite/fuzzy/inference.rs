@@ -8,8 +8,7 @@
 //! ```
 
 /// The benches' baselines; `naive_eval` (one `powf` per bell) is the reference here.
-#[path = "../benches/support/mod.rs"]
-mod support;
+use crate::support;
 
 use basedamp::control::{Pd, TrackingController};
 use basedamp::fuzzy::anfis::{

@@ -2,10 +2,8 @@
 //! or a documented result; through the public API and the two example commands (included
 //! here as modules, and run through their `cli` functions).
 
-#[path = "../examples/fis_eval.rs"]
-mod fis_eval;
-#[path = "../examples/train_fuzzy.rs"]
-mod train_fuzzy;
+use crate::fis_eval;
+use crate::train_fuzzy;
 
 use basedamp::control::TrackingController;
 use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, train};

@@ -1,6 +1,6 @@
 //! Statics in both x_b conventions, and typed errors (never panics) on bad parameters.
 
-mod common;
+use crate::common;
 
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::ModelError;

@@ -1,7 +1,7 @@
 //! Inverse dynamics (eqs. 5–12): the block identities against a full inverse, and the
 //! linearizing torque against the plant's forward dynamics.
 
-mod common;
+use crate::common;
 
 use basedamp::integrate::{Flow, integrate};
 use basedamp::inverse::{FeedbackLinearization, InverseBlocks, h22a, ha};

@@ -4,7 +4,7 @@
 //! finite-difference derivatives of M; gravity and spring against the gradient of the
 //! potential; Ṁ − 2C skew-symmetric; forward dynamics against M Ẍ + bias = input.
 
-mod common;
+use crate::common;
 
 use basedamp::integrate::{OdeState, Rk4};
 use basedamp::model::{

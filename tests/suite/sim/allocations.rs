@@ -10,8 +10,7 @@ use basedamp::reference::Reference;
 use basedamp::sim::{CarriedTrigRk4, DrivenPlant, PlantStepper, Rk4Stepper};
 use nalgebra::{Vector1, Vector2};
 
-#[path = "common/counting.rs"]
-mod counting;
+use crate::common::counting;
 use counting::allocations_in;
 
 #[test]

@@ -1,8 +1,7 @@
 //! The peers of issue 15, second part: the discrete full-state LQR, the 3-link variant of
 //! the Table 1 arm, and reaction-null-space control on it.
 
-#[path = "common/counting.rs"]
-mod counting;
+use crate::common::counting;
 use counting::allocations_in;
 
 mod discrete_lqr {

@@ -1,6 +1,8 @@
 //! Shared test models: planar arms on bases that mix translational and rotational DOF.
 #![allow(dead_code)]
 
+pub mod counting;
+
 use basedamp::model::{BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase, State};
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
 use proptest::prelude::*;

@@ -1,0 +1,4 @@
+mod baseline;
+mod peers;
+mod peers_rns;
+mod stabilizer;

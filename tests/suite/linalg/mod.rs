@@ -1,0 +1,2 @@
+mod care;
+mod solvers;

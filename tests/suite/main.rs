@@ -1,0 +1,25 @@
+//! The integration tests, in one binary (one link instead of one per file), a module per
+//! layer of the crate as `src/` has them; `common` holds the shared helpers and the counting
+//! allocator (it counts per thread, so parallel tests do not see each other's allocations).
+
+#[path = "../../examples/common/mod.rs"]
+mod cli;
+mod common;
+#[path = "../../examples/fis_eval.rs"]
+mod fis_eval;
+#[path = "../../benches/support/mod.rs"]
+mod support;
+#[path = "../../examples/train_fuzzy.rs"]
+mod train_fuzzy;
+
+mod control;
+mod experiments;
+mod fuzzy;
+mod integrate;
+mod inverse;
+mod layering;
+mod linalg;
+mod model;
+mod perturbation;
+mod robustness;
+mod sim;

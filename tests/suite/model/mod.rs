@@ -1,0 +1,7 @@
+mod allocations;
+mod appendix;
+mod dynamics;
+mod energy;
+mod input;
+mod spatial;
+mod urdf;

@@ -1,0 +1,3 @@
+mod decomposition;
+mod manifold_rate;
+mod two_time_scale;
