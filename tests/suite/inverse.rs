@@ -2,6 +2,7 @@
 //! linearizing torque against the plant's forward dynamics.
 
 use crate::common;
+use approx::relative_eq;
 
 use basedamp::integrate::{Flow, integrate};
 use basedamp::inverse::{FeedbackLinearization, InverseBlocks, h22a, ha};
@@ -43,8 +44,19 @@ fn check<const N: usize, const P: usize>(raw: &[f64]) -> Result<(), TestCaseErro
     let fl = FeedbackLinearization::new(&blocks, &bias).unwrap();
     let acc = m.forward_dynamics(&s, &fl.torque(&u), &SVector::zeros());
     let tol = 1e-9 * (1.0 + u.amax() + bias.arm.total().amax() + bias.base.total().amax());
-    prop_assert!((acc.qdd - u).amax() < tol, "q̈ {} vs u {}", acc.qdd, u);
-    prop_assert!((acc.xbdd - fl.base_acceleration(&u)).amax() < tol);
+    // Absolute tolerances: relative_eq! with no relative part is |a - b| ≤ tol entrywise.
+    prop_assert!(
+        relative_eq!(acc.qdd, u, epsilon = tol, max_relative = 0.0),
+        "q̈ {} vs u {}",
+        acc.qdd,
+        u
+    );
+    prop_assert!(relative_eq!(
+        acc.xbdd,
+        fl.base_acceleration(&u),
+        epsilon = tol,
+        max_relative = 0.0
+    ));
     Ok(())
 }
 

@@ -5,6 +5,7 @@
 //! potential; Ṁ − 2C skew-symmetric; forward dynamics against M Ẍ + bias = input.
 
 use crate::common;
+use approx::relative_eq;
 
 use basedamp::integrate::{OdeState, Rk4};
 use basedamp::model::{
@@ -80,7 +81,12 @@ where
     let full = full_mass(m, &s);
 
     // M symmetric positive definite.
-    prop_assert!((&full - full.transpose()).amax() < 1e-12 * full.amax());
+    prop_assert!(relative_eq!(
+        full,
+        full.transpose(),
+        epsilon = 1e-12 * full.amax(),
+        max_relative = 0.0
+    ));
     let eig = full.clone().symmetric_eigenvalues();
     prop_assert!(eig.min() > 0.0, "eigenvalues {eig}");
 
@@ -147,7 +153,12 @@ where
             c_mat[(k, j)] = 0.25 * (cp[k] - cm[k]);
         }
     }
-    prop_assert!((&c_mat * &vv - &c_model).amax() < 1e-9 * scale);
+    prop_assert!(relative_eq!(
+        &c_mat * &vv,
+        c_model,
+        epsilon = 1e-9 * scale,
+        max_relative = 0.0
+    ));
     let skew = &mdot - 2.0 * &c_mat;
     prop_assert!((&skew + skew.transpose()).amax() < 1e-5 * (1.0 + mdot.amax()));
 

@@ -4,4 +4,5 @@ mod dynamics;
 mod energy;
 mod input;
 mod spatial;
+#[cfg(feature = "urdf")]
 mod urdf;
