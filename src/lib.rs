@@ -163,3 +163,8 @@ pub mod model;
 pub mod perturbation;
 pub mod reference;
 pub mod sim;
+
+// The README's quick start is a doc-test too.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
