@@ -2,7 +2,8 @@
 //! same plant, in the same run, on the same measures (issue 15): the step (2-link), the
 //! circle (2-link and the 3-link variant), and the hold of the redundant arm.
 //!
-//! `cargo run --release --example compare [-- --testbed] [--out DIR]` (a few seconds).
+//! `cargo run --release --example compare [-- --testbed] [--out DIR]` (a few seconds;
+//! `-- --help` lists the options).
 //! Prints one table and writes `pareto.svg` (or `pareto_testbed.svg`): the step's base
 //! reduction against link 2's tracking error, each family swept over its tuning. Every
 //! controller tracks with the same PD (8 rad/s, critically damped) rather than the
@@ -28,6 +29,7 @@ use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
 use basedamp::sim::{
     Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, simulate,
 };
+use clap::Parser;
 use nalgebra::{SVector, Vector2};
 use std::error::Error;
 use std::path::PathBuf;
@@ -214,8 +216,31 @@ fn link2_vs_step(run: &[Sample<2, 1>], step: &StepPulse<2>) -> f64 {
 
 const STEP_T: f64 = 10.0;
 
+/// The paper's controller beside the ones a control engineer would pick instead, on the
+/// same plant, in the same run: one table, and the Pareto front of the step as SVG.
+#[derive(Parser)]
+#[command(name = "compare")]
+struct Cli {
+    #[command(flatten)]
+    preset: common::Preset,
+    /// Output folder for pareto.svg (pareto_testbed.svg with --testbed); created, and
+    /// checked writable before the run.
+    #[arg(long, value_name = "DIR", default_value = "out/compare")]
+    out: PathBuf,
+}
+
 fn main() -> ExitCode {
-    match run() {
+    let cli = Cli::parse();
+    // An unwritable folder is found before the few seconds of runs.
+    if let Err(e) = common::writable(&cli.out) {
+        eprintln!(
+            "compare: --out {}: {}",
+            cli.out.display(),
+            common::causes(&e)
+        );
+        return ExitCode::from(2);
+    }
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("compare: {}", common::causes(&*e));
@@ -224,24 +249,12 @@ fn main() -> ExitCode {
     }
 }
 
-fn run() -> Res<()> {
+fn run(cli: Cli) -> Res<()> {
+    let Cli { preset, out } = cli;
+    let testbed = preset.testbed;
     let mut e = PaperExperiment::default();
-    let mut testbed = false;
-    let mut out = PathBuf::from("out").join("compare");
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--testbed" => {
-                e = e.with_testbed();
-                testbed = true;
-            }
-            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
-            "-h" | "--help" => {
-                println!("compare [--testbed] [--out DIR]");
-                return Ok(());
-            }
-            other => return Err(format!("unknown option {other:?}").into()),
-        }
+    if testbed {
+        e = e.with_testbed();
     }
     e.validate()?;
     let setting = Setting { e };
@@ -688,13 +701,13 @@ fn run() -> Res<()> {
         panel("", None),
         panel(" (feedback only)", Some((-0.001, 0.025))),
     ];
-    std::fs::create_dir_all(&out)?;
+    std::fs::create_dir_all(&out).map_err(common::at(&out))?;
     let file = out.join(if testbed {
         "pareto_testbed.svg"
     } else {
         "pareto.svg"
     });
-    std::fs::write(&file, svg(&panels))?;
+    std::fs::write(&file, svg(&panels)).map_err(common::at(&file))?;
     println!("wrote {}", file.display());
     println!(
         "(the whole comparison took {:.1} s)",

@@ -13,6 +13,8 @@
 //!
 //! `cargo run --release --example deck_arm [-- --out DIR]` (default `out/deck_arm`).
 
+mod common;
+
 use basedamp::control::{
     CompositeController, Estimated, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
 };
@@ -27,6 +29,9 @@ use nalgebra::{Matrix2, SVector, Vector2, Vector3};
 use std::error::Error;
 use std::f64::consts::TAU;
 use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
 
 const DURATION: f64 = 12.0;
 
@@ -82,15 +87,34 @@ fn start() -> Vector3<f64> {
     Vector3::new(0.6, -0.9, 0.5)
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let mut args = std::env::args().skip(1);
-    let out = match (args.next().as_deref(), args.next()) {
-        (None, _) => PathBuf::from("out/deck_arm"),
-        (Some("--out"), Some(dir)) => PathBuf::from(dir),
-        _ => return Err("usage: deck_arm [--out DIR]".into()),
-    };
-    std::fs::create_dir_all(&out)?;
+/// A 3-link arm on a ship's deck that heaves and rolls, excited by a sea state, under the
+/// paper's composite controller with a Kalman estimate of the deck's motion; with and
+/// without the stabilizer.
+#[derive(Parser)]
+#[command(name = "deck_arm")]
+struct Cli {
+    /// Output folder for the CSV and SVG files (created, and checked writable before the
+    /// runs).
+    #[arg(long, value_name = "DIR", default_value = "out/deck_arm")]
+    out: PathBuf,
+}
 
+fn main() -> ExitCode {
+    let Cli { out } = Cli::parse();
+    if let Err(e) = common::writable(&out) {
+        eprintln!("deck_arm: --out {}: {}", out.display(), common::causes(&e));
+        return ExitCode::from(2);
+    }
+    match run(&out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("deck_arm: {}", common::causes(&*e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
     // 1. The truth plant, and the controller's model (here the same structure; give the
     //    model other parameters to study a mismatch).
     let truth = plant()?;
@@ -174,8 +198,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     let tip = |r: &[Sample<3, 2>]| rms(r.iter().map(|s| (s.tip - s.tip_d).norm()));
     line("tip rms error, world frame (m)", tip(&without), tip(&with));
 
-    write_csv(&out.join("without_stabilizer.csv"), &without)?;
-    write_csv(&out.join("with_stabilizer.csv"), &with)?;
+    let file = out.join("without_stabilizer.csv");
+    write_csv(&file, &without).map_err(common::at(&file))?;
+    let file = out.join("with_stabilizer.csv");
+    write_csv(&file, &with).map_err(common::at(&file))?;
     let figure = svg(&[
         Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]
@@ -187,7 +213,8 @@ fn main() -> Result<(), Box<dyn Error>> {
             s.error()[1]
         }),
     ]);
-    std::fs::write(out.join("deck.svg"), figure)?;
+    let file = out.join("deck.svg");
+    std::fs::write(&file, figure).map_err(common::at(&file))?;
     println!("wrote CSV and SVG to {}/", out.display());
     Ok(())
 }

@@ -11,7 +11,13 @@
 //! An input that is not a finite number (NaN, inf) is an error, exit status 1: a failed
 //! sensor value must not pass for a plausible output.
 
+// By path, so that the tests that include this file as a module find it too.
+#[path = "common/mod.rs"]
+mod common;
+
 use basedamp::fuzzy::{DynTsk, FuzzyError, Tsk, fis};
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
@@ -97,6 +103,21 @@ macro_rules! dispatch {
     };
 }
 
+/// Evaluate a MATLAB .fis Sugeno system at the inputs given, or at each row of inputs on
+/// standard input. An input that is not a finite number is an error (exit 1).
+#[derive(Parser)]
+#[command(name = "fis_eval")]
+struct Cli {
+    /// The Sugeno system (a MATLAB .fis file).
+    #[arg(value_name = "FILE.fis")]
+    file: String,
+    /// One value per input of the system, in the system's own units [default: none: rows
+    /// of inputs from standard input, whitespace-separated].
+    // Hyphens allowed: `-0.5` and `-inf` are inputs (the latter refused as not finite).
+    #[arg(value_name = "X", allow_hyphen_values = true)]
+    inputs: Vec<String>,
+}
+
 /// The command: `args` without the program name, rows of inputs from `input`; the exit
 /// status (0 success, 1 error, 2 usage).
 pub fn cli(
@@ -105,20 +126,29 @@ pub fn cli(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> u8 {
-    let Some(path) = args.first() else {
-        let _ = writeln!(
-            err,
-            "usage: fis_eval FILE.fis [x1 x2 ...]  (without inputs: rows from standard input)"
-        );
-        return 2;
+    let cli = match Cli::try_parse_from(
+        std::iter::once("fis_eval").chain(args.iter().map(String::as_str)),
+    ) {
+        Ok(c) => c,
+        Err(e) => return common::usage(&e, out, err),
     };
+    // Hyphen values let `-inf` through to be refused as an input, but no number starts
+    // with `--`: that is an option this command does not have.
+    if let Some(flag) = cli.inputs.iter().find(|x| x.starts_with("--")) {
+        let e = Cli::command().error(
+            ErrorKind::UnknownArgument,
+            format!("unexpected argument '{flag}' found"),
+        );
+        return common::usage(&e, out, err);
+    }
+    let (path, args) = (&cli.file, &cli.inputs);
     let result = std::fs::read(path)
         .map_err(|e| format!("{path}: {e}"))
         .and_then(|bytes| {
             let file = fis::parse_bytes(&bytes).map_err(|e| format!("{path}: {e}"))?;
             let sys = DynTsk::from_fis_file(&file).map_err(|e| format!("{path}: {e}"))?;
             let (n, m) = (sys.inputs().len(), sys.inputs()[0].mfs.len());
-            let rest = &args[1..];
+            let rest = &args[..];
             if sys.is_regular() && (1..=4).contains(&n) && (2..=9).contains(&m) {
                 dispatch!(n, m, (&sys, rest, input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
             } else {

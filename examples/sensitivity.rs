@@ -14,6 +14,7 @@ use basedamp::experiments::{
 };
 use basedamp::fuzzy::FuzzyTracking;
 use basedamp::sim::{Excitation, Spectrum};
+use clap::Parser;
 use nalgebra::SVector;
 use std::process::ExitCode;
 
@@ -102,7 +103,16 @@ fn row(e: &PaperExperiment, tracking: &FuzzyTracking<2, 5>) -> Result<Row, Exper
     })
 }
 
+/// Which of the paper's claims survive an imperfect test bed: one row per imperfection of
+/// the loop (each alone, then the whole --testbed preset), for both controller structures.
+/// No options: every setting is in the table (about 2 s).
+#[derive(Parser)]
+#[command(name = "sensitivity")]
+struct Cli {}
+
 fn main() -> ExitCode {
+    // Only --help; anything else is refused before the study runs.
+    Cli::parse();
     let ideal = PaperExperiment::default();
     let tracking = match ideal.fuzzy_tracking() {
         Ok(t) => t,

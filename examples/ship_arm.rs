@@ -8,10 +8,12 @@
 //! by default it is a small UR5-class URDF written below (our own numbers). Writes
 //! `with_stabilizer.csv`, `without_stabilizer.csv` and `deck.svg` to `out/ship_arm`.
 
+mod common;
+
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
-use basedamp::model::spatial::urdf::{parse_arm, read_arm};
+use basedamp::model::spatial::urdf::parse_arm;
 use basedamp::model::spatial::{Joint, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase};
 use basedamp::model::{BaseManipulator, BaseOrigin, State};
 use basedamp::reference::StepPulse;
@@ -19,7 +21,10 @@ use basedamp::sim::{Excitation, LoopOptions, Rk4Stepper, Sample, Spectrum, Testb
 use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3};
 use std::error::Error;
 use std::f64::consts::TAU;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Parser;
 
 /// A UR5-class arm: six revolute joints, the UR5's joint layout with round numbers of our
 /// own (masses 3.7, 8.4, 2.3, 1.2, 1.2, 0.2 kg).
@@ -115,20 +120,56 @@ fn ship(arm: SpatialArm<6>) -> Result<SpatialArmOnBase<6, 3>, Box<dyn Error>> {
     Ok(plant.with_origin(BaseOrigin::StaticEquilibrium { q: start() })?)
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let (mut urdf, mut out) = (None, PathBuf::from("out/ship_arm"));
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match (a.as_str(), args.next()) {
-            ("--urdf", Some(dir)) => urdf = Some(PathBuf::from(dir)),
-            ("--out", Some(dir)) => out = PathBuf::from(dir),
-            _ => return Err("usage: ship_arm [--urdf DIR] [--out DIR]".into()),
+/// A 6-axis arm on a ship's deck that heaves, rolls and pitches, excited by a JONSWAP sea
+/// state, under the paper's composite controller; with and without the stabilizer.
+#[derive(Parser)]
+#[command(name = "ship_arm")]
+struct Cli {
+    /// Folder holding ur5_robot.urdf (a UR5 description, chain to ee_link) [default: the
+    /// built-in UR5-class URDF].
+    #[arg(long, value_name = "DIR")]
+    urdf: Option<PathBuf>,
+    /// Output folder for the CSV and SVG files (created, and checked writable before the
+    /// runs).
+    #[arg(long, value_name = "DIR", default_value = "out/ship_arm")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let Cli { urdf, out } = Cli::parse();
+    // The command line's paths, before the runs: an unwritable folder, an unreadable URDF.
+    if let Err(e) = common::writable(&out) {
+        eprintln!("ship_arm: --out {}: {}", out.display(), common::causes(&e));
+        return ExitCode::from(2);
+    }
+    let description = match &urdf {
+        Some(dir) => {
+            let file = dir.join("ur5_robot.urdf");
+            match std::fs::read_to_string(&file).map_err(common::at(&file)) {
+                Ok(text) => Some((file, text)),
+                Err(e) => {
+                    eprintln!("ship_arm: --urdf {}: {}", dir.display(), common::causes(&e));
+                    return ExitCode::from(2);
+                }
+            }
+        }
+        None => None,
+    };
+    match run(description.as_ref(), &out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("ship_arm: {}", common::causes(&*e));
+            ExitCode::FAILURE
         }
     }
-    std::fs::create_dir_all(&out)?;
-    let (arm, source) = match &urdf {
-        Some(dir) => (
-            read_arm::<6>(&dir.join("ur5_robot.urdf"), "ee_link")?,
+}
+
+/// Both runs on the arm of `urdf` (ur5_robot.urdf: its path and text) or the built-in one.
+fn run(urdf: Option<&(PathBuf, String)>, out: &Path) -> Result<(), Box<dyn Error>> {
+    let (arm, source) = match urdf {
+        Some((file, text)) => (
+            parse_arm::<6>(text, "ee_link")
+                .map_err(|e| format!("{}: {}", file.display(), common::causes(&e)))?,
             "UR5 URDF",
         ),
         None => (
@@ -214,8 +255,10 @@ fn main() -> Result<(), Box<dyn Error>> {
         tip(&without),
         tip(&with),
     );
-    write_csv(&out.join("without_stabilizer.csv"), &without)?;
-    write_csv(&out.join("with_stabilizer.csv"), &with)?;
+    let file = out.join("without_stabilizer.csv");
+    write_csv(&file, &without).map_err(common::at(&file))?;
+    let file = out.join("with_stabilizer.csv");
+    write_csv(&file, &with).map_err(common::at(&file))?;
     let figure = svg(&[
         Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]
@@ -227,7 +270,8 @@ fn main() -> Result<(), Box<dyn Error>> {
             1e3 * s.state.xb[2]
         }),
     ]);
-    std::fs::write(out.join("deck.svg"), figure)?;
+    let file = out.join("deck.svg");
+    std::fs::write(&file, figure).map_err(common::at(&file))?;
     println!(
         "wrote CSV and SVG to {}/ ({:.0} ms for both {DURATION} s runs)",
         out.display(),

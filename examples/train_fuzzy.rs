@@ -11,101 +11,124 @@
 //! The data are read line by line and held once, as numbers. Supports 1 to 4 inputs and 2
 //! to 9 membership functions per input.
 
+// By path, so that the tests that include this file as a module find it too.
+#[path = "common/mod.rs"]
+mod common;
+
 use basedamp::fuzzy::anfis::{
     AnfisOptions, Dataset, EpochObserver, EpochReport, MAX_EPOCHS, Pass, Progress, train,
 };
 use basedamp::fuzzy::{FuzzyError, Tsk};
 use basedamp::integrate::Flow;
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use std::fs::File;
 use std::io::{BufRead, BufReader, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-const USAGE: &str = "usage: train_fuzzy DATA.csv [--mfs 5] [--epochs 50] [--out FILE.fis] \
-    [--check CHECK.csv] [--step 0.01] [--decrease 0.9] [--increase 1.1] [--goal 0]";
-
-struct Args {
-    data: String,
-    check: Option<String>,
-    out: String,
-    mfs: usize,
-    options: AnfisOptions,
-    /// The text given for each numeric option, for messages.
-    given: Vec<(&'static str, String)>,
-}
-
-/// `flag value` as a whole number in `range`.
-fn whole(flag: &str, v: &str, range: std::ops::RangeInclusive<usize>) -> Result<usize, String> {
+/// `v` as a whole number in `range`.
+fn whole(v: &str, range: std::ops::RangeInclusive<usize>) -> Result<usize, String> {
     v.parse::<usize>()
         .ok()
         .filter(|n| range.contains(n))
         .ok_or_else(|| {
             format!(
-                "{flag} {v}: expected a whole number from {} to {}",
+                "expected a whole number from {} to {}",
                 range.start(),
                 range.end()
             )
         })
 }
 
-fn parse_args(args: &[String]) -> Result<Args, String> {
-    let mut it = args.iter();
-    let mut a = Args {
-        data: String::new(),
-        check: None,
-        out: "trained.fis".into(),
-        mfs: 5,
-        options: AnfisOptions {
-            epochs: 50,
-            ..Default::default()
-        },
-        given: Vec::new(),
-    };
-    while let Some(arg) = it.next() {
-        let flag = arg.as_str();
-        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
-        let number = |v: &String| {
-            v.parse::<f64>()
-                .map_err(|_| format!("{flag} {v}: expected a number"))
-        };
-        match flag {
-            "--mfs" => a.mfs = whole(flag, value()?, 2..=9)?,
-            "--epochs" => a.options.epochs = whole(flag, value()?, 1..=MAX_EPOCHS)?,
-            "--step" | "--decrease" | "--increase" | "--goal" => {
-                let v = value()?;
-                let x = number(v)?;
-                let (name, field) = match flag {
-                    "--step" => ("--step", &mut a.options.initial_step),
-                    "--decrease" => ("--decrease", &mut a.options.step_decrease),
-                    "--increase" => ("--increase", &mut a.options.step_increase),
-                    _ => ("--goal", &mut a.options.error_goal),
-                };
-                *field = x;
-                a.given.push((name, v.clone()));
-            }
-            "--out" => a.out = value()?.clone(),
-            "--check" => a.check = Some(value()?.clone()),
-            "-h" | "--help" => return Err(String::new()),
-            f if f.starts_with("--") => return Err(format!("unknown option {f}")),
-            f if !a.data.is_empty() => {
-                return Err(format!(
-                    "a second data file '{f}' (the first is '{}'); checking data goes after --check",
-                    a.data
-                ));
-            }
-            f => a.data = f.to_string(),
+fn mfs(v: &str) -> Result<usize, String> {
+    whole(v, 2..=9)
+}
+
+fn epochs(v: &str) -> Result<usize, String> {
+    whole(v, 1..=MAX_EPOCHS)
+}
+
+fn number(v: &str) -> Result<f64, String> {
+    v.parse::<f64>().map_err(|_| "expected a number".into())
+}
+
+/// A path that is not empty (`--out ''` would write `.partial` in the working folder).
+fn file(v: &str) -> Result<String, String> {
+    if v.is_empty() {
+        return Err("an empty path".into());
+    }
+    Ok(v.into())
+}
+
+/// Train a first-order TSK system by ANFIS on a CSV of rows x1,...,xI,y (1 to 4 inputs),
+/// from MATLAB genfis1's grid partition over the data's range; prints one line per epoch
+/// and writes the best system as .fis.
+#[derive(Parser)]
+#[command(name = "train_fuzzy", allow_negative_numbers = true)]
+struct Args {
+    /// Training data: CSV rows x1,...,xI,y, in the variables' own units (a header row
+    /// names the variables).
+    #[arg(value_name = "DATA.csv")]
+    data: String,
+    /// Checking data, the same columns: the best system is the one of least checking error
+    /// [default: none: the training error].
+    #[arg(long, value_name = "CHECK.csv")]
+    check: Option<String>,
+    /// Where the trained system goes, as .fis (created before training, so that an
+    /// unwritable path is found first).
+    #[arg(long, value_name = "FILE.fis", default_value = "trained.fis", value_parser = file)]
+    out: String,
+    /// Membership functions per input (count, 2 to 9).
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = mfs)]
+    mfs: usize,
+    /// Training epochs (count, 1 to 1000000).
+    #[arg(long, value_name = "N", default_value_t = 50, value_parser = epochs)]
+    epochs: usize,
+    /// Initial step size of the gradient pass (in the premise parameters' units).
+    #[arg(long, value_name = "S", value_parser = number,
+        default_value_t = AnfisOptions::default().initial_step)]
+    step: f64,
+    /// Factor on the step after two oscillations of the error (dimensionless, in (0, 1]).
+    #[arg(long, value_name = "F", value_parser = number,
+        default_value_t = AnfisOptions::default().step_decrease)]
+    decrease: f64,
+    /// Factor on the step after four decreases of the error (dimensionless, at least 1).
+    #[arg(long, value_name = "F", value_parser = number,
+        default_value_t = AnfisOptions::default().step_increase)]
+    increase: f64,
+    /// Training stops once the training RMSE is at most this (the output's unit).
+    #[arg(long, value_name = "E", value_parser = number,
+        default_value_t = AnfisOptions::default().error_goal)]
+    goal: f64,
+}
+
+impl Args {
+    fn options(&self) -> AnfisOptions {
+        AnfisOptions {
+            epochs: self.epochs,
+            error_goal: self.goal,
+            initial_step: self.step,
+            step_decrease: self.decrease,
+            step_increase: self.increase,
         }
     }
-    if a.data.is_empty() {
-        return Err("no data file given".into());
-    }
-    a.options.validate().map_err(|e| option_message(&a, e))?;
+}
+
+/// Parse and check the command line (`args` without the program name): the arguments, or
+/// clap's help or refusal (exit 2 naming the option).
+fn parse_args(args: &[String]) -> Result<Args, clap::Error> {
+    let program = std::iter::once("train_fuzzy");
+    let a = Args::try_parse_from(program.chain(args.iter().map(String::as_str)))?;
+    a.options()
+        .validate()
+        .map_err(|e| Args::command().error(ErrorKind::ValueValidation, option_message(e)))?;
     Ok(a)
 }
 
-/// An invalid option, named as the command line names it, with the value as given.
-fn option_message(a: &Args, e: FuzzyError) -> String {
+/// An invalid option, named as the command line names it.
+fn option_message(e: FuzzyError) -> String {
     let FuzzyError::InvalidOption(p) = &e else {
         return e.to_string();
     };
@@ -116,14 +139,10 @@ fn option_message(a: &Args, e: FuzzyError) -> String {
         "AnfisOptions::error_goal" => "--goal",
         _ => "--epochs",
     };
-    let given = a.given.iter().rev().find(|(f, _)| *f == flag);
-    let value = given.map_or_else(|| p.value.to_string(), |(_, v)| v.clone());
-    let default = if given.is_none() {
-        " (the default)"
-    } else {
-        ""
-    };
-    format!("{flag} {value}{default}: must be {}", p.expected)
+    format!(
+        "invalid value '{}' for '{flag}': must be {}",
+        p.value, p.expected
+    )
 }
 
 fn load<const I: usize>(path: &str) -> Result<Dataset<I>, String> {
@@ -212,10 +231,10 @@ impl Drop for Output {
 
 fn run<const I: usize, const M: usize>(
     a: &Args,
+    output: Output,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), String> {
-    let output = Output::create(&a.out)?;
     let data = load::<I>(&a.data)?;
     let check = a.check.as_deref().map(load::<I>).transpose()?;
     let initial = Tsk::<I, M>::grid(data.ranges()).map_err(|e| format!("{}: {e}", a.data))?;
@@ -224,8 +243,8 @@ fn run<const I: usize, const M: usize>(
         err: &mut *err,
         last: Instant::now(),
     };
-    let result =
-        train(&initial, &data, check.as_ref(), &a.options, observer).map_err(|e| e.to_string())?;
+    let result = train(&initial, &data, check.as_ref(), &a.options(), observer)
+        .map_err(|e| e.to_string())?;
     let mut best = result.system;
     let (lo, hi) = data
         .targets()
@@ -272,13 +291,13 @@ fn columns(path: &str) -> Result<usize, String> {
 }
 
 macro_rules! dispatch {
-    ($a:expr, $out:expr, $err:expr, $inputs:expr; $($i:literal),*) => {
+    ($a:expr, $o:expr, $out:expr, $err:expr, $inputs:expr; $($i:literal),*) => {
         match $inputs {
             $( $i => match $a.mfs {
-                2 => run::<$i, 2>($a, $out, $err), 3 => run::<$i, 3>($a, $out, $err),
-                4 => run::<$i, 4>($a, $out, $err), 5 => run::<$i, 5>($a, $out, $err),
-                6 => run::<$i, 6>($a, $out, $err), 7 => run::<$i, 7>($a, $out, $err),
-                8 => run::<$i, 8>($a, $out, $err), 9 => run::<$i, 9>($a, $out, $err),
+                2 => run::<$i, 2>($a, $o, $out, $err), 3 => run::<$i, 3>($a, $o, $out, $err),
+                4 => run::<$i, 4>($a, $o, $out, $err), 5 => run::<$i, 5>($a, $o, $out, $err),
+                6 => run::<$i, 6>($a, $o, $out, $err), 7 => run::<$i, 7>($a, $o, $out, $err),
+                8 => run::<$i, 8>($a, $o, $out, $err), 9 => run::<$i, 9>($a, $o, $out, $err),
                 m => Err(format!("--mfs {m}: supported 2 to 9")),
             }, )*
             n => Err(format!("{}: {n} input columns: supported 1 to 4", $a.data)),
@@ -286,18 +305,27 @@ macro_rules! dispatch {
     };
 }
 
-/// The command: `args` without the program name; the exit status.
+/// The command: `args` without the program name; the exit status (0 success, 1 error,
+/// 2 usage: a refused option, or an `--out` that cannot be written).
 pub fn cli(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> u8 {
-    let result = parse_args(args).and_then(|a| {
-        let inputs = columns(&a.data)?.saturating_sub(1);
-        dispatch!(&a, out, err, inputs; 1, 2, 3, 4)
+    let a = match parse_args(args) {
+        Ok(a) => a,
+        Err(e) => return common::usage(&e, out, err),
+    };
+    // Before any work: the output file is created (and removed again on failure).
+    let output = match Output::create(&a.out) {
+        Ok(o) => o,
+        Err(e) => {
+            let _ = writeln!(err, "train_fuzzy: {e}");
+            return 2;
+        }
+    };
+    let result = columns(&a.data).and_then(|n| {
+        let inputs = n.saturating_sub(1);
+        dispatch!(&a, output, out, err, inputs; 1, 2, 3, 4)
     });
     match result {
         Ok(()) => 0,
-        Err(e) if e.is_empty() => {
-            let _ = writeln!(out, "{USAGE}");
-            0
-        }
         Err(e) => {
             let _ = writeln!(err, "train_fuzzy: {e}");
             1

@@ -2,6 +2,9 @@
 //! or a documented result; through the public API and the two example commands (included
 //! here as modules, and run through their `cli` functions).
 
+// Both commands include examples/common (their shared clap helpers), each as its own module.
+#![allow(clippy::duplicate_mod)]
+
 #[path = "../examples/fis_eval.rs"]
 mod fis_eval;
 #[path = "../examples/train_fuzzy.rs"]
@@ -423,55 +426,57 @@ fn train_fuzzy_refuses_bad_options_naming_them() {
     for (args, message) in [
         (
             vec!["--epochs", "0"],
-            "--epochs 0: expected a whole number from 1 to 1000000",
+            "invalid value '0' for '--epochs <N>': expected a whole number from 1 to 1000000",
         ),
         (
             vec!["--epochs", "-3"],
-            "--epochs -3: expected a whole number",
+            "invalid value '-3' for '--epochs <N>': expected a whole number",
         ),
         (
             vec!["--epochs", "NaN"],
-            "--epochs NaN: expected a whole number",
+            "invalid value 'NaN' for '--epochs <N>': expected a whole number",
         ),
         (
             vec!["--epochs", "2.9"],
-            "--epochs 2.9: expected a whole number",
+            "invalid value '2.9' for '--epochs <N>': expected a whole number",
         ),
         (
             vec!["--epochs", "1e30"],
-            "--epochs 1e30: expected a whole number",
+            "invalid value '1e30' for '--epochs <N>': expected a whole number",
         ),
         (
             vec!["--mfs", "2.7"],
-            "--mfs 2.7: expected a whole number from 2 to 9",
+            "invalid value '2.7' for '--mfs <N>': expected a whole number from 2 to 9",
         ),
         (
             vec!["--mfs", "12"],
-            "--mfs 12: expected a whole number from 2 to 9",
+            "invalid value '12' for '--mfs <N>': expected a whole number from 2 to 9",
         ),
         (
             vec!["--decrease", "5", "--increase", "0.1"],
-            "--decrease 5: must be in (0, 1]",
+            "invalid value '5' for '--decrease': must be in (0, 1]",
         ),
         (
             vec!["--increase", "0.1"],
-            "--increase 0.1: must be finite and at least 1",
+            "invalid value '0.1' for '--increase': must be finite and at least 1",
         ),
         (
             vec!["--step", "-1"],
-            "--step -1: must be positive and finite",
+            "invalid value '-1' for '--step': must be positive and finite",
         ),
-        (vec!["--goal", "x"], "--goal x: expected a number"),
-        (vec!["--epochs"], "--epochs needs a value"),
         (
-            vec!["other.csv"],
-            "a second data file 'other.csv' (the first is",
+            vec!["--goal", "x"],
+            "invalid value 'x' for '--goal <E>': expected a number",
         ),
+        (vec!["--epochs"], "a value is required for '--epochs <N>'"),
+        (vec!["other.csv"], "unexpected argument 'other.csv' found"),
+        (vec!["--bogus"], "unexpected argument '--bogus' found"),
     ] {
         let mut all = vec![d, "--out", o];
         all.extend(&args);
         let (code, stdout, stderr) = train_fuzzy(&all);
-        assert_eq!(code, 1, "{args:?}");
+        // Usage errors, clap's status.
+        assert_eq!(code, 2, "{args:?}");
         assert!(stdout.is_empty(), "{args:?} trained: {stdout}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
         assert!(
@@ -487,7 +492,12 @@ fn train_fuzzy_finds_an_unwritable_out_before_training() {
     let dir = scratch("out");
     let data = dir.join("data.csv");
     write_csv(&data, 300);
-    for out in [dir.join("missing").join("x.fis"), dir.clone()] {
+    // A missing folder, a folder, an empty path (which would write `.partial` here).
+    for out in [
+        dir.join("missing").join("x.fis"),
+        dir.clone(),
+        PathBuf::new(),
+    ] {
         let (code, stdout, stderr) = train_fuzzy(&[
             data.to_str().unwrap(),
             "--epochs",
@@ -497,10 +507,11 @@ fn train_fuzzy_finds_an_unwritable_out_before_training() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        assert_eq!(code, 1);
+        assert_eq!(code, 2, "{out:?}");
         assert!(stdout.is_empty(), "trained before failing: {stdout}");
         assert!(stderr.contains("--out"), "{stderr}");
     }
+    assert!(!Path::new(".partial").exists());
 }
 
 #[test]

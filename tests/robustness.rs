@@ -124,33 +124,113 @@ fn an_integration_step_too_small_for_its_interval_is_refused() {
 }
 
 /// The experiment examples' options, through their parser: each bad value is an error
-/// naming the option and the value, before any run.
+/// naming the option and the value (exit status 2), before any run; an option that does
+/// not apply is refused too.
 #[test]
 fn experiment_options_are_checked_before_the_run() {
-    let parse = |args: &[&str]| {
-        common::parse_args("step", args.iter().map(|s| s.to_string())).map(|c| c.is_some())
+    let parse = |args: &[&str]| match common::parse_args(
+        "step",
+        "Step-pulse experiment",
+        args.iter().map(|s| s.to_string()),
+    ) {
+        Ok(_) => Ok(true),
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelp => Ok(false),
+        Err(e) => {
+            assert_eq!(e.exit_code(), 2, "{args:?}: {e}");
+            Err(e.to_string())
+        }
     };
-    let cases: [(&[&str], &str); 12] = [
-        (&["--torque-limit", "-1"], "Actuators::torque_limit"),
-        (&["--torque-limit", "NaN"], "not a finite number"),
-        (&["--plant-step", "1e-12"], "steps"),
-        (&["--sample-rate", "1e9"], "samples"),
-        (&["--sample-rate", "0"], "LoopOptions::sample_rate"),
-        (&["--noise", "NaN"], "not a finite number"),
-        (&["--noise", "-1"], "Sensors::base_noise"),
-        (&["--encoder", "-0.01"], "Sensors::encoder_resolution"),
-        (&["--slow-omega", "0"], "PaperExperiment::slow_omega"),
-        (&["--lag", "-0.01"], "Actuators::lag"),
-        (&["--delay", "-1"], "--delay"),
-        (&["--rocking", "0"], "Rocking::frequency"),
+    let cases: [(&[&str], &[&str]); 24] = [
+        (
+            &["--torque-limit", "-1"],
+            &["--torque-limit", "Actuators::torque_limit"],
+        ),
+        (
+            &["--torque-limit", "NaN"],
+            &["--torque-limit", "not a finite number"],
+        ),
+        (
+            &["--torque-limit", "inf"],
+            &["--torque-limit", "not a finite number"],
+        ),
+        (&["--plant-step", "1e-12"], &["--plant-step", "steps"]),
+        (&["--sample-rate", "1e9"], &["--sample-rate", "samples"]),
+        (
+            &["--sample-rate", "0"],
+            &["--sample-rate", "LoopOptions::sample_rate"],
+        ),
+        (&["--noise", "NaN"], &["--noise", "not a finite number"]),
+        (&["--noise", "-1"], &["--noise", "Sensors::base_noise"]),
+        (
+            &["--encoder", "-0.01"],
+            &["--encoder", "Sensors::encoder_resolution"],
+        ),
+        (
+            &["--slow-omega", "0"],
+            &["--slow-omega", "PaperExperiment::slow_omega"],
+        ),
+        (&["--lag", "-0.01"], &["--lag", "Actuators::lag"]),
+        (&["--delay", "-1"], &["--delay"]),
+        (&["--rocking", "0"], &["--rocking", "Rocking::frequency"]),
+        // Issue 24: the stabilizer is checked here too, not by its constructor after the
+        // training.
+        (&["--zeta", "-1"], &["--zeta", "FastGain::Damping::zeta"]),
+        (
+            &["--stabilizer", "pole", "--omega", "0"],
+            &["--omega", "PolePlacement::omega"],
+        ),
+        (
+            &["--stabilizer", "pole", "--zeta", "NaN"],
+            &["--zeta", "not a finite number"],
+        ),
+        // Options that do not apply.
+        (&["--omega", "3"], &["--omega", "--stabilizer pole"]),
+        (
+            &["--stabilizer", "off", "--zeta", "0.2"],
+            &["--zeta", "--stabilizer off"],
+        ),
+        (
+            &["--rate-cutoff", "30"],
+            &["--rate-cutoff", "--rate difference"],
+        ),
+        (
+            &["--process-noise", "1"],
+            &["--process-noise", "--rate kalman"],
+        ),
+        (
+            &["--sine", "1,2", "--sea", "0.01,1.5"],
+            &["--sine", "--sea"],
+        ),
+        (
+            &["--testbed", "--rate-cutoff", "0"],
+            &["--rate-cutoff", "cutoff"],
+        ),
+        (&["--friction", "1"], &["--friction", "two numbers"]),
+        (&["--bogus"], &["--bogus"]),
     ];
-    for (args, needle) in cases {
+    for (args, needles) in cases {
         match parse(args) {
-            Err(msg) => assert!(msg.contains(needle), "{args:?}: {msg}"),
+            Err(msg) => {
+                for needle in needles {
+                    assert!(msg.contains(needle), "{args:?}: {needle}: {msg}");
+                }
+            }
             Ok(_) => panic!("{args:?} was accepted"),
         }
     }
     assert_eq!(parse(&["--testbed", "--structure", "addon"]), Ok(true));
+    assert_eq!(
+        parse(&[
+            "--stabilizer",
+            "pole",
+            "--omega",
+            "20",
+            "--testbed",
+            "--rate-cutoff",
+            "30"
+        ]),
+        Ok(true)
+    );
     assert_eq!(parse(&["--help"]), Ok(false));
 }
 

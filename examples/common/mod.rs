@@ -2,8 +2,13 @@
 #![allow(dead_code)]
 
 use basedamp::control::Stabilizer;
-use basedamp::experiments::{BaseRate, JointFriction, PaperExperiment, Rocking, Structure};
-use basedamp::sim::{Excitation, Spectrum};
+use basedamp::experiments::{
+    BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
+};
+use basedamp::integrate::IntegrationError;
+use basedamp::sim::{Excitation, LoopOptions, Sensors, SimulationError, Spectrum};
+use clap::error::ErrorKind;
+use clap::{Args, CommandFactory, FromArgMatches, Parser, ValueEnum};
 use nalgebra::SVector;
 use std::path::PathBuf;
 
@@ -20,204 +25,472 @@ pub fn causes(e: &dyn std::error::Error) -> String {
     text
 }
 
-pub const HELP: &str = "\
-options (defaults reproduce the paper's setting; each checked before the run):
- loop
-  --sample-rate HZ        controller sample rate, zero-order hold (1000 Hz)
-  --plant-step S          largest RK4 plant step (1e-4 s)
- controller
-  --stabilizer KIND       damping | pole | off (damping)
-  --zeta Z                fast damping ratio (0.3)
-  --omega W               fast natural frequency for --stabilizer pole (rad/s; default the base's own)
-  --slow-omega W          bandwidth of the law the fuzzy controllers learn (8 rad/s)
-  --paper-rate            feed back the paper's zeta_2 = eps*xi_dot instead of the rate
-                          relative to the slow manifold
-  --structure KIND        composite | addon (composite)
-  --mismatch F            controller believes m2 is (1+F) m2 (0)
-  --rate SOURCE           base rate for the stabilizer: measured | difference | kalman
-                          (measured); difference: filtered difference of the base
-                          displacement sensor; kalman: steady-state Kalman filter on the base
-                          model (the arm's reaction as known input)
-  --rate-cutoff W         cutoff of --rate difference (60 rad/s)
-  --process-noise A       unknown base acceleration for --rate kalman (0.5 m/s^2)
- sensors
-  --encoder RES           encoder resolution (rad per count; none)
-  --encoder-noise SIGMA   joint-angle noise (rad; 0)
-  --noise SIGMA           base displacement sensor noise (m; 0); a measured rate gets 15x
-                          that (m/s)
-  --base-bias B           base displacement sensor bias (m; 0)
-  --seed N                noise seed (1)
- actuators
-  --torque-limit NM       torque saturation on every joint (N m; none)
-  --rate-limit NMS        torque rate limit on every joint (N m/s; none)
-  --lag S                 first-order actuator lag on every joint (s; 0)
-  --delay N               transport delay (samples; 0)
- truth plant
-  --friction FV,FC        joint friction: viscous (N m s/rad) and Coulomb (N m); none
-  --rocking HZ            unmodelled base rocking at HZ (pivot 0.1 m below the shoulder)
-  --sine AMP,HZ           sinusoidal base force (N, Hz)
-  --sea HS,TP             JONSWAP sea-state base force (gamma 3.3, 200 N per m of wave;
-                          significant height m, peak period s; 256 components, --seed)
- presets
-  --testbed               10 ms lag + one-sample delay, joint friction 0.002,0.005, base rate
-                          from the filtered difference of a 0.1 mm-noise displacement
-                          sensor, 4096-count encoders
- output
-  --out DIR               output folder (out/<experiment>)
-  -h, --help              this text";
+/// A finite number (NaN and infinities are refused here; signs and ranges are the
+/// library's to check, so that its message names the field).
+pub fn finite(v: &str) -> Result<f64, String> {
+    v.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("'{v}' is not a finite number"))
+}
+
+/// `A,B` as two finite numbers.
+fn two_numbers(v: &str) -> Result<(f64, f64), String> {
+    let (a, b) = v
+        .split_once(',')
+        .ok_or_else(|| format!("'{v}' is not two numbers A,B"))?;
+    Ok((finite(a)?, finite(b)?))
+}
+
+/// How the stabilizer's fast gain is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StabilizerKind {
+    /// Active damping at the base's own frequencies.
+    Damping,
+    /// Pole placement at --omega.
+    Pole,
+    /// No stabilizer.
+    Off,
+}
+
+/// The controller structure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StructureKind {
+    /// The composite controller (the paper's).
+    Composite,
+    /// The stabilizer added on to the tracking command.
+    Addon,
+}
+
+/// Where the stabilizer's base rate comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RateSource {
+    /// A rate sensor (noise 15x the displacement sensor's, in m/s).
+    Measured,
+    /// The filtered difference of the base displacement sensor (cutoff --rate-cutoff).
+    Difference,
+    /// A steady-state Kalman filter on the base model, the arm's reaction as known input.
+    Kalman,
+}
+
+/// The damping ratio of `--stabilizer damping` and `pole` when `--zeta` is not given
+/// (`PaperExperiment::default()`'s).
+const ZETA: f64 = 0.3;
+/// The cutoff of `--rate difference` when `--rate-cutoff` is not given (the test-bed
+/// preset's).
+const RATE_CUTOFF: f64 = 60.0;
+/// The process noise of `--rate kalman` when `--process-noise` is not given.
+const PROCESS_NOISE: f64 = 0.5;
+
+/// The options of the experiment examples (step_experiment, circle_experiment). Defaults
+/// reproduce the paper's setting; options left out keep the `--testbed` preset's values
+/// when it is given, and the others override it.
+#[derive(Args, Debug, Clone)]
+pub struct ExperimentArgs {
+    /// Controller sample rate, zero-order hold (Hz).
+    #[arg(long, value_name = "HZ", value_parser = finite, help_heading = "Loop",
+        default_value_t = LoopOptions::default().sample_rate)]
+    pub sample_rate: f64,
+    /// Largest RK4 plant step (s).
+    #[arg(long, value_name = "S", value_parser = finite, help_heading = "Loop",
+        default_value_t = LoopOptions::default().plant_step)]
+    pub plant_step: f64,
+
+    /// Fast gain of the stabilizer.
+    #[arg(long, value_name = "KIND", value_enum, help_heading = "Controller",
+        default_value_t = StabilizerKind::Damping)]
+    pub stabilizer: StabilizerKind,
+    /// Fast damping ratio (dimensionless) [default: 0.3]; not with --stabilizer off.
+    #[arg(long, value_name = "Z", value_parser = finite, help_heading = "Controller")]
+    pub zeta: Option<f64>,
+    /// Fast natural frequency (rad/s) [default: the base's own]; only with --stabilizer pole.
+    #[arg(long, value_name = "W", value_parser = finite, help_heading = "Controller")]
+    pub omega: Option<f64>,
+    /// Bandwidth of the law the fuzzy controllers learn (rad/s).
+    #[arg(long, value_name = "W", value_parser = finite, help_heading = "Controller",
+        default_value_t = PaperExperiment::default().slow_omega)]
+    pub slow_omega: f64,
+    /// Feed back the paper's ζ₂ = ε ξ̇ instead of the rate relative to the slow manifold
+    /// (no unit; default off); not with --stabilizer off.
+    #[arg(long, help_heading = "Controller")]
+    pub paper_rate: bool,
+    /// Controller structure.
+    #[arg(long, value_name = "KIND", value_enum, help_heading = "Controller",
+        default_value_t = StructureKind::Composite)]
+    pub structure: StructureKind,
+    /// Payload mismatch: the controller believes m2 is (1+F) m2 (fraction).
+    #[arg(long, value_name = "F", value_parser = finite, help_heading = "Controller",
+        default_value_t = PaperExperiment::default().payload)]
+    pub mismatch: f64,
+    /// Base rate for the stabilizer [default: measured; --testbed: difference].
+    #[arg(long, value_name = "SOURCE", value_enum, help_heading = "Controller")]
+    pub rate: Option<RateSource>,
+    /// Cutoff of the filtered difference (rad/s) [default: 60]; only with --rate
+    /// difference, or --testbed without --rate.
+    #[arg(long, value_name = "W", value_parser = finite, help_heading = "Controller")]
+    pub rate_cutoff: Option<f64>,
+    /// Unknown base acceleration of the Kalman filter (m/s²) [default: 0.5]; only with
+    /// --rate kalman.
+    #[arg(long, value_name = "A", value_parser = finite, help_heading = "Controller")]
+    pub process_noise: Option<f64>,
+
+    /// Encoder resolution (rad per count) [default: none; --testbed: 2π/4096].
+    #[arg(long, value_name = "RES", value_parser = finite, help_heading = "Sensors")]
+    pub encoder: Option<f64>,
+    /// Joint-angle noise, standard deviation (rad).
+    #[arg(long, value_name = "SIGMA", value_parser = finite, help_heading = "Sensors",
+        default_value_t = Sensors::default().encoder_noise)]
+    pub encoder_noise: f64,
+    /// Base displacement sensor noise, standard deviation (m) [default: 0; --testbed:
+    /// 0.0001]; a measured rate gets 15x that (m/s).
+    #[arg(long, value_name = "SIGMA", value_parser = finite, help_heading = "Sensors")]
+    pub noise: Option<f64>,
+    /// Base displacement sensor bias (m).
+    #[arg(long, value_name = "B", value_parser = finite, help_heading = "Sensors",
+        default_value_t = Sensors::default().base_bias)]
+    pub base_bias: f64,
+    /// Seed of the sensor noise and of --sea (whole number).
+    #[arg(long, value_name = "N", help_heading = "Sensors",
+        default_value_t = Sensors::default().seed)]
+    pub seed: u64,
+
+    /// Torque saturation on every joint (N m) [default: none].
+    #[arg(long, value_name = "NM", value_parser = finite, help_heading = "Actuators")]
+    pub torque_limit: Option<f64>,
+    /// Torque rate limit on every joint (N m/s) [default: none].
+    #[arg(long, value_name = "NMS", value_parser = finite, help_heading = "Actuators")]
+    pub rate_limit: Option<f64>,
+    /// First-order actuator lag on every joint (s) [default: 0; --testbed: 0.01].
+    #[arg(long, value_name = "S", value_parser = finite, help_heading = "Actuators")]
+    pub lag: Option<f64>,
+    /// Transport delay (samples) [default: 0; --testbed: 1].
+    #[arg(long, value_name = "N", help_heading = "Actuators")]
+    pub delay: Option<usize>,
+
+    /// Joint friction: viscous (N m s/rad) and Coulomb (N m) [default: none; --testbed:
+    /// 0.002,0.005].
+    #[arg(long, value_name = "FV,FC", value_parser = two_numbers, help_heading = "Truth plant")]
+    pub friction: Option<(f64, f64)>,
+    /// Unmodelled base rocking at this frequency (Hz), pivot 0.1 m below the shoulder
+    /// [default: none].
+    #[arg(long, value_name = "HZ", value_parser = finite, help_heading = "Truth plant")]
+    pub rocking: Option<f64>,
+    /// Sinusoidal base force: amplitude (N) and frequency (Hz) [default: none].
+    #[arg(long, value_name = "AMP,HZ", value_parser = two_numbers, help_heading = "Truth plant",
+        conflicts_with = "sea")]
+    pub sine: Option<(f64, f64)>,
+    /// JONSWAP sea-state base force: significant height (m) and peak period (s); gamma
+    /// 3.3, 200 N per m of wave, 256 components, --seed [default: none].
+    #[arg(long, value_name = "HS,TP", value_parser = two_numbers, help_heading = "Truth plant")]
+    pub sea: Option<(f64, f64)>,
+
+    #[command(flatten)]
+    pub preset: Preset,
+}
+
+/// The test-bed preset, shared by the experiments and `compare`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct Preset {
+    /// Test-bed preset: 10 ms lag + one-sample delay, joint friction 0.002,0.005, base rate
+    /// from the filtered difference of a 0.1 mm-noise displacement sensor, 4096-count
+    /// encoders (default off).
+    #[arg(long, help_heading = "Presets")]
+    pub testbed: bool,
+}
+
+/// The command line of an experiment example: its options and the output folder.
+#[derive(Parser, Debug)]
+#[command(allow_negative_numbers = true)]
+struct ExperimentCli {
+    #[command(flatten)]
+    experiment: ExperimentArgs,
+    /// Output folder for the CSV and SVG files (created, and checked writable before the run).
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    out: Option<PathBuf>,
+}
 
 pub struct Cli {
     pub experiment: PaperExperiment,
     pub out: PathBuf,
 }
 
-/// A finite number.
-fn number(v: Option<String>, flag: &str) -> Result<f64, String> {
-    let v = v.ok_or(format!("{flag} needs a value"))?;
-    v.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or(format!("{flag}: '{v}' is not a finite number"))
+/// The command-line flag of a library parameter, for messages: the library names the
+/// field (`Actuators::lag (s)`), the user typed the flag.
+const FLAGS: &[(&str, &str)] = &[
+    ("LoopOptions::sample_rate", "--sample-rate"),
+    ("LoopOptions::plant_step", "--plant-step"),
+    ("FastGain::Damping::zeta", "--zeta"),
+    ("FastGain::PolePlacement::zeta", "--zeta"),
+    ("FastGain::PolePlacement::omega", "--omega"),
+    ("PaperExperiment::slow_omega", "--slow-omega"),
+    ("PaperExperiment::payload", "--mismatch"),
+    ("BaseRate::FilteredDifference", "--rate-cutoff"),
+    ("BaseRate::Kalman", "--process-noise"),
+    ("JointFriction", "--friction"),
+    ("Rocking", "--rocking"),
+    ("Actuators::lag", "--lag"),
+    ("Actuators::delay", "--delay"),
+    ("Actuators::torque_limit", "--torque-limit"),
+    ("Actuators::rate_limit", "--rate-limit"),
+    ("Sensors::encoder_resolution", "--encoder"),
+    ("Sensors::encoder_noise", "--encoder-noise"),
+    ("Sensors::base_noise", "--noise"),
+    ("Sensors::base_rate", "--noise"),
+    ("Sensors::base_bias", "--base-bias"),
+];
+
+/// The flag behind a refused experiment: the parameter named in the error, or the loop
+/// option that makes the run too long.
+fn flag_of(e: &ExperimentError) -> Option<&'static str> {
+    let parameter = match e {
+        ExperimentError::Parameter(p) => Some(p),
+        ExperimentError::Simulation(SimulationError::Parameter(p)) => Some(p),
+        ExperimentError::Simulation(SimulationError::TooManySamples { .. }) => {
+            return Some("--sample-rate");
+        }
+        ExperimentError::Simulation(SimulationError::Integration(
+            IntegrationError::TooManySteps { .. },
+        )) => return Some("--plant-step"),
+        _ => None,
+    }?;
+    FLAGS
+        .iter()
+        .find(|(field, _)| parameter.name.starts_with(field))
+        .map(|(_, flag)| *flag)
 }
 
-/// A non-negative whole number.
-fn count(v: Option<String>, flag: &str) -> Result<u64, String> {
-    let v = v.ok_or(format!("{flag} needs a value"))?;
-    v.parse::<u64>()
-        .map_err(|_| format!("{flag}: '{v}' is not a non-negative whole number"))
+/// A refusal: clap's kind of error (both exit 2) and the message, which names the option.
+type Refusal = (ErrorKind, String);
+
+fn invalid(flag: &str, e: &dyn std::error::Error) -> Refusal {
+    (
+        ErrorKind::ValueValidation,
+        format!("invalid value for '{flag}': {}", causes(e)),
+    )
 }
 
-/// `A,B` as two finite numbers.
-fn pair_of(v: Option<String>, flag: &str) -> Result<(f64, f64), String> {
-    let v = v.ok_or(format!("{flag} needs a value A,B"))?;
-    let (a, b) = v
-        .split_once(',')
-        .ok_or(format!("{flag}: '{v}' is not two numbers A,B"))?;
-    Ok((
-        number(Some(a.trim().into()), flag)?,
-        number(Some(b.trim().into()), flag)?,
-    ))
+fn not_applicable(what: String) -> Refusal {
+    (ErrorKind::ArgumentConflict, what)
 }
 
-pub fn parse(name: &str) -> Result<Option<Cli>, String> {
-    parse_args(name, std::env::args().skip(1))
+impl ExperimentArgs {
+    /// The experiment the options describe, checked whole: every refusal names the option,
+    /// and comes before any work.
+    pub fn experiment(&self) -> Result<PaperExperiment, Refusal> {
+        let a = self;
+        let pole = a.stabilizer == StabilizerKind::Pole;
+        let off = a.stabilizer == StabilizerKind::Off;
+        if a.omega.is_some() && !pole {
+            return Err(not_applicable(
+                "--omega applies only to --stabilizer pole".into(),
+            ));
+        }
+        for (given, flag) in [(a.zeta.is_some(), "--zeta"), (a.paper_rate, "--paper-rate")] {
+            if given && off {
+                return Err(not_applicable(format!(
+                    "{flag} does not apply to --stabilizer off"
+                )));
+            }
+        }
+        if a.process_noise.is_some() && a.rate != Some(RateSource::Kalman) {
+            return Err(not_applicable(
+                "--process-noise applies only to --rate kalman".into(),
+            ));
+        }
+        let difference = match a.rate {
+            Some(r) => r == RateSource::Difference,
+            None => a.preset.testbed,
+        };
+        if a.rate_cutoff.is_some() && !difference {
+            return Err(not_applicable(
+                "--rate-cutoff applies only to --rate difference (or --testbed's)".into(),
+            ));
+        }
+
+        // The preset first, so that the options given override it.
+        let mut e = PaperExperiment::default();
+        if a.preset.testbed {
+            e = e.with_testbed();
+        }
+        e.timing.sample_rate = a.sample_rate;
+        e.timing.plant_step = a.plant_step;
+        e.slow_omega = a.slow_omega;
+        e.payload = a.mismatch;
+        e.structure = match a.structure {
+            StructureKind::Composite => Structure::Composite,
+            StructureKind::Addon => Structure::AddOn,
+        };
+        if let Some(r) = a.encoder {
+            e.sensors.encoder_resolution = Some(r);
+        }
+        e.sensors.encoder_noise = a.encoder_noise;
+        e.sensors.base_bias = a.base_bias;
+        e.sensors.seed = a.seed;
+        if let Some(t) = a.torque_limit {
+            e.actuators.torque_limit = SVector::repeat(t);
+        }
+        if let Some(r) = a.rate_limit {
+            e.actuators.rate_limit = SVector::repeat(r);
+        }
+        if let Some(l) = a.lag {
+            e.actuators.lag = SVector::repeat(l);
+        }
+        if let Some(d) = a.delay {
+            e.actuators.delay = d;
+        }
+        if let Some((viscous, coulomb)) = a.friction {
+            e.friction = Some(JointFriction {
+                viscous,
+                coulomb,
+                sharpness: 100.0,
+            });
+        }
+        if let Some(frequency) = a.rocking {
+            e.rocking = Some(Rocking {
+                frequency,
+                ..Rocking::default()
+            });
+        }
+        if let Some(s) = a.noise {
+            e.sensors.base_noise = s;
+            if e.sensors.base_rate.is_some() {
+                e.sensors.base_rate = Some(15.0 * s);
+            }
+        }
+        match a.rate {
+            None => {}
+            Some(RateSource::Measured) => {
+                e.base_rate = BaseRate::Measured;
+                e.sensors.base_rate = Some(15.0 * e.sensors.base_noise);
+            }
+            Some(RateSource::Difference) => {
+                e.sensors.base_rate = None;
+            }
+            Some(RateSource::Kalman) => {
+                e.base_rate = BaseRate::Kalman {
+                    process_noise: a.process_noise.unwrap_or(PROCESS_NOISE),
+                };
+                e.sensors.base_rate = None;
+            }
+        }
+        if difference {
+            e.base_rate = BaseRate::FilteredDifference {
+                cutoff: a.rate_cutoff.unwrap_or(RATE_CUTOFF),
+            };
+        }
+        e.excitation = match (a.sine, a.sea) {
+            (Some((amp, hz)), _) => Excitation::sinusoid(SVector::repeat(amp), hz, 0.0)
+                .map_err(|err| invalid("--sine", &err))?,
+            (None, Some((hs, tp))) => Excitation::random(
+                &Spectrum::Jonswap { hs, tp, gamma: 3.3 },
+                SVector::repeat(200.0),
+                256,
+                a.seed,
+            )
+            .map_err(|err| invalid("--sea", &err))?,
+            (None, None) => Excitation::None,
+        };
+        let zeta = a.zeta.unwrap_or(ZETA);
+        let gain = match a.stabilizer {
+            StabilizerKind::Damping => Stabilizer::damping(zeta),
+            StabilizerKind::Pole => {
+                let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
+                Stabilizer::pole_placement(a.omega.unwrap_or(base_omega), zeta)
+            }
+            StabilizerKind::Off => Stabilizer::off(),
+        };
+        e.stabilizer = Stabilizer {
+            relative_rate: !a.paper_rate,
+            ..gain
+        };
+        // The experiment's own check leaves the stabilizer to the controller's constructor,
+        // which runs after training: check it here.
+        e.stabilizer.validate().map_err(|err| {
+            let flag = if err.name.ends_with("omega") {
+                "--omega"
+            } else {
+                "--zeta"
+            };
+            invalid(flag, &err)
+        })?;
+        e.validate().map_err(|err| match flag_of(&err) {
+            Some(flag) => invalid(flag, &err),
+            None => (ErrorKind::ValueValidation, causes(&err)),
+        })?;
+        Ok(e)
+    }
 }
 
-pub fn parse_args(name: &str, args: impl Iterator<Item = String>) -> Result<Option<Cli>, String> {
-    let mut e = PaperExperiment::default();
-    let mut out = PathBuf::from("out").join(name);
-    let (mut kind, mut zeta, mut omega, mut relative) = ("damping".to_string(), 0.3, None, true);
-    let (mut rate, mut cutoff, mut noise) = (None::<String>, 60.0, None::<f64>);
-    let mut process_noise = 0.5;
-    let (mut sine, mut sea) = (None, None);
-    let mut it = args.peekable();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "-h" | "--help" => return Ok(None),
-            "--sample-rate" => e.timing.sample_rate = number(it.next(), &a)?,
-            "--plant-step" => e.timing.plant_step = number(it.next(), &a)?,
-            "--stabilizer" => kind = it.next().ok_or("--stabilizer needs a value")?,
-            "--zeta" => zeta = number(it.next(), &a)?,
-            "--omega" => omega = Some(number(it.next(), &a)?),
-            "--slow-omega" => e.slow_omega = number(it.next(), &a)?,
-            "--paper-rate" => relative = false,
-            "--structure" => {
-                e.structure = match it.next().as_deref() {
-                    Some("composite") => Structure::Composite,
-                    Some("addon") => Structure::AddOn,
-                    other => return Err(format!("--structure: composite or addon, not {other:?}")),
-                }
-            }
-            "--mismatch" => e.payload = number(it.next(), &a)?,
-            "--rate" => rate = Some(it.next().ok_or("--rate needs a value")?),
-            "--rate-cutoff" => cutoff = number(it.next(), &a)?,
-            "--process-noise" => process_noise = number(it.next(), &a)?,
-            "--encoder" => e.sensors.encoder_resolution = Some(number(it.next(), &a)?),
-            "--encoder-noise" => e.sensors.encoder_noise = number(it.next(), &a)?,
-            "--noise" => noise = Some(number(it.next(), &a)?),
-            "--base-bias" => e.sensors.base_bias = number(it.next(), &a)?,
-            "--seed" => e.sensors.seed = count(it.next(), &a)?,
-            "--torque-limit" => e.actuators.torque_limit = SVector::repeat(number(it.next(), &a)?),
-            "--rate-limit" => e.actuators.rate_limit = SVector::repeat(number(it.next(), &a)?),
-            "--lag" => e.actuators.lag = SVector::repeat(number(it.next(), &a)?),
-            "--delay" => {
-                e.actuators.delay = usize::try_from(count(it.next(), &a)?)
-                    .map_err(|_| "--delay: too large".to_string())?
-            }
-            "--friction" => {
-                let (viscous, coulomb) = pair_of(it.next(), &a)?;
-                e.friction = Some(JointFriction {
-                    viscous,
-                    coulomb,
-                    sharpness: 100.0,
-                });
-            }
-            "--rocking" => {
-                e.rocking = Some(Rocking {
-                    frequency: number(it.next(), &a)?,
-                    ..Rocking::default()
-                })
-            }
-            "--sine" => sine = Some(pair_of(it.next(), &a)?),
-            "--sea" => sea = Some(pair_of(it.next(), &a)?),
-            "--testbed" => e = e.with_testbed(),
-            "--out" => out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
-            other => return Err(format!("unknown option {other}")),
-        }
-    }
-    if let Some(s) = noise {
-        e.sensors.base_noise = s;
-        if e.sensors.base_rate.is_some() {
-            e.sensors.base_rate = Some(15.0 * s);
-        }
-    }
-    match rate.as_deref() {
-        None => {}
-        Some("measured") => {
-            e.base_rate = BaseRate::Measured;
-            e.sensors.base_rate = Some(15.0 * e.sensors.base_noise);
-        }
-        Some("difference") => {
-            e.base_rate = BaseRate::FilteredDifference { cutoff };
-            e.sensors.base_rate = None;
-        }
-        Some("kalman") => {
-            e.base_rate = BaseRate::Kalman { process_noise };
-            e.sensors.base_rate = None;
-        }
-        Some(k) => return Err(format!("--rate: measured, difference or kalman, not '{k}'")),
-    }
-    if let BaseRate::FilteredDifference { .. } = e.base_rate {
-        e.base_rate = BaseRate::FilteredDifference { cutoff };
-    }
-    let seed = e.sensors.seed;
-    e.excitation = match (sine, sea) {
-        (Some(_), Some(_)) => return Err("--sine and --sea: give one excitation".into()),
-        (Some((amp, hz)), None) => {
-            Excitation::sinusoid(SVector::repeat(amp), hz, 0.0).map_err(|e| causes(&e))?
-        }
-        (None, Some((hs, tp))) => Excitation::random(
-            &Spectrum::Jonswap { hs, tp, gamma: 3.3 },
-            SVector::repeat(200.0),
-            256,
-            seed,
-        )
-        .map_err(|e| causes(&e))?,
-        (None, None) => Excitation::None,
+/// The command of experiment `name` (`step_experiment`, about `title`), its `--out`
+/// defaulting to `out/<name>`.
+fn command(name: &str, title: &str) -> clap::Command {
+    // Without its `string` feature clap holds `&'static str`: the few bytes are leaked,
+    // once per process (a few times in the tests).
+    let leak = |s: String| -> &'static str { s.leak() };
+    ExperimentCli::command()
+        .name(leak(format!("{name}_experiment")))
+        .about(leak(format!("{title} of the paper")))
+        .mut_arg("out", |a| a.default_value(leak(format!("out/{name}"))))
+}
+
+/// Parse and check the experiment's command line (`args` without the program name): the
+/// options, or clap's error, which exits 2 for a refusal (`--help` is an error of kind
+/// `DisplayHelp`, exit 0).
+pub fn parse_args(
+    name: &str,
+    title: &str,
+    args: impl IntoIterator<Item = String>,
+) -> Result<Cli, clap::Error> {
+    let mut cmd = command(name, title);
+    let program = cmd.get_name().to_string();
+    let matches = cmd.try_get_matches_from_mut(std::iter::once(program).chain(args))?;
+    let cli = ExperimentCli::from_arg_matches(&matches).map_err(|e| e.with_cmd(&cmd))?;
+    let experiment = cli
+        .experiment
+        .experiment()
+        .map_err(|(kind, message)| cmd.error(kind, message))?;
+    let out = cli.out.unwrap_or_else(|| PathBuf::from("out").join(name));
+    Ok(Cli { experiment, out })
+}
+
+/// Clap's help (exit 0) or refusal (exit 2) written to the stream it belongs on, for the
+/// commands that take their streams as arguments (fis_eval, train_fuzzy); its exit status.
+pub fn usage(e: &clap::Error, out: &mut dyn std::io::Write, err: &mut dyn std::io::Write) -> u8 {
+    let text = e.render().to_string();
+    let _ = if e.use_stderr() {
+        err.write_all(text.as_bytes())
+    } else {
+        out.write_all(text.as_bytes())
     };
-    let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
-    let gain = match kind.as_str() {
-        "damping" => Stabilizer::damping(zeta),
-        "pole" => Stabilizer::pole_placement(omega.unwrap_or(base_omega), zeta),
-        "off" => Stabilizer::off(),
-        k => return Err(format!("--stabilizer: damping, pole or off, not '{k}'")),
-    };
-    e.stabilizer = Stabilizer {
-        relative_rate: relative,
-        ..gain
-    };
-    e.validate().map_err(|e| causes(&e))?;
-    Ok(Some(Cli { experiment: e, out }))
+    u8::try_from(e.exit_code()).unwrap_or(2)
+}
+
+/// An I/O error and the path it concerns (`io::Error` does not name it).
+#[derive(Debug)]
+pub struct AtPath {
+    pub path: PathBuf,
+    pub source: std::io::Error,
+}
+
+impl std::fmt::Display for AtPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.path.display())
+    }
+}
+
+impl std::error::Error for AtPath {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
+    }
+}
+
+/// `map_err(at(path))`: the error names `path`.
+pub fn at(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> AtPath + '_ {
+    move |source| AtPath {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Create `dir` and check that a file can be written in it, before any work is done.
@@ -244,19 +517,13 @@ pub fn run(
     use basedamp::experiments::output::{svg, write_csv};
     use std::process::ExitCode;
     let program = format!("{name}_experiment");
-    let cli = match parse(name) {
-        Ok(Some(c)) => c,
-        Ok(None) => {
-            println!("{program}: the paper's {title}\n{HELP}");
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            eprintln!("{program}: {e}\n{HELP}");
-            return ExitCode::from(2);
-        }
+    let cli = match parse_args(name, title, std::env::args().skip(1)) {
+        Ok(c) => c,
+        // Help (exit 0) or a refusal (exit 2), printed as clap prints them.
+        Err(e) => e.exit(),
     };
     if let Err(e) = writable(&cli.out) {
-        eprintln!("{program}: --out {}: {e}", cli.out.display());
+        eprintln!("{program}: --out {}: {}", cli.out.display(), causes(&e));
         return ExitCode::from(2);
     }
     let started = std::time::Instant::now();

@@ -1,0 +1,156 @@
+//! The examples' command lines, through their binaries: `--help` exits 0 and lists every
+//! option; an unknown option exits 2 and names it (issue 22, item 8).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// Every example and the options its `--help` must list.
+const EXAMPLES: &[(&str, &[&str])] = &[
+    ("step_experiment", EXPERIMENT),
+    ("circle_experiment", EXPERIMENT),
+    ("compare", &["--testbed", "--out"]),
+    ("sensitivity", &[]),
+    ("deck_arm", &["--out"]),
+    ("ship_arm", &["--urdf", "--out"]),
+    ("fis_eval", &["<FILE.fis>", "[X]..."]),
+    (
+        "train_fuzzy",
+        &[
+            "<DATA.csv>",
+            "--check",
+            "--out",
+            "--mfs",
+            "--epochs",
+            "--step",
+            "--decrease",
+            "--increase",
+            "--goal",
+        ],
+    ),
+];
+
+const EXPERIMENT: &[&str] = &[
+    "--sample-rate",
+    "--plant-step",
+    "--stabilizer",
+    "--zeta",
+    "--omega",
+    "--slow-omega",
+    "--paper-rate",
+    "--structure",
+    "--mismatch",
+    "--rate ",
+    "--rate-cutoff",
+    "--process-noise",
+    "--encoder ",
+    "--encoder-noise",
+    "--noise",
+    "--base-bias",
+    "--seed",
+    "--torque-limit",
+    "--rate-limit",
+    "--lag",
+    "--delay",
+    "--friction",
+    "--rocking",
+    "--sine",
+    "--sea",
+    "--testbed",
+    "--out",
+];
+
+/// The examples of this test's own profile: `cargo test` builds them beside the test
+/// binary, which lives in `target/<profile>/deps/`.
+fn examples_dir() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    Some(exe.parent()?.parent()?.join("examples"))
+}
+
+fn run(example: &str, args: &[&str]) -> Option<(i32, String, String)> {
+    let bin = examples_dir()?.join(format!("{example}{}", std::env::consts::EXE_SUFFIX));
+    if !bin.exists() {
+        eprintln!("skipped: {} is not built", bin.display());
+        return None;
+    }
+    let out = Command::new(&bin).args(args).output().unwrap();
+    Some((
+        out.status.code().expect("exited, not killed"),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    ))
+}
+
+#[test]
+fn help_exits_0_and_lists_every_option() {
+    for (example, options) in EXAMPLES {
+        let Some((code, stdout, stderr)) = run(example, &["--help"]) else {
+            continue;
+        };
+        assert_eq!(code, 0, "{example}: {stderr}");
+        assert!(stdout.contains("Usage:"), "{example}: {stdout}");
+        for option in *options {
+            assert!(
+                stdout.contains(option),
+                "{example}: {option} missing\n{stdout}"
+            );
+        }
+    }
+}
+
+#[test]
+fn an_unknown_option_exits_2_naming_it() {
+    for (example, _) in EXAMPLES {
+        let Some((code, stdout, stderr)) = run(example, &["--bogus"]) else {
+            continue;
+        };
+        assert_eq!(code, 2, "{example}: {stdout}{stderr}");
+        assert!(stderr.contains("--bogus"), "{example}: {stderr}");
+        assert!(stdout.is_empty(), "{example} ran: {stdout}");
+    }
+}
+
+/// Issue 24: refusals that name the option and come before any work (the study would
+/// take seconds and print its table).
+#[test]
+fn bad_values_exit_2_naming_the_option_before_any_work() {
+    let cases: &[(&str, &[&str], &str)] = &[
+        ("step_experiment", &["--zeta", "-1"], "--zeta"),
+        (
+            "circle_experiment",
+            &["--stabilizer", "pole", "--omega", "0"],
+            "--omega",
+        ),
+        ("step_experiment", &["--omega", "3"], "--omega"),
+        (
+            "step_experiment",
+            &["--torque-limit", "NaN"],
+            "--torque-limit",
+        ),
+        ("step_experiment", &["--out", "/dev/null/x"], "/dev/null/x"),
+        ("compare", &["--out", "/dev/null/x"], "/dev/null/x"),
+        ("deck_arm", &["--out", "/dev/null/x"], "/dev/null/x"),
+        ("ship_arm", &["--out", "/dev/null/x"], "/dev/null/x"),
+        (
+            "ship_arm",
+            &["--urdf", "/nonexistent-basedamp"],
+            "/nonexistent-basedamp/ur5_robot.urdf",
+        ),
+        ("train_fuzzy", &["data.csv", "--out", ""], "--out"),
+        ("fis_eval", &["a.fis", "--bogus"], "--bogus"),
+    ];
+    for (example, args, needle) in cases {
+        let Some((code, stdout, stderr)) = run(example, args) else {
+            continue;
+        };
+        assert_eq!(code, 2, "{example} {args:?}: {stdout}{stderr}");
+        assert!(stderr.contains(needle), "{example} {args:?}: {stderr}");
+        assert!(!stderr.contains("Os {"), "{example} {args:?}: {stderr}");
+        assert!(stdout.is_empty(), "{example} {args:?} ran: {stdout}");
+    }
+    if let Some((_, _, stderr)) = run("ship_arm", &["--urdf", "/nonexistent-basedamp"]) {
+        assert!(
+            stderr.contains("No such file"),
+            "not a not-found error: {stderr}"
+        );
+    }
+}
