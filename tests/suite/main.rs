@@ -1,6 +1,9 @@
 //! The integration tests, in one binary (one link instead of one per file), a module per
 //! layer of the crate as `src/` has them; `common` holds the shared helpers and the counting
 //! allocator (it counts per thread, so parallel tests do not see each other's allocations).
+// The example commands included here each include examples/common (their shared clap
+// helpers) as their own module.
+#![allow(clippy::duplicate_mod)]
 
 #[path = "../../examples/common/mod.rs"]
 mod cli;
@@ -13,6 +16,7 @@ mod support;
 mod train_fuzzy;
 
 mod control;
+mod examples;
 mod experiments;
 mod fuzzy;
 mod integrate;
