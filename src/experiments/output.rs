@@ -1,6 +1,7 @@
 //! Output without plotting dependencies: CSV time series and small SVG line charts.
 
 use crate::sim::Sample;
+use crate::sim::observe::{write_header, write_row};
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -18,49 +19,15 @@ pub fn write_csv<const N: usize, const P: usize>(
     std::fs::write(path, csv(samples))
 }
 
-/// The CSV text [`write_csv`] writes.
+/// The CSV text [`write_csv`] writes (the format [`crate::sim::observe::CsvLog`] streams).
 pub fn csv<const N: usize, const P: usize>(samples: &[Sample<N, P>]) -> String {
-    let mut s = String::from("t (s)");
-    let columns = |s: &mut String, name: &str, count: usize, unit: &str| {
-        for i in 1..=count {
-            let _ = write!(s, ",{name}{i} ({unit})");
-        }
-    };
-    for name in ["q", "q_d", "e"] {
-        columns(&mut s, name, N, "rad");
-    }
-    columns(&mut s, "x_b", P, "m|rad");
-    columns(&mut s, "xd_b", P, "m/s|rad/s");
-    columns(&mut s, "tau_cmd", N, "N m");
-    columns(&mut s, "tau", N, "N m");
-    columns(&mut s, "u_f", N, "rad/s^2");
-    columns(&mut s, "f_d", P, "N|N m");
-    s.push_str(",tip_x (m),tip_y (m),tip_z (m),tip_d_x (m),tip_d_y (m),tip_d_z (m)\n");
+    let mut out = Vec::new();
+    // Writing into memory cannot fail.
+    let _ = write_header::<N, P>(&mut out);
     for x in samples {
-        let _ = write!(s, "{}", x.t);
-        let e = x.error();
-        for v in x
-            .state
-            .q
-            .iter()
-            .chain(x.q_d.iter())
-            .chain(e.iter())
-            .chain(x.state.xb.iter())
-            .chain(x.state.xbd.iter())
-            .chain(x.tau_command.iter())
-            .chain(x.tau.iter())
-            .chain(x.u_f.iter())
-            .chain(x.f_d.iter())
-        {
-            let _ = write!(s, ",{v:e}");
-        }
-        let _ = writeln!(
-            s,
-            ",{:e},{:e},{:e},{:e},{:e},{:e}",
-            x.tip.x, x.tip.y, x.tip.z, x.tip_d.x, x.tip_d.y, x.tip_d.z
-        );
+        let _ = write_row(&mut out, x);
     }
-    s
+    String::from_utf8(out).unwrap_or_default()
 }
 
 /// One data series of a chart.

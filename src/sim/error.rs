@@ -11,11 +11,22 @@ use std::fmt;
 pub enum SimulationError {
     /// The plant's integration failed: it diverged, or its step is unusable.
     Integration(IntegrationError),
-    /// The run would record more samples than the limit (they are kept in memory).
+    /// The run would take more samples than the loop counts (a sample rate far too high
+    /// for the duration).
     TooManySamples {
-        /// The samples it would record.
+        /// The samples it would take.
         samples: f64,
         /// The limit.
+        limit: f64,
+    },
+    /// The run's record would not fit its limit in bytes (refused before the run; stream
+    /// the run, or keep every k-th sample, instead).
+    RecordTooLarge {
+        /// The samples it would record.
+        samples: usize,
+        /// The bytes they would take.
+        bytes: f64,
+        /// The limit (bytes).
         limit: f64,
     },
     /// An option of the loop is invalid.
@@ -35,7 +46,17 @@ impl fmt::Display for SimulationError {
             Self::Integration(e) => write!(f, "{e}"),
             Self::TooManySamples { samples, limit } => write!(
                 f,
-                "the run would record {samples:e} samples, more than the limit {limit:e}: lower the sample rate or the duration"
+                "the run would take {samples:e} samples, more than the limit {limit:e}: lower the sample rate or the duration"
+            ),
+            Self::RecordTooLarge {
+                samples,
+                bytes,
+                limit,
+            } => write!(
+                f,
+                "the run's {samples} samples would take {:.3} GB, more than the record's limit of {:.3} GB: stream the run (sim::observe::CsvLog) or keep every k-th sample (sim::observe::Every)",
+                bytes / 1e9,
+                limit / 1e9
             ),
             Self::Parameter(e) => write!(f, "{e}"),
             Self::Control { time, .. } => {
@@ -50,7 +71,7 @@ impl std::error::Error for SimulationError {
         match self {
             Self::Integration(e) => e.source(),
             Self::Parameter(e) => e.source(),
-            Self::TooManySamples { .. } => None,
+            Self::TooManySamples { .. } | Self::RecordTooLarge { .. } => None,
             Self::Control { error, .. } => Some(error),
         }
     }

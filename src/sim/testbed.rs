@@ -5,6 +5,8 @@
 
 use super::actuator::{ActuatorState, Actuators};
 use super::excitation::Excitation;
+use super::observe::{Flow, Observer, Record};
+use super::sample::Sample;
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
 use crate::control::Controller;
@@ -36,23 +38,21 @@ impl Default for LoopOptions {
     }
 }
 
-/// The most samples a run may record (they are kept in memory).
-pub const MAX_SAMPLES: f64 = 1e8;
-
 impl LoopOptions {
     /// Check the fields and size the run: `(samples, plant steps per sample, plant step)`.
-    /// Errors name the field; a run of more than [`MAX_SAMPLES`] samples or [`MAX_STEPS`]
-    /// plant steps is refused.
+    /// Errors name the field; a run of more than [`MAX_STEPS`] samples or plant steps is
+    /// refused (what a run keeps in memory is its observer's to check, e.g. [`Record`]'s
+    /// limit in bytes).
     pub fn plan(&self) -> Result<(usize, usize, f64), SimulationError> {
         check::positive("LoopOptions::sample_rate (Hz)", self.sample_rate)?;
         check::positive("LoopOptions::plant_step (s)", self.plant_step)?;
         check::positive("LoopOptions::duration (s)", self.duration)?;
         let period = 1.0 / self.sample_rate;
         let samples = (self.duration * self.sample_rate).round();
-        if samples > MAX_SAMPLES {
+        if samples > MAX_STEPS {
             return Err(SimulationError::TooManySamples {
                 samples,
-                limit: MAX_SAMPLES,
+                limit: MAX_STEPS,
             });
         }
         if samples < 1.0 {
@@ -107,45 +107,26 @@ impl<const N: usize, const P: usize> Testbed<N, P> {
     }
 }
 
-/// One controller sample of a run.
+/// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample<const N: usize, const P: usize> {
-    /// Time (s).
+pub struct RunEnd<const N: usize, const P: usize> {
+    /// The samples the observer saw (the initial one included).
+    pub samples: usize,
+    /// Whether the observer stopped the run before its duration.
+    pub stopped_early: bool,
+    /// The time of the last sample (s).
     pub t: f64,
-    /// The truth plant's state.
+    /// The truth plant's state at the last sample.
     pub state: State<N, P>,
-    /// Desired joint angles.
-    pub q_d: SVector<f64, N>,
-    /// The controller's command `τ_cmd` (N m).
-    pub tau_command: SVector<f64, N>,
-    /// The torque the actuators apply over the next plant step (N m).
-    pub tau: SVector<f64, N>,
-    /// The stabilizer's command `u_f` (rad/s²).
-    pub u_f: SVector<f64, N>,
-    /// The base excitation `f_d(t)`.
-    pub f_d: SVector<f64, P>,
-    /// Tip position (world frame, base motion included; m; `z = 0` for planar arms).
-    pub tip: Vector3<f64>,
-    /// Desired tip position (desired angles on a base at rest at `x_b = 0`; m).
-    pub tip_d: Vector3<f64>,
-}
-
-impl<const N: usize, const P: usize> Sample<N, P> {
-    /// The joint error `e = q_d − q`.
-    pub fn error(&self) -> SVector<f64, N> {
-        self.q_d - self.state.q
-    }
 }
 
 /// Run `controller` (which models `PC ≤ PT` base DOF and sees the first `PC` base
 /// coordinates) on the truth `plant` (stepped by `stepper`) along `trajectory` from `x0`,
-/// in the loop `testbed` describes. The controller is reset first.
+/// in the loop `testbed` describes, and keep every sample: [`simulate_with`] and a
+/// [`Record`] with its default limit in bytes. The controller is reset first.
 ///
-/// Errors: a [`SimulationError::Parameter`] naming an invalid option, before anything
-/// runs; [`SimulationError::TooManySamples`] or [`IntegrationError::TooManySteps`] for a
-/// run too long for its steps; [`SimulationError::Control`] when the controller gives no
-/// command; [`IntegrationError::Diverged`] naming the time and state when the state stops
-/// being finite (both of these inside [`SimulationError::Integration`]). Allocates the record and the delay line once, nothing per step.
+/// Errors: those of [`simulate_with`], and [`SimulationError::RecordTooLarge`] before the
+/// run when its samples would not fit the record's limit.
 pub fn simulate<M, S, C, T, const N: usize, const PT: usize, const PC: usize>(
     plant: &M,
     stepper: &mut S,
@@ -160,6 +141,45 @@ where
     C: Controller<N, PC> + ?Sized,
     T: Trajectory<N> + ?Sized,
 {
+    let mut record = Record::new();
+    simulate_with(
+        plant,
+        stepper,
+        controller,
+        trajectory,
+        x0,
+        testbed,
+        &mut record,
+    )?;
+    Ok(record.into_samples())
+}
+
+/// The loop of [`simulate`], each sample handed to `observer` as it is taken (which may
+/// keep it, stream it, or stop the run: see [`crate::sim::observe`]). The controller is
+/// reset first.
+///
+/// Errors: a [`SimulationError::Parameter`] naming an invalid option, before anything
+/// runs; the observer's refusal before the run; [`IntegrationError::TooManySteps`] for a
+/// run too long for its steps; [`SimulationError::Control`] when the controller gives no
+/// command; [`IntegrationError::Diverged`] naming the time and state when the state stops
+/// being finite (both of these inside [`SimulationError::Integration`]). Allocates the
+/// delay line once, nothing per step (what the observer does is its own).
+pub fn simulate_with<M, S, C, T, O, const N: usize, const PT: usize, const PC: usize>(
+    plant: &M,
+    stepper: &mut S,
+    controller: &mut C,
+    trajectory: &T,
+    x0: State<N, PT>,
+    testbed: &Testbed<N, PT>,
+    observer: &mut O,
+) -> Result<RunEnd<N, PT>, SimulationError>
+where
+    M: BaseManipulator<N, PT> + TipPosition<N, PT>,
+    S: PlantStepper<M, N, PT>,
+    C: Controller<N, PC> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+    O: Observer<N, PT> + ?Sized,
+{
     const {
         assert!(
             PC <= PT,
@@ -167,45 +187,60 @@ where
         )
     };
     testbed.validate()?;
+    let parts = Loop {
+        plant,
+        controller,
+        trajectory,
+        testbed,
+    };
     // Without excitation the stepper integrates the zero force, which the compiler folds
     // away (evaluating the enum at every RK4 stage costs 12% of an ideal run).
     match &testbed.excitation {
-        Excitation::None => run(plant, stepper, controller, trajectory, x0, testbed, |_t| {
-            SVector::zeros()
-        }),
-        excitation => run(plant, stepper, controller, trajectory, x0, testbed, |t| {
-            excitation.force(t)
-        }),
+        Excitation::None => run(parts, stepper, x0, observer, |_t| SVector::zeros()),
+        excitation => run(parts, stepper, x0, observer, |t| excitation.force(t)),
     }
 }
 
-/// The loop of [`simulate`] under the base force `f_d(t)`.
-fn run<M, S, C, T, F, const N: usize, const PT: usize, const PC: usize>(
-    plant: &M,
+/// What a run is made of, but the stepper and the observer.
+struct Loop<'a, M: ?Sized, C: ?Sized, T: ?Sized, const N: usize, const PT: usize> {
+    plant: &'a M,
+    controller: &'a mut C,
+    trajectory: &'a T,
+    testbed: &'a Testbed<N, PT>,
+}
+
+/// The loop of [`simulate_with`] under the base force `f_d(t)`.
+fn run<M, S, C, T, O, F, const N: usize, const PT: usize, const PC: usize>(
+    parts: Loop<'_, M, C, T, N, PT>,
     stepper: &mut S,
-    controller: &mut C,
-    trajectory: &T,
     x0: State<N, PT>,
-    testbed: &Testbed<N, PT>,
+    observer: &mut O,
     f_d: F,
-) -> Result<Vec<Sample<N, PT>>, SimulationError>
+) -> Result<RunEnd<N, PT>, SimulationError>
 where
     M: BaseManipulator<N, PT> + TipPosition<N, PT>,
     S: PlantStepper<M, N, PT>,
     C: Controller<N, PC> + ?Sized,
     T: Trajectory<N> + ?Sized,
+    O: Observer<N, PT> + ?Sized,
     F: Fn(f64) -> SVector<f64, PT>,
 {
+    let Loop {
+        plant,
+        controller,
+        trajectory,
+        testbed,
+    } = parts;
     let (n_samples, substeps, h) = testbed.timing.plan()?;
     let period = 1.0 / testbed.timing.sample_rate;
     if !x0.is_finite() {
         return Err(diverged(0.0, &x0, &x0));
     }
+    observer.start(n_samples + 1)?;
     let mut actuators = ActuatorState::new(&testbed.actuators, h);
     let dynamic = actuators.dynamic();
     let mut sensors = SensorState::new(&testbed.sensors);
     controller.reset();
-    let mut samples = Vec::with_capacity(n_samples + 1);
     let mut x = x0;
     // The desired tip is redone only when the desired angles change, bit for bit (between
     // the switches of a step reference they do not).
@@ -232,7 +267,7 @@ where
             }
         };
         let applied = if dynamic { actuators.advance() } else { target };
-        samples.push(Sample {
+        let sample = Sample {
             t,
             state: x,
             q_d: reference.q,
@@ -242,9 +277,15 @@ where
             f_d: force,
             tip: plant.tip_position(&x),
             tip_d,
-        });
-        if k == n_samples {
-            break;
+        };
+        let stop = observer.observe(&sample) == Flow::Stop;
+        if stop || k == n_samples {
+            return Ok(RunEnd {
+                samples: k + 1,
+                stopped_early: k < n_samples,
+                t,
+                state: x,
+            });
         }
         let step = |x: &mut State<N, PT>, stepper: &mut S, t0: f64, tau: &SVector<f64, N>, n| {
             stepper
@@ -263,7 +304,7 @@ where
             step(&mut x, stepper, t, &applied, substeps)?;
         }
     }
-    Ok(samples)
+    unreachable!("the last sample returns")
 }
 
 fn diverged<const N: usize, const P: usize>(

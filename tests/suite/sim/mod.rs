@@ -1,2 +1,3 @@
 mod allocations;
+mod observe;
 mod testbed;
