@@ -13,9 +13,9 @@ mod common;
 
 use basedamp::analysis::fast_subsystem_modes;
 use basedamp::control::{
-    AddOnController, CompositeController, Controller, DampedLeastSquares, Estimated,
-    FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd, ReactionNullSpace,
-    RnsOptions, Stabilizer, WorldTipTracking,
+    Acceleration, AddOnController, CompositeController, Controller, DampedLeastSquares, Erased,
+    Estimated, FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd,
+    ReactionNullSpace, RnsOptions, Stabilizer, WorldTipTracking,
 };
 use basedamp::experiments::metrics::{
     base_peak, normalized_base_rms, normalized_tip_error, overshoot, rms, steady_state_error,
@@ -66,8 +66,8 @@ impl Setting {
     /// `c` fed by the setting's base-rate source.
     fn wrap<'a, const N: usize>(
         &self,
-        c: &'a mut dyn Controller<N, 1>,
-    ) -> Res<Box<dyn Controller<N, 1> + 'a>> {
+        c: &'a mut dyn Controller<N, 1, Diagnostics = Acceleration<N>>,
+    ) -> Res<Box<dyn Controller<N, 1, Diagnostics = Acceleration<N>> + 'a>> {
         Ok(match self.e.base_rate {
             BaseRate::Measured => Box::new(c),
             BaseRate::FilteredDifference { cutoff } => {
@@ -79,10 +79,10 @@ impl Setting {
 
     fn run2(
         &self,
-        c: &mut dyn Controller<2, 1>,
+        c: &mut dyn Controller<2, 1, Diagnostics = Acceleration<2>>,
         traj: &dyn Trajectory<2>,
         duration: f64,
-    ) -> Res<Vec<Sample<2, 1>>> {
+    ) -> Res<Vec<Sample<2, 1, Acceleration<2>>>> {
         // Both experiments start from the horizontal arm at rest (the step's first pulse
         // then moves it, as in the paper).
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
@@ -126,11 +126,11 @@ impl Setting {
 
     fn run3(
         &self,
-        c: &mut dyn Controller<3, 1>,
+        c: &mut dyn Controller<3, 1, Diagnostics = Acceleration<3>>,
         traj: &dyn Trajectory<3>,
         x0: State<3, 1>,
         duration: f64,
-    ) -> Res<Vec<Sample<3, 1>>> {
+    ) -> Res<Vec<Sample<3, 1, Acceleration<3>>>> {
         let truth = self.arm3()?;
         let testbed = self.testbed::<3>(duration);
         let mut c = self.wrap(c)?;
@@ -148,8 +148,8 @@ impl Setting {
     /// representative sample of the controller's own run.
     fn step_ns<const N: usize>(
         &self,
-        c: &mut dyn Controller<N, 1>,
-        at: &Sample<N, 1>,
+        c: &mut dyn Controller<N, 1, Diagnostics = Acceleration<N>>,
+        at: &Sample<N, 1, Acceleration<N>>,
         reference: &Reference<N>,
     ) -> Res<f64> {
         let mut c = self.wrap(c)?;
@@ -184,7 +184,11 @@ struct Row {
 }
 
 /// RMS over every switch's window `[s + from, s + 1]` of `x_b` minus the window's mean.
-fn residual<const N: usize>(run: &[Sample<N, 1>], switches: &[f64], from: f64) -> f64 {
+fn residual<const N: usize>(
+    run: &[Sample<N, 1, Acceleration<N>>],
+    switches: &[f64],
+    from: f64,
+) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for s in switches {
         let w: Vec<f64> = run
@@ -202,7 +206,7 @@ fn residual<const N: usize>(run: &[Sample<N, 1>], switches: &[f64], from: f64) -
     (sum / n.max(1) as f64).sqrt()
 }
 
-fn torques<const N: usize>(run: &[Sample<N, 1>]) -> (f64, f64) {
+fn torques<const N: usize>(run: &[Sample<N, 1, Acceleration<N>>]) -> (f64, f64) {
     (
         run.iter().map(|s| s.tau.amax()).fold(0.0, f64::max),
         rms(run.iter().map(|s| s.tau.norm())),
@@ -210,7 +214,7 @@ fn torques<const N: usize>(run: &[Sample<N, 1>]) -> (f64, f64) {
 }
 
 /// Link 2's RMS error against the unshaped step over the run (a shaper's delay counts).
-fn link2_vs_step(run: &[Sample<2, 1>], step: &StepPulse<2>) -> f64 {
+fn link2_vs_step(run: &[Sample<2, 1, Acceleration<2>>], step: &StepPulse<2>) -> f64 {
     rms(run.iter().map(|s| step.at(s.t).q[1] - s.state.q[1]))
 }
 
@@ -287,11 +291,12 @@ fn run(cli: Cli) -> Res<()> {
     };
     let zvd_traj = ShapedTrajectory::new(step, zvd, SVector::zeros());
     let lqr_w = FullStateWeights::new(8.0, 1e8, 1e5)?;
-    type Make<'a> = Box<dyn Fn() -> Res<Box<dyn Controller<2, 1> + 'a>> + 'a>;
+    type Make<'a> =
+        Box<dyn Fn() -> Res<Box<dyn Controller<2, 1, Diagnostics = Acceleration<2>> + 'a>> + 'a>;
     let m = &model;
     // The paper's composite controller with stabilizer `st`, made anew for each run.
     let composite = move |st: Stabilizer<2, 1>| -> Make {
-        Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), st))))
+        Box::new(move || Ok(Box::new(Erased(CompositeController::new(m, pd(), st)))))
     };
     let step_set: Vec<(&str, Make, &dyn Trajectory<2>)> = vec![
         ("no damping", composite(Stabilizer::off()), &step),
@@ -299,11 +304,11 @@ fn run(cli: Cli) -> Res<()> {
         (
             "add-on, stabilizer ζ 0.3",
             Box::new(move || {
-                Ok(Box::new(AddOnController {
+                Ok(Box::new(Erased(AddOnController {
                     model: m,
                     tracking: pd(),
                     stabilizer: stab(0.3),
-                }))
+                })))
             }),
             &step,
         ),
@@ -315,12 +320,12 @@ fn run(cli: Cli) -> Res<()> {
         ),
         (
             "full-state LQR (CARE)",
-            Box::new(move || Ok(Box::new(FullStateLqr::new(m, lqr_w)?))),
+            Box::new(move || Ok(Box::new(Erased(FullStateLqr::new(m, lqr_w)?)))),
             &step,
         ),
         (
             "full-state LQR (DARE, at the sample rate)",
-            Box::new(move || Ok(Box::new(FullStateLqr::discrete(m, lqr_w, dt)?))),
+            Box::new(move || Ok(Box::new(Erased(FullStateLqr::discrete(m, lqr_w, dt)?)))),
             &step,
         ),
     ];
@@ -361,26 +366,32 @@ fn run(cli: Cli) -> Res<()> {
         (
             "joint space, no damping",
             Box::new(move || {
-                Ok(Box::new(CompositeController::new(
+                Ok(Box::new(Erased(CompositeController::new(
                     m,
                     pd(),
                     Stabilizer::off(),
-                )))
+                ))))
             }),
         ),
         (
             "joint space, stabilizer ζ 0.3",
-            Box::new(move || Ok(Box::new(CompositeController::new(m, pd(), stab(0.3))))),
+            Box::new(move || {
+                Ok(Box::new(Erased(CompositeController::new(
+                    m,
+                    pd(),
+                    stab(0.3),
+                ))))
+            }),
         ),
         (
             "world-frame tip tracking (DLS)",
             Box::new(move || {
-                Ok(Box::new(WorldTipTracking::new(
+                Ok(Box::new(Erased(WorldTipTracking::new(
                     m,
                     pd(),
                     Stabilizer::off(),
                     DampedLeastSquares::default(),
-                )?))
+                )?)))
             }),
         ),
     ];
@@ -423,20 +434,26 @@ fn run(cli: Cli) -> Res<()> {
         sweep: std::f64::consts::TAU,
         duration: 3.0,
     };
-    type Make3<'a> = Box<dyn Fn() -> Res<Box<dyn Controller<3, 1> + 'a>> + 'a>;
+    type Make3<'a> =
+        Box<dyn Fn() -> Res<Box<dyn Controller<3, 1, Diagnostics = Acceleration<3>> + 'a>> + 'a>;
     let rns_set: Vec<(&str, Make3)> = vec![
         (
             "world frame, no base damping (posture null space)",
             Box::new(move || {
-                Ok(Box::new(ReactionNullSpace::new(
+                Ok(Box::new(Erased(ReactionNullSpace::new(
                     m3,
                     RnsOptions::default().without_base_damping(),
-                )?))
+                )?)))
             }),
         ),
         (
             "reaction null space",
-            Box::new(move || Ok(Box::new(ReactionNullSpace::new(m3, RnsOptions::default())?))),
+            Box::new(move || {
+                Ok(Box::new(Erased(ReactionNullSpace::new(
+                    m3,
+                    RnsOptions::default(),
+                )?)))
+            }),
         ),
     ];
     let mut circle3 = Vec::new();
@@ -591,7 +608,7 @@ fn run(cli: Cli) -> Res<()> {
     }
 
     // ---- Pareto sweep on the step ----
-    let point = |run: &[Sample<2, 1>]| {
+    let point = |run: &[Sample<2, 1, Acceleration<2>>]| {
         (
             link2_vs_step(run, &step),
             100.0 * (1.0 - normalized_base_rms(run, 0, peak) / none_rms),
@@ -602,9 +619,9 @@ fn run(cli: Cli) -> Res<()> {
     );
     // A tuning whose loop diverges is reported and left off the figure.
     let sweep_point =
-        |label: String, c: &mut dyn Controller<2, 1>, traj: &dyn Trajectory<2>| match setting
-            .run2(c, traj, STEP_T)
-        {
+        |label: String,
+         c: &mut dyn Controller<2, 1, Diagnostics = Acceleration<2>>,
+         traj: &dyn Trajectory<2>| match setting.run2(c, traj, STEP_T) {
             Ok(run) => {
                 let p = point(&run);
                 println!("  {label:<36} ({:.4}, {:.1})", p.0, p.1);
@@ -617,7 +634,7 @@ fn run(cli: Cli) -> Res<()> {
         };
     let mut stab_pts = Vec::new();
     for zeta in [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7] {
-        let mut c = CompositeController::new(m, pd(), stab(zeta));
+        let mut c = Erased(CompositeController::new(m, pd(), stab(zeta)));
         stab_pts.extend(sweep_point(format!("stabilizer ζ {zeta}"), &mut c, &step));
     }
     let lqr_weights = [(1e5, 0.0), (1e6, 0.0), (1e7, 1e4), (1e8, 1e5), (1e9, 1e6)];
@@ -626,9 +643,9 @@ fn run(cli: Cli) -> Res<()> {
     for (base, rate) in lqr_weights {
         let w = FullStateWeights::new(8.0, base, rate)?;
         let label = format!("LQR base {base:e}, rate {rate:e}");
-        let mut c = FullStateLqr::new(m, w)?;
+        let mut c = Erased(FullStateLqr::new(m, w)?);
         lqr_pts.extend(sweep_point(format!("{label} (CARE)"), &mut c, &step));
-        let mut c = FullStateLqr::discrete(m, w, dt)?;
+        let mut c = Erased(FullStateLqr::discrete(m, w, dt)?);
         dlqr_pts.extend(sweep_point(format!("{label} (DARE)"), &mut c, &step));
     }
     let mut shaper_pts = Vec::new();
@@ -638,7 +655,7 @@ fn run(cli: Cli) -> Res<()> {
         ShaperKind::Ei { tolerance: 0.05 },
     ] {
         let traj = shaped(kind)?;
-        let mut c = CompositeController::new(m, pd(), Stabilizer::off());
+        let mut c = Erased(CompositeController::new(m, pd(), Stabilizer::off()));
         shaper_pts.extend(sweep_point(format!("shaper {kind:?}"), &mut c, &traj));
     }
     let none_pt = point(&step_runs[0].1);

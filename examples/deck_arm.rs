@@ -16,7 +16,7 @@
 mod common;
 
 use basedamp::control::{
-    CompositeController, Estimated, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
+    CompositeController, ControlOutput, Estimated, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
 };
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
@@ -158,7 +158,7 @@ fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
         measurement_noise: 2e-4,
         process_noise: 2.0,
     };
-    let run = |stabilizer: Stabilizer<3, 2>| -> Result<Vec<Sample<3, 2>>, Box<dyn Error>> {
+    let run = |stabilizer: Stabilizer<3, 2>| -> Result<Vec<Sample<3, 2, ControlOutput<3, 2>>>, Box<dyn Error>> {
         let composite = CompositeController::new(&model, Pd::from_poles(6.0, 1.0), stabilizer);
         let estimator = SteadyStateKalman::new(&model, &start(), &kalman)?;
         let mut controller = Estimated::new(composite, estimator);
@@ -175,9 +175,12 @@ fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
     let with = run(Stabilizer::damping(0.3))?;
 
     // 4. The measures: base motion over the run, joint tracking after the first second.
-    let base = |r: &[Sample<3, 2>], dof: usize| rms(r.iter().map(|s| s.state.xb[dof]));
-    let joint =
-        |r: &[Sample<3, 2>], j: usize| rms(r.iter().filter(|s| s.t >= 1.0).map(|s| s.error()[j]));
+    let base = |r: &[Sample<3, 2, ControlOutput<3, 2>>], dof: usize| {
+        rms(r.iter().map(|s| s.state.xb[dof]))
+    };
+    let joint = |r: &[Sample<3, 2, ControlOutput<3, 2>>], j: usize| {
+        rms(r.iter().filter(|s| s.t >= 1.0).map(|s| s.error()[j]))
+    };
     println!("3-link arm on a heaving and rolling deck, JONSWAP Hs 2 cm Tp 0.6 s, Kalman estimate");
     println!(
         "{:<34} {:>11} {:>11} {:>8}",
@@ -195,7 +198,8 @@ fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
             joint(&with, j),
         );
     }
-    let tip = |r: &[Sample<3, 2>]| rms(r.iter().map(|s| (s.tip - s.tip_d).norm()));
+    let tip =
+        |r: &[Sample<3, 2, ControlOutput<3, 2>>]| rms(r.iter().map(|s| (s.tip - s.tip_d).norm()));
     line("tip rms error, world frame (m)", tip(&without), tip(&with));
 
     let file = out.join("without_stabilizer.csv");

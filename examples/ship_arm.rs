@@ -10,7 +10,7 @@
 
 mod common;
 
-use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::control::{CompositeController, ControlOutput, Pd, Stabilizer};
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::spatial::urdf::parse_arm;
@@ -201,7 +201,7 @@ fn run(urdf: Option<&(PathBuf, String)>, out: &Path) -> Result<(), Box<dyn Error
         half_period: 2.0,
     };
     let x0 = State::at_rest(start(), SVector::zeros());
-    let run = |stabilizer: Stabilizer<6, 3>| -> Result<Vec<Sample<6, 3>>, Box<dyn Error>> {
+    let run = |stabilizer: Stabilizer<6, 3>| -> Result<Vec<Sample<6, 3, ControlOutput<6, 3>>>, Box<dyn Error>> {
         let mut controller = CompositeController::new(&model, Pd::from_poles(6.0, 1.0), stabilizer);
         Ok(simulate(
             &truth,
@@ -217,16 +217,18 @@ fn run(urdf: Option<&(PathBuf, String)>, out: &Path) -> Result<(), Box<dyn Error
     let with = run(Stabilizer::damping(0.3))?;
     let elapsed = started.elapsed();
 
-    let base = |r: &[Sample<6, 3>], dof: usize| rms(r.iter().map(|s| s.state.xb[dof]));
+    let base = |r: &[Sample<6, 3, ControlOutput<6, 3>>], dof: usize| {
+        rms(r.iter().map(|s| s.state.xb[dof]))
+    };
     // Joint tracking over the settled part of each 2 s pulse (0.5 s after each switch).
-    let settled = |s: &Sample<6, 3>| s.t % 2.0 >= 0.5;
-    let joints = |r: &[Sample<6, 3>]| {
+    let settled = |s: &Sample<6, 3, ControlOutput<6, 3>>| s.t % 2.0 >= 0.5;
+    let joints = |r: &[Sample<6, 3, ControlOutput<6, 3>>]| {
         rms(r
             .iter()
             .filter(|s| settled(s))
             .flat_map(|s| s.error().iter().copied().collect::<Vec<_>>()))
     };
-    let tip = |r: &[Sample<6, 3>]| {
+    let tip = |r: &[Sample<6, 3, ControlOutput<6, 3>>]| {
         rms(r
             .iter()
             .filter(|s| settled(s))

@@ -567,8 +567,8 @@ pub fn series(
     label: &str,
     color: &'static str,
     dash: &'static str,
-    run: &[basedamp::sim::Sample<2, 1>],
-    f: impl Fn(&basedamp::sim::Sample<2, 1>) -> (f64, f64),
+    run: &[basedamp::experiments::PaperSample],
+    f: impl Fn(&basedamp::experiments::PaperSample) -> (f64, f64),
 ) -> basedamp::experiments::output::Series {
     basedamp::experiments::output::Series::of_run(label, color, dash, run, f)
 }
@@ -579,7 +579,7 @@ pub fn pair(
     y_label: &str,
     x_range: Option<(f64, f64)>,
     report: &basedamp::experiments::Report,
-    f: impl Fn(&basedamp::sim::Sample<2, 1>) -> f64 + Copy,
+    f: impl Fn(&basedamp::experiments::PaperSample) -> f64 + Copy,
 ) -> basedamp::experiments::output::Panel {
     basedamp::experiments::output::Panel::without_with(
         title,

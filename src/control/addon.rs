@@ -3,7 +3,7 @@
 //! boundary-layer stabilizer's torque added on top.
 
 use super::composite::two_time_scale_parts;
-use super::{ControlOutput, Controller, Measurement, Stabilizer, TrackingController};
+use super::{Command, ControlOutput, Controller, Measurement, Stabilizer, TrackingController};
 use crate::control::ControlError;
 use crate::model::{BaseManipulator, State};
 use crate::reference::Reference;
@@ -63,13 +63,19 @@ where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
+    type Diagnostics = ControlOutput<N, P>;
+
     fn control(
         &mut self,
         _t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         // `step` checks the state.
-        self.step(&measurement.assembled()?, reference)
+        let out = self.step(&measurement.assembled()?, reference)?;
+        Ok(Command {
+            tau: out.tau,
+            diagnostics: out,
+        })
     }
 }

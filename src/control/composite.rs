@@ -1,6 +1,9 @@
 //! The composite controller `u = ū + u_f` (eq. 19) realised by the torque of eq. (9).
 
-use super::{Controller, Measurement, Stabilizer, TrackingController};
+use super::{
+    Command, Controller, Diagnostics, JointAcceleration, Measurement, Stabilizer,
+    TrackingController,
+};
 use crate::control::ControlError;
 use crate::inverse::FeedbackLinearization;
 use crate::model::DynamicsError;
@@ -22,6 +25,22 @@ pub struct ControlOutput<const N: usize, const P: usize> {
     pub slow_manifold: SVector<f64, P>,
     /// The base's offset from it, `η = x_b − x̄_b`.
     pub eta: SVector<f64, P>,
+}
+
+/// The composite (and add-on) controller's log: the stabilizer's `u_f`.
+impl<const N: usize, const P: usize> Diagnostics for ControlOutput<N, P> {
+    const COLUMNS: &'static [(&'static str, usize, &'static str)] = &[("u_f", N, "rad/s^2")];
+
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.u_f.iter().copied()
+    }
+}
+
+impl<const N: usize, const P: usize> JointAcceleration<N> for ControlOutput<N, P> {
+    /// `ū + u_f`.
+    fn joint_acceleration(&self) -> SVector<f64, N> {
+        self.u_bar + self.u_f
+    }
 }
 
 /// The paper's composite controller: a slow tracking law, the boundary-layer stabilizer,
@@ -154,14 +173,20 @@ where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
+    type Diagnostics = ControlOutput<N, P>;
+
     fn control(
         &mut self,
         _t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         // `step` checks the state.
-        self.step(&measurement.assembled()?, reference)
+        let out = self.step(&measurement.assembled()?, reference)?;
+        Ok(Command {
+            tau: out.tau,
+            diagnostics: out,
+        })
     }
 }
 

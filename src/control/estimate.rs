@@ -7,7 +7,7 @@
 //! [`SteadyStateKalman`] filter on the base model. [`Estimated`] puts one in front of any
 //! [`Controller`].
 
-use super::{ControlOutput, Controller, Measurement};
+use super::{Command, Controller, JointAcceleration, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::linalg::{MatrixError, RiccatiError, dare, ldlt, zoh};
@@ -111,14 +111,17 @@ impl<C, E, const N: usize> Estimated<C, E, N> {
 impl<C, E, const N: usize, const P: usize> Controller<N, P> for Estimated<C, E, N>
 where
     C: Controller<N, P>,
+    C::Diagnostics: JointAcceleration<N>,
     E: BaseEstimator<N, P>,
 {
+    type Diagnostics = C::Diagnostics;
+
     fn control(
         &mut self,
         t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, C::Diagnostics>, ControlError> {
         let (xb, xbd) = self.estimator.estimate(t, measurement, &self.qdd_command)?;
         let estimated = Measurement {
             xb,
@@ -126,7 +129,7 @@ where
             ..*measurement
         };
         let out = self.controller.control(t, &estimated, reference)?;
-        self.qdd_command = out.u_bar + out.u_f;
+        self.qdd_command = out.diagnostics.joint_acceleration();
         Ok(out)
     }
 

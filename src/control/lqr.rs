@@ -24,7 +24,7 @@
 //! with the same `Q`, `R` (a sum over samples of the continuous integrand, so that the
 //! discrete gain tends to the continuous one as `T → 0`).
 
-use super::{ControlOutput, Controller, Measurement};
+use super::{Command, ControlOutput, Controller, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
@@ -259,12 +259,14 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
 impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
     for FullStateLqr<M, N, P>
 {
+    type Diagnostics = ControlOutput<N, P>;
+
     fn control(
         &mut self,
         _t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         let state = measurement.state()?;
         reference.check()?;
         let designed = self
@@ -293,12 +295,16 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         let fl = FeedbackLinearization::from_terms(&terms)?;
         let tau = fl.torque(&(u_bar + u_f));
         DynamicsError::check_finite("full-state LQR torque", tau.iter())?;
-        Ok(ControlOutput {
+        let out = ControlOutput {
             tau,
             u_bar,
             u_f,
             slow_manifold: manifold,
             eta,
+        };
+        Ok(Command {
+            tau: out.tau,
+            diagnostics: out,
         })
     }
 }

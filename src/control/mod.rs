@@ -20,7 +20,7 @@ pub use estimate::{
 };
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
-pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions};
+pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, RnsOutput};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
@@ -84,10 +84,59 @@ impl<const N: usize, const P: usize> Measurement<N, P> {
     }
 }
 
+/// What a controller reports besides its torque, for the run's record and its log: the
+/// composite controller's `ū`, `u_f`, `η` ([`ControlOutput`]); nothing (`()`) for most.
+pub trait Diagnostics: Copy + std::fmt::Debug + PartialEq {
+    /// The log's columns, `(name, count, unit)`: columns `name1 … name{count}`.
+    const COLUMNS: &'static [(&'static str, usize, &'static str)];
+
+    /// The values of [`COLUMNS`](Self::COLUMNS), in order.
+    fn values(&self) -> impl Iterator<Item = f64> + '_;
+}
+
+impl Diagnostics for () {
+    const COLUMNS: &'static [(&'static str, usize, &'static str)] = &[];
+
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        std::iter::empty()
+    }
+}
+
+/// Diagnostics of a controller that commands a joint acceleration through the linearizing
+/// torque of eq. (9): the arm's motion a base-state estimator takes as known input
+/// ([`Estimated`]).
+pub trait JointAcceleration<const N: usize> {
+    /// The commanded joint acceleration `q̈` (rad/s²).
+    fn joint_acceleration(&self) -> SVector<f64, N>;
+}
+
+/// A controller's output at one sample: the joint torque and what it reports besides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command<const N: usize, D = ()> {
+    /// The commanded joint torques `τ_cmd` (N m).
+    pub tau: SVector<f64, N>,
+    /// What the controller reports besides ([`Controller::Diagnostics`]).
+    pub diagnostics: D,
+}
+
+impl<const N: usize> Command<N> {
+    /// A torque with nothing reported besides.
+    pub fn torque(tau: SVector<f64, N>) -> Self {
+        Self {
+            tau,
+            diagnostics: (),
+        }
+    }
+}
+
 /// A sampled joint-torque controller of the arm on its base: what the test-bed loop calls
 /// once per sample. It may hold state (estimators, filters, integral action), which
 /// [`reset`](Self::reset) clears before a new run.
 pub trait Controller<const N: usize, const P: usize> {
+    /// What it reports besides its torque (kept in the run's samples and logs); `()` for
+    /// nothing.
+    type Diagnostics: Diagnostics;
+
     /// The command at sample time `t` (s) from the measurement and the reference sample.
     /// Errors say why no command can be given (a non-finite reading, an unmeasured rate, a
     /// singular model).
@@ -96,24 +145,77 @@ pub trait Controller<const N: usize, const P: usize> {
         t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError>;
+    ) -> Result<Command<N, Self::Diagnostics>, ControlError>;
 
     /// Forget what earlier samples taught (the default holds no state).
     fn reset(&mut self) {}
 }
 
 impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &mut C {
+    type Diagnostics = C::Diagnostics;
+
     fn control(
         &mut self,
         t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, C::Diagnostics>, ControlError> {
         (**self).control(t, measurement, reference)
     }
 
     fn reset(&mut self) {
         (**self).reset()
+    }
+}
+
+/// The commanded joint acceleration alone, as diagnostics: what [`Erased`] keeps of a
+/// controller's (nothing of it goes to the log).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Acceleration<const N: usize>(pub SVector<f64, N>);
+
+impl<const N: usize> Diagnostics for Acceleration<N> {
+    const COLUMNS: &'static [(&'static str, usize, &'static str)] = &[];
+
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        std::iter::empty()
+    }
+}
+
+impl<const N: usize> JointAcceleration<N> for Acceleration<N> {
+    fn joint_acceleration(&self) -> SVector<f64, N> {
+        self.0
+    }
+}
+
+/// A controller whose diagnostics are reduced to its commanded joint acceleration: for
+/// holding controllers of different kinds behind one
+/// `dyn Controller<N, P, Diagnostics = Acceleration<N>>` (an estimator still gets the
+/// arm's motion from it).
+#[derive(Debug, Clone)]
+pub struct Erased<C>(pub C);
+
+impl<const N: usize, const P: usize, C> Controller<N, P> for Erased<C>
+where
+    C: Controller<N, P>,
+    C::Diagnostics: JointAcceleration<N>,
+{
+    type Diagnostics = Acceleration<N>;
+
+    fn control(
+        &mut self,
+        t: f64,
+        measurement: &Measurement<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<Command<N, Acceleration<N>>, ControlError> {
+        let out = self.0.control(t, measurement, reference)?;
+        Ok(Command {
+            tau: out.tau,
+            diagnostics: Acceleration(out.diagnostics.joint_acceleration()),
+        })
+    }
+
+    fn reset(&mut self) {
+        self.0.reset()
     }
 }
 

@@ -38,7 +38,7 @@
 //! null space holds the reference posture (the usual redundancy resolution).
 
 use super::world::{DampedLeastSquares, tip_jacobian};
-use super::{ControlOutput, Controller, Measurement};
+use super::{Command, Controller, Diagnostics, JointAcceleration, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
@@ -281,16 +281,48 @@ where
     }
 }
 
+/// What the reaction-null-space controller reports: its joint-acceleration command split
+/// into the tip task's part and the null-space part, and the base's slow manifold and offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RnsOutput<const N: usize> {
+    /// The tip task's joint acceleration (rad/s²).
+    pub u_task: SVector<f64, N>,
+    /// The null-space joint acceleration (rad/s²): the base damping and the posture task.
+    pub u_null: SVector<f64, N>,
+    /// The slow manifold `x̄_b` (m or rad).
+    pub slow_manifold: f64,
+    /// The base's offset from it, `η = x_b − x̄_b`.
+    pub eta: f64,
+}
+
+impl<const N: usize> Diagnostics for RnsOutput<N> {
+    const COLUMNS: &'static [(&'static str, usize, &'static str)] =
+        &[("u_task", N, "rad/s^2"), ("u_null", N, "rad/s^2")];
+
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.u_task.iter().chain(self.u_null.iter()).copied()
+    }
+}
+
+impl<const N: usize> JointAcceleration<N> for RnsOutput<N> {
+    /// The task and null-space parts together.
+    fn joint_acceleration(&self) -> SVector<f64, N> {
+        self.u_task + self.u_null
+    }
+}
+
 impl<M, const N: usize> Controller<N, 1> for ReactionNullSpace<M, N>
 where
     M: BaseManipulator<N, 1> + TipKinematics<N, 1>,
 {
+    type Diagnostics = RnsOutput<N>;
+
     fn control(
         &mut self,
         t: f64,
         measurement: &Measurement<N, 1>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, 1>, ControlError> {
+    ) -> Result<Command<N, RnsOutput<N>>, ControlError> {
         let state = measurement.state()?;
         reference.check()?;
         let model = &self.model;
@@ -375,12 +407,14 @@ where
         let fl = FeedbackLinearization::from_terms(&terms)?;
         let tau = fl.torque(&u);
         DynamicsError::check_finite("reaction-null-space torque", tau.iter())?;
-        Ok(ControlOutput {
+        Ok(Command {
             tau,
-            u_bar: u_task,
-            u_f: u_null,
-            slow_manifold: manifold,
-            eta,
+            diagnostics: RnsOutput {
+                u_task,
+                u_null,
+                slow_manifold: manifold[0],
+                eta: eta[0],
+            },
         })
     }
 

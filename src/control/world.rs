@@ -19,7 +19,7 @@
 //! reach: the solve then bends the elbow to pull it back, which only a warm start can find
 //! (at `q₂ = 0` the Jacobian has no radial direction).
 
-use super::{CompositeController, ControlOutput, Controller, Measurement};
+use super::{Command, CompositeController, ControlOutput, Controller, Measurement};
 use super::{Stabilizer, TrackingController};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
@@ -212,12 +212,14 @@ where
     M: BaseManipulator<N, P> + TipKinematics<N, P>,
     T: TrackingController<N>,
 {
+    type Diagnostics = ControlOutput<N, P>;
+
     fn control(
         &mut self,
         t: f64,
         measurement: &Measurement<N, P>,
         reference: &Reference<N>,
-    ) -> Result<ControlOutput<N, P>, ControlError> {
+    ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         let state = measurement.state()?;
         reference.check()?;
         let start = match &self.previous {
@@ -240,7 +242,11 @@ where
             q_r: r.q,
             qd_r: r.qd,
         });
-        self.inner.step(&state, &r)
+        let out = self.inner.step(&state, &r)?;
+        Ok(Command {
+            tau: out.tau,
+            diagnostics: out,
+        })
     }
 
     fn reset(&mut self) {

@@ -29,18 +29,18 @@ pub fn rms(values: impl IntoIterator<Item = f64>) -> f64 {
 }
 
 /// The samples with `t0 ≤ t ≤ t1`.
-pub fn window<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn window<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     t0: f64,
     t1: f64,
-) -> impl Iterator<Item = &Sample<N, P>> {
+) -> impl Iterator<Item = &Sample<N, P, D>> {
     s.iter()
         .filter(move |x| x.t >= t0 - 1e-12 && x.t <= t1 + 1e-12)
 }
 
 /// Steady-state tracking error of `joint` over `[t0, t1]` (definition in the module docs).
-pub fn steady_state_error<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn steady_state_error<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     joint: usize,
     (t0, t1): (f64, f64),
     switches: &[f64],
@@ -60,8 +60,8 @@ pub fn steady_state_error<const N: usize, const P: usize>(
 }
 
 /// RMS of base coordinate `dof` over `[t0, t1]`.
-pub fn base_rms<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn base_rms<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     dof: usize,
     (t0, t1): (f64, f64),
 ) -> f64 {
@@ -69,13 +69,13 @@ pub fn base_rms<const N: usize, const P: usize>(
 }
 
 /// Peak `|x_b[dof]|` over the run.
-pub fn base_peak<const N: usize, const P: usize>(s: &[Sample<N, P>], dof: usize) -> f64 {
+pub fn base_peak<const N: usize, const P: usize, D>(s: &[Sample<N, P, D>], dof: usize) -> f64 {
     s.iter().map(|x| x.state.xb[dof].abs()).fold(0.0, f64::max)
 }
 
 /// Normalized RMS of base coordinate `dof`: RMS over the run over `reference_peak`.
-pub fn normalized_base_rms<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn normalized_base_rms<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     dof: usize,
     reference_peak: f64,
 ) -> f64 {
@@ -83,8 +83,8 @@ pub fn normalized_base_rms<const N: usize, const P: usize>(
 }
 
 /// RMS world-frame tip error over the run divided by `radius`.
-pub fn normalized_tip_error<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn normalized_tip_error<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     radius: f64,
 ) -> f64 {
     rms(s.iter().map(|x| (x.tip - x.tip_d).norm())) / radius
@@ -92,8 +92,8 @@ pub fn normalized_tip_error<const N: usize, const P: usize>(
 
 /// RMS world-frame tip error over `[t0, t1]` divided by `radius` (the circle's travel
 /// window, where the reference moves).
-pub fn normalized_tip_error_over<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn normalized_tip_error_over<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     radius: f64,
     (t0, t1): (f64, f64),
 ) -> f64 {
@@ -103,8 +103,8 @@ pub fn normalized_tip_error_over<const N: usize, const P: usize>(
 /// Peak overshoot of `joint` (percent of each jump; definition in the module docs), over
 /// the reference switches `switches` (times at which `q_d` jumps; a switch with no jump is
 /// skipped). Zero if the joint never passes its target.
-pub fn overshoot<const N: usize, const P: usize>(
-    s: &[Sample<N, P>],
+pub fn overshoot<const N: usize, const P: usize, D>(
+    s: &[Sample<N, P, D>],
     joint: usize,
     switches: &[f64],
 ) -> f64 {

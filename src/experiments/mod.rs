@@ -6,7 +6,9 @@ pub mod output;
 pub mod paper;
 pub mod redundant;
 
-pub use paper::{BaseRate, JointFriction, PaperExperiment, Report, Rocking, Structure};
+pub use paper::{
+    BaseRate, JointFriction, PaperExperiment, PaperSample, Report, Rocking, Structure,
+};
 pub use redundant::{HoldExperiment, HoldMetrics, RedundantArm, SelfMotionPoint};
 
 use crate::control::EstimatorError;

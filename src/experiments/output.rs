@@ -1,5 +1,6 @@
 //! Output without plotting dependencies: CSV time series and small SVG line charts.
 
+use crate::control::Diagnostics;
 use crate::sim::Sample;
 use crate::sim::observe::{write_header, write_row};
 use std::fmt::Write as _;
@@ -9,21 +10,22 @@ use std::path::Path;
 /// Write a run as CSV, one row per sample, with a header naming each column and its unit:
 /// `t (s)`, joint angles `q`, desired angles `q_d`, errors `e` (rad), base coordinates
 /// `x_b` and rates `xd_b` (SI: m, m/s for translations; rad, rad/s for rotations), the
-/// controller's command `tau_cmd` and the applied torque `tau` (N m), the stabilizer's
-/// `u_f` (rad/s²), the base excitation `f_d` (N or N m), and the tip and desired tip
+/// controller's command `tau_cmd` and the applied torque `tau` (N m), the controller's
+/// diagnostics ([`Diagnostics::COLUMNS`]: the stabilizer's `u_f` (rad/s²) for the composite
+/// controller), the base excitation `f_d` (N or N m), and the tip and desired tip
 /// (m, world frame).
-pub fn write_csv<const N: usize, const P: usize>(
+pub fn write_csv<const N: usize, const P: usize, D: Diagnostics>(
     path: &Path,
-    samples: &[Sample<N, P>],
+    samples: &[Sample<N, P, D>],
 ) -> io::Result<()> {
     std::fs::write(path, csv(samples))
 }
 
 /// The CSV text [`write_csv`] writes (the format [`crate::sim::observe::CsvLog`] streams).
-pub fn csv<const N: usize, const P: usize>(samples: &[Sample<N, P>]) -> String {
+pub fn csv<const N: usize, const P: usize, D: Diagnostics>(samples: &[Sample<N, P, D>]) -> String {
     let mut out = Vec::new();
     // Writing into memory cannot fail.
-    let _ = write_header::<N, P>(&mut out);
+    let _ = write_header::<N, P, D>(&mut out);
     for x in samples {
         let _ = write_row(&mut out, x);
     }
@@ -62,12 +64,12 @@ pub struct Panel {
 
 impl Series {
     /// The points `f(sample)` of one run.
-    pub fn of_run<const N: usize, const P: usize>(
+    pub fn of_run<const N: usize, const P: usize, D>(
         label: &str,
         color: &'static str,
         dash: &'static str,
-        run: &[Sample<N, P>],
-        f: impl Fn(&Sample<N, P>) -> (f64, f64),
+        run: &[Sample<N, P, D>],
+        f: impl Fn(&Sample<N, P, D>) -> (f64, f64),
     ) -> Self {
         Self {
             label: label.into(),
@@ -81,15 +83,15 @@ impl Series {
 impl Panel {
     /// One quantity `f` over time for a run without (dashed blue) and with (red) the
     /// stabilizer, over `x_range` (all of it for `None`).
-    pub fn without_with<const N: usize, const P: usize>(
+    pub fn without_with<const N: usize, const P: usize, D>(
         title: &str,
         y_label: &str,
         x_range: Option<(f64, f64)>,
-        without: &[Sample<N, P>],
-        with: &[Sample<N, P>],
-        f: impl Fn(&Sample<N, P>) -> f64,
+        without: &[Sample<N, P, D>],
+        with: &[Sample<N, P, D>],
+        f: impl Fn(&Sample<N, P, D>) -> f64,
     ) -> Self {
-        let over_time = |s: &Sample<N, P>| (s.t, f(s));
+        let over_time = |s: &Sample<N, P, D>| (s.t, f(s));
         Self {
             title: title.into(),
             x_label: "t (s)".into(),

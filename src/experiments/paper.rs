@@ -8,8 +8,8 @@ use super::metrics::{
     overshoot, reduction, steady_state_error,
 };
 use crate::control::{
-    AddOnController, CompositeController, Controller, Estimated, FilteredDifference, KalmanOptions,
-    Stabilizer, SteadyStateKalman,
+    AddOnController, CompositeController, ControlOutput, Controller, Estimated, FilteredDifference,
+    KalmanOptions, Stabilizer, SteadyStateKalman,
 };
 use crate::error::{ParameterError, check};
 use crate::fuzzy::FuzzyTracking;
@@ -25,6 +25,9 @@ use crate::sim::{
     Testbed, simulate,
 };
 use nalgebra::{Matrix2, SVector, Vector2};
+
+/// A sample of the paper's runs: the composite or add-on controller's diagnostics kept.
+pub type PaperSample = Sample<2, 1, ControlOutput<2, 1>>;
 
 /// Which controller structure to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -181,9 +184,9 @@ impl MetricRow {
 #[derive(Debug, Clone)]
 pub struct Report {
     /// The run without the stabilizer.
-    pub without: Vec<Sample<2, 1>>,
+    pub without: Vec<PaperSample>,
     /// The run with it.
-    pub with: Vec<Sample<2, 1>>,
+    pub with: Vec<PaperSample>,
     /// The metrics.
     pub rows: Vec<MetricRow>,
 }
@@ -404,7 +407,7 @@ impl PaperExperiment {
         x0: State<2, 1>,
         duration: f64,
         stabilized: bool,
-    ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
+    ) -> Result<Vec<PaperSample>, ExperimentError> {
         self.validate()?;
         let model = self.build_model()?;
         let stabilizer = if stabilized {
@@ -447,13 +450,13 @@ impl PaperExperiment {
     }
 
     /// The controller fed by the configured base-rate source.
-    fn run_with<C: Controller<2, 1>, T: Trajectory<2>>(
+    fn run_with<C: Controller<2, 1, Diagnostics = ControlOutput<2, 1>>, T: Trajectory<2>>(
         &self,
         controller: C,
         trajectory: &T,
         x0: State<2, 1>,
         duration: f64,
-    ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
+    ) -> Result<Vec<PaperSample>, ExperimentError> {
         match self.base_rate {
             BaseRate::Measured => self.on_truth(controller, trajectory, x0, duration),
             BaseRate::FilteredDifference { cutoff } => {
@@ -476,13 +479,13 @@ impl PaperExperiment {
 
     /// The loop on the configured truth plant; samples of a rocking truth plant are
     /// reported with its translation as `x_b`.
-    fn on_truth<C: Controller<2, 1>, T: Trajectory<2>>(
+    fn on_truth<C: Controller<2, 1, Diagnostics = ControlOutput<2, 1>>, T: Trajectory<2>>(
         &self,
         mut controller: C,
         trajectory: &T,
         x0: State<2, 1>,
         duration: f64,
-    ) -> Result<Vec<Sample<2, 1>>, ExperimentError> {
+    ) -> Result<Vec<PaperSample>, ExperimentError> {
         let timing = LoopOptions {
             duration,
             ..self.timing
@@ -613,7 +616,7 @@ fn loop_on<M, S, C, T, const P: usize>(
     trajectory: &T,
     x0: State<2, P>,
     testbed: &Testbed<2, P>,
-) -> Result<Vec<Sample<2, P>>, ExperimentError>
+) -> Result<Vec<Sample<2, P, C::Diagnostics>>, ExperimentError>
 where
     M: BaseManipulator<2, P> + TipPosition<2, P>,
     S: PlantStepper<M, 2, P>,
@@ -631,7 +634,7 @@ where
 }
 
 /// A sample of a 2-DOF-base run with only its translation.
-fn translation_only(s: &Sample<2, 2>) -> Sample<2, 1> {
+fn translation_only<D: Copy>(s: &Sample<2, 2, D>) -> Sample<2, 1, D> {
     let one = |v: &SVector<f64, 2>| SVector::<f64, 1>::new(v[0]);
     Sample {
         t: s.t,
@@ -644,7 +647,7 @@ fn translation_only(s: &Sample<2, 2>) -> Sample<2, 1> {
         q_d: s.q_d,
         tau_command: s.tau_command,
         tau: s.tau,
-        u_f: s.u_f,
+        diagnostics: s.diagnostics,
         f_d: one(&s.f_d),
         tip: s.tip,
         tip_d: s.tip_d,

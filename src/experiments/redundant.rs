@@ -277,7 +277,7 @@ impl HoldExperiment {
         mut stepper: S,
         controller: &mut C,
         testbed: &Testbed<3, 1>,
-    ) -> Result<Vec<Sample<3, 1>>, ExperimentError>
+    ) -> Result<Vec<Sample<3, 1, C::Diagnostics>>, ExperimentError>
     where
         M: BaseManipulator<3, 1> + TipKinematics<3, 1>,
         S: PlantStepper<M, 3, 1>,
@@ -295,7 +295,7 @@ impl HoldExperiment {
     }
 
     /// The metrics of a run.
-    pub fn metrics(&self, run: &[Sample<3, 1>]) -> HoldMetrics {
+    pub fn metrics<D>(&self, run: &[Sample<3, 1, D>]) -> HoldMetrics {
         let start = run.first().map_or(self.base_start, |s| s.state.xb[0]).abs();
         HoldMetrics {
             base_rms: rms(run.iter().map(|s| s.state.xb[0])),

@@ -5,6 +5,7 @@
 
 use super::SimulationError;
 use super::sample::Sample;
+use crate::control::Diagnostics;
 pub use crate::integrate::Flow;
 use std::io::{self, Write};
 
@@ -18,7 +19,7 @@ use std::io::{self, Write};
 /// };
 /// # let _ = &mut bound as &mut dyn Observer<2, 1>;
 /// ```
-pub trait Observer<const N: usize, const P: usize> {
+pub trait Observer<const N: usize, const P: usize, D = ()> {
     /// Told before the first sample how many the run will give at most (the initial
     /// sample included). An error refuses the run before it starts (the default accepts).
     fn start(&mut self, _samples: usize) -> Result<(), SimulationError> {
@@ -26,17 +27,19 @@ pub trait Observer<const N: usize, const P: usize> {
     }
 
     /// One sample; [`Flow::Stop`] ends the run after it.
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow;
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow;
 }
 
-impl<const N: usize, const P: usize, F: FnMut(&Sample<N, P>) -> Flow> Observer<N, P> for F {
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow {
+impl<const N: usize, const P: usize, D, F: FnMut(&Sample<N, P, D>) -> Flow> Observer<N, P, D>
+    for F
+{
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow {
         self(sample)
     }
 }
 
-impl<const N: usize, const P: usize, A: Observer<N, P>, B: Observer<N, P>> Observer<N, P>
-    for (A, B)
+impl<const N: usize, const P: usize, D, A: Observer<N, P, D>, B: Observer<N, P, D>>
+    Observer<N, P, D> for (A, B)
 {
     fn start(&mut self, samples: usize) -> Result<(), SimulationError> {
         self.0.start(samples)?;
@@ -44,7 +47,7 @@ impl<const N: usize, const P: usize, A: Observer<N, P>, B: Observer<N, P>> Obser
     }
 
     /// Both see every sample; the run stops if either asks.
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow {
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow {
         let a = self.0.observe(sample);
         let b = self.1.observe(sample);
         if a == Flow::Stop || b == Flow::Stop {
@@ -62,18 +65,18 @@ pub const RECORD_LIMIT_BYTES: usize = 1 << 32;
 /// starts when the record would exceed its limit in bytes
 /// ([`SimulationError::RecordTooLarge`]).
 #[derive(Debug, Clone)]
-pub struct Record<const N: usize, const P: usize> {
-    samples: Vec<Sample<N, P>>,
+pub struct Record<const N: usize, const P: usize, D = ()> {
+    samples: Vec<Sample<N, P, D>>,
     limit_bytes: usize,
 }
 
-impl<const N: usize, const P: usize> Default for Record<N, P> {
+impl<const N: usize, const P: usize, D> Default for Record<N, P, D> {
     fn default() -> Self {
         Self::with_limit(RECORD_LIMIT_BYTES)
     }
 }
 
-impl<const N: usize, const P: usize> Record<N, P> {
+impl<const N: usize, const P: usize, D> Record<N, P, D> {
     /// An empty record with the default limit ([`RECORD_LIMIT_BYTES`]).
     pub fn new() -> Self {
         Self::default()
@@ -88,19 +91,19 @@ impl<const N: usize, const P: usize> Record<N, P> {
     }
 
     /// The samples recorded.
-    pub fn samples(&self) -> &[Sample<N, P>] {
+    pub fn samples(&self) -> &[Sample<N, P, D>] {
         &self.samples
     }
 
     /// The samples recorded, by value.
-    pub fn into_samples(self) -> Vec<Sample<N, P>> {
+    pub fn into_samples(self) -> Vec<Sample<N, P, D>> {
         self.samples
     }
 }
 
-impl<const N: usize, const P: usize> Observer<N, P> for Record<N, P> {
+impl<const N: usize, const P: usize, D: Copy> Observer<N, P, D> for Record<N, P, D> {
     fn start(&mut self, samples: usize) -> Result<(), SimulationError> {
-        let bytes = samples as f64 * std::mem::size_of::<Sample<N, P>>() as f64;
+        let bytes = samples as f64 * std::mem::size_of::<Sample<N, P, D>>() as f64;
         if bytes > self.limit_bytes as f64 {
             return Err(SimulationError::RecordTooLarge {
                 samples,
@@ -113,7 +116,7 @@ impl<const N: usize, const P: usize> Observer<N, P> for Record<N, P> {
         Ok(())
     }
 
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow {
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow {
         self.samples.push(*sample);
         Flow::Continue
     }
@@ -144,13 +147,13 @@ impl<O> Every<O> {
     }
 }
 
-impl<const N: usize, const P: usize, O: Observer<N, P>> Observer<N, P> for Every<O> {
+impl<const N: usize, const P: usize, D, O: Observer<N, P, D>> Observer<N, P, D> for Every<O> {
     fn start(&mut self, samples: usize) -> Result<(), SimulationError> {
         self.seen = 0;
         self.inner.start(samples.div_ceil(self.k))
     }
 
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow {
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow {
         let pass = self.seen.is_multiple_of(self.k);
         self.seen += 1;
         if pass {
@@ -191,13 +194,13 @@ impl<W: Write> CsvLog<W> {
     }
 }
 
-impl<const N: usize, const P: usize, W: Write> Observer<N, P> for CsvLog<W> {
-    fn observe(&mut self, sample: &Sample<N, P>) -> Flow {
+impl<const N: usize, const P: usize, D: Diagnostics, W: Write> Observer<N, P, D> for CsvLog<W> {
+    fn observe(&mut self, sample: &Sample<N, P, D>) -> Flow {
         let written = if self.header {
             Ok(())
         } else {
             self.header = true;
-            write_header::<N, P>(&mut self.out)
+            write_header::<N, P, D>(&mut self.out)
         }
         .and_then(|()| write_row(&mut self.out, sample));
         match written {
@@ -211,7 +214,9 @@ impl<const N: usize, const P: usize, W: Write> Observer<N, P> for CsvLog<W> {
 }
 
 /// The CSV header: each column's name and unit.
-pub(crate) fn write_header<const N: usize, const P: usize>(out: &mut impl Write) -> io::Result<()> {
+pub(crate) fn write_header<const N: usize, const P: usize, D: Diagnostics>(
+    out: &mut impl Write,
+) -> io::Result<()> {
     write!(out, "t (s)")?;
     let mut columns = |name: &str, count: usize, unit: &str| {
         (1..=count).try_for_each(|i| write!(out, ",{name}{i} ({unit})"))
@@ -223,7 +228,9 @@ pub(crate) fn write_header<const N: usize, const P: usize>(out: &mut impl Write)
     columns("xd_b", P, "m/s|rad/s")?;
     columns("tau_cmd", N, "N m")?;
     columns("tau", N, "N m")?;
-    columns("u_f", N, "rad/s^2")?;
+    for (name, count, unit) in D::COLUMNS {
+        columns(name, *count, unit)?;
+    }
     columns("f_d", P, "N|N m")?;
     writeln!(
         out,
@@ -232,9 +239,9 @@ pub(crate) fn write_header<const N: usize, const P: usize>(out: &mut impl Write)
 }
 
 /// One sample as a CSV row.
-pub(crate) fn write_row<const N: usize, const P: usize>(
+pub(crate) fn write_row<const N: usize, const P: usize, D: Diagnostics>(
     out: &mut impl Write,
-    x: &Sample<N, P>,
+    x: &Sample<N, P, D>,
 ) -> io::Result<()> {
     write!(out, "{}", x.t)?;
     let e = x.error();
@@ -248,8 +255,9 @@ pub(crate) fn write_row<const N: usize, const P: usize>(
         .chain(x.state.xbd.iter())
         .chain(x.tau_command.iter())
         .chain(x.tau.iter())
-        .chain(x.u_f.iter())
-        .chain(x.f_d.iter())
+        .copied()
+        .chain(x.diagnostics.values())
+        .chain(x.f_d.iter().copied())
     {
         write!(out, ",{v:e}")?;
     }
@@ -282,14 +290,14 @@ impl<F: FnMut(usize, usize)> Progress<F> {
     }
 }
 
-impl<const N: usize, const P: usize, F: FnMut(usize, usize)> Observer<N, P> for Progress<F> {
+impl<const N: usize, const P: usize, D, F: FnMut(usize, usize)> Observer<N, P, D> for Progress<F> {
     fn start(&mut self, samples: usize) -> Result<(), SimulationError> {
         self.seen = 0;
         self.total = samples;
         Ok(())
     }
 
-    fn observe(&mut self, _sample: &Sample<N, P>) -> Flow {
+    fn observe(&mut self, _sample: &Sample<N, P, D>) -> Flow {
         self.seen += 1;
         if self.seen.is_multiple_of(self.every) || self.seen == self.total {
             (self.report)(self.seen, self.total);

@@ -134,7 +134,7 @@ pub fn simulate<M, S, C, T, const N: usize, const PT: usize, const PC: usize>(
     trajectory: &T,
     x0: State<N, PT>,
     testbed: &Testbed<N, PT>,
-) -> Result<Vec<Sample<N, PT>>, SimulationError>
+) -> Result<Vec<Sample<N, PT, C::Diagnostics>>, SimulationError>
 where
     M: BaseManipulator<N, PT> + TipPosition<N, PT>,
     S: PlantStepper<M, N, PT>,
@@ -178,7 +178,7 @@ where
     S: PlantStepper<M, N, PT>,
     C: Controller<N, PC> + ?Sized,
     T: Trajectory<N> + ?Sized,
-    O: Observer<N, PT> + ?Sized,
+    O: Observer<N, PT, C::Diagnostics> + ?Sized,
 {
     const {
         assert!(
@@ -222,7 +222,7 @@ where
     S: PlantStepper<M, N, PT>,
     C: Controller<N, PC> + ?Sized,
     T: Trajectory<N> + ?Sized,
-    O: Observer<N, PT> + ?Sized,
+    O: Observer<N, PT, C::Diagnostics> + ?Sized,
     F: Fn(f64) -> SVector<f64, PT>,
 {
     let Loop {
@@ -273,7 +273,7 @@ where
             q_d: reference.q,
             tau_command: out.tau,
             tau: applied,
-            u_f: out.u_f,
+            diagnostics: out.diagnostics,
             f_d: force,
             tip: plant.tip_position(&x),
             tip_d,

@@ -20,7 +20,7 @@ fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
         q_d: Vector2::zeros(),
         tau_command: Vector2::zeros(),
         tau: Vector2::zeros(),
-        u_f: Vector2::zeros(),
+        diagnostics: (),
         f_d: Vector1::zeros(),
         tip: Vector3::new(tip_err, 0.0, 0.0),
         tip_d: Vector3::zeros(),
@@ -77,7 +77,7 @@ fn per_step_ratios(r: &Report) -> (f64, f64) {
     let (mut rms_worst, mut peak_worst) = (0.0f64, 0.0f64);
     for k in 0..10 {
         let (a, b) = (k as f64, k as f64 + 1.0);
-        let pk = |s: &[Sample<2, 1>]| {
+        let pk = |s: &[PaperSample]| {
             window(s, a, b)
                 .map(|x| x.state.xb[0].abs())
                 .fold(0.0, f64::max)

@@ -343,7 +343,7 @@ mod shaping {
 
     /// RMS over every switch's window `[s + 0.75, s + 1.0]` of `x_b` minus the window's
     /// mean (the residual base vibration after each pulse).
-    pub fn residual_vibration(run: &[Sample<2, 1>], switches: &[f64]) -> f64 {
+    pub fn residual_vibration<D>(run: &[Sample<2, 1, D>], switches: &[f64]) -> f64 {
         let (mut sum, mut n) = (0.0, 0usize);
         for s in switches {
             let w: Vec<f64> = run
@@ -473,7 +473,10 @@ mod lqr {
         assert!(FullStateWeights::new(8.0, -1.0, 0.0).is_err());
     }
 
-    fn run<C: Controller<2, 1>>(mut c: C, traj: &dyn Trajectory<2>) -> Vec<Sample<2, 1>> {
+    fn run<C: Controller<2, 1>>(
+        mut c: C,
+        traj: &dyn Trajectory<2>,
+    ) -> Vec<Sample<2, 1, C::Diagnostics>> {
         let plant = SeedPaper::default().closed_form().unwrap();
         let testbed = Testbed::ideal(LoopOptions {
             duration: 6.0,
@@ -506,8 +509,10 @@ mod lqr {
             &step,
         );
         let peak = base_peak(&off, 0);
-        let link2 = |r: &[Sample<2, 1>]| rms(r.iter().map(|s| s.error()[1]));
-        let report = |name: &str, r: &[Sample<2, 1>]| {
+        let link2 = |r: &[Sample<2, 1, basedamp::control::ControlOutput<2, 1>>]| {
+            rms(r.iter().map(|s| s.error()[1]))
+        };
+        let report = |name: &str, r: &[Sample<2, 1, basedamp::control::ControlOutput<2, 1>>]| {
             let n = normalized_base_rms(r, 0, peak);
             eprintln!(
                 "{name}: normalized base rms {n:.4} ({:.1}% lower), residual {:.3e} m, link-2 rms error {:.4} rad",
@@ -618,7 +623,7 @@ mod world {
             ..LoopOptions::default()
         });
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let run = |c: &mut dyn Controller<2, 1>| -> Vec<Sample<2, 1>> {
+        let run = |c: &mut dyn Controller<2, 1, Diagnostics = basedamp::control::ControlOutput<2, 1>>| -> Vec<Sample<2, 1, basedamp::control::ControlOutput<2, 1>>> {
             simulate(&plant, &mut CarriedTrigRk4::new(), c, &traj, x0, &testbed).unwrap()
         };
         let radius = 0.3;

@@ -53,7 +53,7 @@ mod discrete_lqr {
         assert!(FullStateLqr::discrete(&plant, w, f64::NAN).is_err());
     }
 
-    fn run<C: Controller<2, 1>>(mut c: C) -> Vec<Sample<2, 1>> {
+    fn run<C: Controller<2, 1>>(mut c: C) -> Vec<Sample<2, 1, C::Diagnostics>> {
         let plant = SeedPaper::default().closed_form().unwrap();
         let testbed = Testbed::ideal(LoopOptions {
             duration: 6.0,
@@ -223,7 +223,13 @@ mod rns {
         );
     }
 
-    fn hold(base_start: f64, options: RnsOptions) -> (HoldMetrics, Vec<Sample<3, 1>>) {
+    fn hold(
+        base_start: f64,
+        options: RnsOptions,
+    ) -> (
+        HoldMetrics,
+        Vec<Sample<3, 1, basedamp::control::RnsOutput<3>>>,
+    ) {
         let h = HoldExperiment::new(RedundantArm::default(), base_start).unwrap();
         let plant = h.arm.build().unwrap();
         let mut c = ReactionNullSpace::new(plant.clone(), options).unwrap();
@@ -269,7 +275,7 @@ mod rns {
             // (relative to the base), at rest.
             let plant = RedundantArm::default().build().unwrap();
             let last = run.last().unwrap();
-            let com = |s: &Sample<3, 1>| {
+            let com = |s: &Sample<3, 1, basedamp::control::RnsOutput<3>>| {
                 let p = plant.com_positions(&s.state.q, &SVector::zeros());
                 let m = [0.3872, 0.1194, 0.05];
                 (0..3).map(|i| m[i] * p[i].y).sum::<f64>() / m.iter().sum::<f64>()
@@ -299,7 +305,7 @@ mod rns {
             };
             let (_, run) = hold(5e-3, options);
             let plant = RedundantArm::default().build().unwrap();
-            let com = |s: &Sample<3, 1>| {
+            let com = |s: &Sample<3, 1, basedamp::control::RnsOutput<3>>| {
                 let p = plant.com_positions(&s.state.q, &SVector::zeros());
                 let m = [0.3872, 0.1194, 0.05];
                 (0..3).map(|i| m[i] * p[i].y).sum::<f64>() / m.iter().sum::<f64>()
@@ -334,7 +340,9 @@ mod rns {
         };
         let off = run(RnsOptions::default().without_base_damping());
         let on = run(RnsOptions::default());
-        let b = |r: &[Sample<3, 1>]| rms(r.iter().map(|s| s.state.xb[0]));
+        let b = |r: &[Sample<3, 1, basedamp::control::RnsOutput<3>>]| {
+            rms(r.iter().map(|s| s.state.xb[0]))
+        };
         let (e_off, e_on) = (
             normalized_tip_error(&off, 0.3),
             normalized_tip_error(&on, 0.3),
@@ -427,8 +435,10 @@ mod rns_any_n {
         };
         let off = run(RnsOptions::default().without_base_damping());
         let on = run(RnsOptions::default());
-        let base = |r: &[basedamp::sim::Sample<4, 1>]| rms(r.iter().map(|s| s.state.xb[0]));
-        let tip_end = |r: &[basedamp::sim::Sample<4, 1>]| {
+        let base = |r: &[basedamp::sim::Sample<4, 1, basedamp::control::RnsOutput<4>>]| {
+            rms(r.iter().map(|s| s.state.xb[0]))
+        };
+        let tip_end = |r: &[basedamp::sim::Sample<4, 1, basedamp::control::RnsOutput<4>>]| {
             let s = r.last().unwrap();
             (s.tip - s.tip_d).norm()
         };

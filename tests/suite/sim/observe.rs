@@ -4,7 +4,7 @@
 //! streamed run allocates nothing per sample (its memory does not grow with its length).
 
 use crate::common::counting::allocations_in;
-use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::control::{CompositeController, ControlOutput, Pd, Stabilizer};
 use basedamp::experiments::output::csv;
 use basedamp::model::{AppendixA, SeedPaper, State};
 use basedamp::reference::StepPulse;
@@ -32,7 +32,7 @@ fn testbed(duration: f64) -> Testbed<2, 1> {
     }
 }
 
-fn observed<O: Observer<2, 1> + ?Sized>(
+fn observed<O: Observer<2, 1, ControlOutput<2, 1>> + ?Sized>(
     duration: f64,
     observer: &mut O,
 ) -> Result<RunEnd<2, 1>, SimulationError> {
@@ -54,7 +54,7 @@ fn observed<O: Observer<2, 1> + ?Sized>(
     )
 }
 
-fn full(duration: f64) -> Vec<Sample<2, 1>> {
+fn full(duration: f64) -> Vec<Sample<2, 1, ControlOutput<2, 1>>> {
     let plant = plant();
     let mut controller = CompositeController::new(
         &plant,
@@ -83,7 +83,7 @@ fn a_record_and_its_decimation_are_the_run_and_its_every_kth_sample() {
     assert_eq!((end.t, end.state), (all[1000].t, all[1000].state));
     let mut every = Every::new(7, Record::new());
     observed(1.0, &mut every).unwrap();
-    let kept: Vec<Sample<2, 1>> = all.iter().step_by(7).copied().collect();
+    let kept: Vec<Sample<2, 1, ControlOutput<2, 1>>> = all.iter().step_by(7).copied().collect();
     assert_eq!(every.into_inner().samples(), &kept[..]);
 }
 
@@ -103,7 +103,7 @@ fn an_observer_stops_the_run_at_the_sample_it_names() {
     let first = all.iter().position(|s| s.state.xb[0].abs() > 5e-4).unwrap();
     assert!(first > 10 && first < 1000, "{first}");
     let mut seen = Vec::new();
-    let mut bound = |s: &Sample<2, 1>| {
+    let mut bound = |s: &Sample<2, 1, ControlOutput<2, 1>>| {
         seen.push(*s);
         if s.state.xb[0].abs() > 5e-4 {
             Flow::Stop
@@ -123,7 +123,7 @@ fn both_observers_of_a_pair_see_every_sample_and_either_stops_the_run() {
     let mut count = 0usize;
     let mut reports = Vec::new();
     {
-        let counter = |_: &Sample<2, 1>| {
+        let counter = |_: &Sample<2, 1, ControlOutput<2, 1>>| {
             count += 1;
             if count == 300 {
                 Flow::Stop
@@ -141,9 +141,9 @@ fn both_observers_of_a_pair_see_every_sample_and_either_stops_the_run() {
 
 #[test]
 fn a_record_too_large_is_refused_before_the_run_with_its_size() {
-    let bytes = std::mem::size_of::<Sample<2, 1>>();
+    let bytes = std::mem::size_of::<Sample<2, 1, ControlOutput<2, 1>>>();
     let mut started = false;
-    let watch = |_: &Sample<2, 1>| {
+    let watch = |_: &Sample<2, 1, ControlOutput<2, 1>>| {
         started = true;
         Flow::Continue
     };
@@ -186,8 +186,8 @@ fn a_streamed_run_allocates_nothing_per_sample() {
     // The count sees an observer that does allocate per sample.
     let growing = |duration: f64| {
         allocations_in(|| {
-            let mut kept: Vec<Box<Sample<2, 1>>> = Vec::new();
-            observed(duration, &mut |s: &Sample<2, 1>| {
+            let mut kept: Vec<Box<Sample<2, 1, ControlOutput<2, 1>>>> = Vec::new();
+            observed(duration, &mut |s: &Sample<2, 1, ControlOutput<2, 1>>| {
                 kept.push(Box::new(*s));
                 Flow::Continue
             })

@@ -4,8 +4,8 @@
 
 use basedamp::control::FilteredDifference;
 use basedamp::control::{
-    BaseEstimator, CompositeController, ControlError, ControlOutput, Controller, Measurement, Pd,
-    Stabilizer,
+    BaseEstimator, Command, CompositeController, ControlError, ControlOutput, Controller,
+    Measurement, Pd, Stabilizer,
 };
 use basedamp::experiments::metrics::base_rms;
 use basedamp::experiments::{PaperExperiment, Rocking};
@@ -24,19 +24,15 @@ use nalgebra::{SVector, Vector1, Vector2};
 struct Open<F>(F);
 
 impl<F: Fn(f64) -> Vector2<f64>> Controller<2, 1> for Open<F> {
+    type Diagnostics = ();
+
     fn control(
         &mut self,
         t: f64,
         _m: &Measurement<2, 1>,
         _r: &Reference<2>,
-    ) -> Result<ControlOutput<2, 1>, ControlError> {
-        Ok(ControlOutput {
-            tau: (self.0)(t),
-            u_bar: Vector2::zeros(),
-            u_f: Vector2::zeros(),
-            slow_manifold: Vector1::zeros(),
-            eta: Vector1::zeros(),
-        })
+    ) -> Result<Command<2>, ControlError> {
+        Ok(Command::torque((self.0)(t)))
     }
 }
 
@@ -57,7 +53,7 @@ fn run_held<C: Controller<2, 1>>(
     plant: &AppendixA,
     ctrl: &mut C,
     testbed: &Testbed<2, 1>,
-) -> Result<Vec<Sample<2, 1>>, SimulationError> {
+) -> Result<Vec<Sample<2, 1, C::Diagnostics>>, SimulationError> {
     simulate(
         plant,
         &mut CarriedTrigRk4::new(),
@@ -552,12 +548,14 @@ struct Recorder<C> {
 }
 
 impl<C: Controller<2, 1>> Controller<2, 1> for Recorder<C> {
+    type Diagnostics = C::Diagnostics;
+
     fn control(
         &mut self,
         t: f64,
         m: &Measurement<2, 1>,
         r: &Reference<2>,
-    ) -> Result<ControlOutput<2, 1>, ControlError> {
+    ) -> Result<Command<2, C::Diagnostics>, ControlError> {
         self.rates.push(m.xbd.map_or(f64::NAN, |v| v[0]));
         self.inner.control(t, m, r)
     }
@@ -584,7 +582,7 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
     let start = State::at_rest(Vector2::zeros(), Vector1::zeros());
     let composite =
         || CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
-    let rms_error = |rates: &[f64], run: &[basedamp::sim::Sample<2, 1>]| {
+    let rms_error = |rates: &[f64], run: &[basedamp::sim::Sample<2, 1, ControlOutput<2, 1>>]| {
         let sq: f64 = rates
             .iter()
             .zip(run)
@@ -642,12 +640,14 @@ struct Recording<F> {
 }
 
 impl<F: Fn(f64) -> Vector2<f64>> Controller<2, 1> for Recording<F> {
+    type Diagnostics = ();
+
     fn control(
         &mut self,
         t: f64,
         m: &Measurement<2, 1>,
         r: &Reference<2>,
-    ) -> Result<ControlOutput<2, 1>, ControlError> {
+    ) -> Result<Command<2>, ControlError> {
         self.read.push(m.xbdd.expect("an accelerometer"));
         Open(&self.torque).control(t, m, r)
     }
