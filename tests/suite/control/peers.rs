@@ -406,6 +406,48 @@ mod shaping {
             }
         }
     }
+
+    /// The shaped reference's acceleration is the derivative of its velocity, and its
+    /// velocity that of its position (central differences on the smooth minimum-jerk
+    /// sweep), for every shaper: each channel is weighted by the same amplitudes.
+    #[test]
+    fn shaped_rates_are_the_derivatives_of_the_shaped_position() {
+        use basedamp::reference::JointSweep;
+        let sweep = JointSweep {
+            start: SVector::<f64, 2>::new(0.2, -0.4),
+            sweep: 1.3,
+            duration: 1.5,
+        };
+        let (omega, zeta) = (4.0, 0.05);
+        for kind in [
+            ShaperKind::Zv,
+            ShaperKind::Zvd,
+            ShaperKind::Ei { tolerance: 0.05 },
+        ] {
+            let s = Shaper::design(kind, omega, zeta).unwrap();
+            let shaped = ShapedTrajectory::new(sweep, s, sweep.start);
+            let h = 1e-5;
+            let end = sweep.duration + s.delay() + 0.2;
+            let (mut worst_qd, mut worst_qdd, mut peak_qdd) = (0.0f64, 0.0f64, 0.0f64);
+            for k in 0..400 {
+                let t = -0.1 + end * k as f64 / 400.0;
+                let r = shaped.at(t);
+                let (ahead, behind) = (shaped.at(t + h), shaped.at(t - h));
+                let qd_fd = (ahead.q - behind.q) / (2.0 * h);
+                let qdd_fd = (ahead.qd - behind.qd) / (2.0 * h);
+                worst_qd = worst_qd.max((r.qd - qd_fd).amax());
+                worst_qdd = worst_qdd.max((r.qdd - qdd_fd).amax());
+                peak_qdd = peak_qdd.max(r.qdd.amax());
+            }
+            // The sweep's acceleration peaks at 10/√3 · sweep/duration² (the test moves).
+            assert!(peak_qdd > 1.0, "{kind:?}: peak q̈ {peak_qdd}");
+            assert!(worst_qd < 1e-6, "{kind:?}: q̇ vs dq/dt {worst_qd:e}");
+            assert!(
+                worst_qdd < 1e-5 * peak_qdd,
+                "{kind:?}: q̈ vs dq̇/dt {worst_qdd:e}"
+            );
+        }
+    }
 }
 
 mod lqr {

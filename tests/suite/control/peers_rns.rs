@@ -372,6 +372,50 @@ mod rns {
         });
         assert_eq!(n, 0);
     }
+
+    /// Holding the posture (no base damping), the null-space command for a posture error `δ`
+    /// at rest is `−ω² P δ` (`P = I − J*ᵀ(J*J*ᵀ + λ²I)⁻¹J*`): the posture stiffness is the
+    /// square of the posture bandwidth, so it grows fourfold when ω doubles.
+    #[test]
+    fn the_null_space_posture_stiffness_is_the_bandwidth_squared() {
+        use basedamp::control::Measurement;
+        use basedamp::reference::Reference;
+        use nalgebra::{Matrix2, Matrix3};
+        let plant = RedundantArm::default().build().unwrap();
+        let q_ref = Vector3::new(-1.2, 0.7, 0.4);
+        let delta = Vector3::new(0.03, -0.02, 0.05);
+        let s = State::at_rest(q_ref + delta, SVector::<f64, 1>::new(0.002));
+        let command = |omega: f64| {
+            let options = RnsOptions {
+                posture_omega: omega,
+                ..RnsOptions::default()
+            }
+            .without_base_damping();
+            let mut c = ReactionNullSpace::new(plant.clone(), options).unwrap();
+            let out = c
+                .control(0.0, &Measurement::exact(&s), &Reference::hold(q_ref))
+                .unwrap();
+            let js = c.generalized_jacobian(&s);
+            let jjt = js * js.transpose();
+            let l2 = options.dls.damping_squared(&jjt);
+            let inv = (jjt + Matrix2::identity() * l2).try_inverse().unwrap();
+            let p = Matrix3::identity() - js.transpose() * inv * js;
+            (out.u_f, p * delta)
+        };
+        // ω ≠ 2, so that ω² and 2ω differ.
+        let (u3, pd) = command(3.0);
+        assert!(pd.norm() > 1e-3 * delta.norm(), "δ has a null-space part");
+        assert!(
+            (u3 + pd * 9.0).norm() < 1e-9 * u3.norm(),
+            "{u3} vs {}",
+            -pd * 9.0
+        );
+        let (u6, _) = command(6.0);
+        assert!(
+            (u6 - u3 * 4.0).norm() < 1e-9 * u6.norm(),
+            "{u6} vs 4 × {u3}"
+        );
+    }
 }
 
 mod rns_any_n {
