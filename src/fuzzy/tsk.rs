@@ -54,6 +54,18 @@ pub struct Input<const M: usize> {
 /// assert!(y > 0.0 && y < 3.0);
 /// assert!(fis.eval(&[f64::NAN, 0.0]).is_nan());
 /// ```
+///
+/// A system of no inputs (`I = 0`) does not compile, whichever constructor builds it:
+///
+/// ```compile_fail
+/// use basedamp::fuzzy::Tsk;
+/// let fis = Tsk::<0, 5>::grid([]);
+/// ```
+///
+/// ```compile_fail
+/// use basedamp::fuzzy::Tsk;
+/// let fis = Tsk::<0, 2>::from_fis("[System]\nNumInputs=0\n");
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tsk<const I: usize, const M: usize> {
     /// System name.
@@ -314,6 +326,9 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
 
     /// The one place a system is made: validate, then compile.
     fn from_definition(name: String, def: Definition<I, M>) -> Result<Self, FuzzyError> {
+        // Every constructor comes here: a system of no inputs is refused at compile time
+        // (its `.fis` file would say `NumInputs=0`, which no reader accepts).
+        const { assert!(I > 0, "a Tsk needs at least one input (I > 0)") }
         def.validate()?;
         Ok(Self {
             name,

@@ -6,3 +6,5 @@ mod input;
 mod spatial;
 #[cfg(feature = "urdf")]
 mod urdf;
+#[cfg(feature = "urdf")]
+mod urdf_fuzz;

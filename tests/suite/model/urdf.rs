@@ -5,12 +5,12 @@
 
 use basedamp::model::spatial::urdf::{UrdfError, parse_arm, read_arm};
 use basedamp::model::spatial::{
-    JointKind, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError,
+    BodyId, JointKind, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError,
 };
 use basedamp::model::{BaseManipulator, State};
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3};
 
-const URDF: &str = r#"<?xml version="1.0"?>
+pub(super) const URDF: &str = r#"<?xml version="1.0"?>
 <robot name="test_arm">
   <link name="world"/>
   <joint name="mount" type="fixed">
@@ -255,12 +255,12 @@ fn errors_name_the_link_or_joint() {
     let negative = URDF.replace(r#"<mass value="1.5"/>"#, r#"<mass value="-1.5"/>"#);
     assert!(matches!(
         parse_arm::<3>(&negative, "tcp").unwrap_err(),
-        UrdfError::InvalidLink { link, error: SpatialError::Model(_) } if link == "l1"
+        UrdfError::InvalidLink { link, body: BodyId::Link(0), error: SpatialError::Model(_) } if link == "l1"
     ));
     let unphysical = URDF.replace(r#"izz="0.04""#, r#"izz="0.4""#);
     assert!(matches!(
         parse_arm::<3>(&unphysical, "tcp").unwrap_err(),
-        UrdfError::InvalidLink { link, error: SpatialError::InertiaNotPhysical { .. } } if link == "l1"
+        UrdfError::InvalidLink { link, body: BodyId::Link(0), error: SpatialError::InertiaNotPhysical { .. } } if link == "l1"
     ));
     let zero_axis = URDF.replace(
         r#"<axis xyz="0 1 0"/>
@@ -289,7 +289,7 @@ fn errors_name_the_link_or_joint() {
 /// The issue's deck: x, y, z, then rotations about x, y, z; 500 kg, centre of mass
 /// (0.1, −0.2, −0.3) m, inertia diag(100, 150, 200) kg m²; the arm at (0.3, 0.1, 0.05) m,
 /// turned 30° about z.
-fn deck() -> SpatialBase<6> {
+pub(super) fn deck() -> SpatialBase<6> {
     let stiffness = SMatrix::<f64, 6, 6>::from_diagonal(&SVector::from_column_slice(&[
         2e5, 2e5, 5e5, 8e5, 8e5, 3e5,
     ]));
@@ -332,6 +332,176 @@ fn check_model<const N: usize>(arm: SpatialArm<N>) {
 }
 
 #[test]
+fn duplicate_names_are_refused_naming_them() {
+    let link = URDF.replace(
+        r#"<link name="tcp"/>"#,
+        r#"<link name="tcp"/><link name="l2"/>"#,
+    );
+    let e = parse_arm::<3>(&link, "tcp").unwrap_err();
+    assert_eq!(e, UrdfError::DuplicateLink { link: "l2".into() });
+    assert!(e.to_string().contains("\"l2\""), "{e}");
+    // A second joint of a name, even to another child, is refused too.
+    let joint = URDF.replace(
+        r#"<link name="tcp"/>"#,
+        r#"<link name="tcp"/><link name="spare"/>
+        <joint name="j2" type="fixed"><parent link="tcp"/><child link="spare"/></joint>"#,
+    );
+    let e = parse_arm::<3>(&joint, "tcp").unwrap_err();
+    assert_eq!(e, UrdfError::DuplicateJoint { joint: "j2".into() });
+    assert!(e.to_string().contains("\"j2\""), "{e}");
+}
+
+/// The message of `e` and its causes, as the examples print them.
+fn causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut at = e.source();
+    while let Some(c) = at {
+        text += &format!(": {c}");
+        at = c.source();
+    }
+    text
+}
+
+#[test]
+fn invalid_links_are_named_with_their_place_in_the_arm() {
+    // The first moving link's own mass: named as itself, the body of arm joint 0, not as
+    // the arm's root.
+    let negative = URDF.replace(r#"<mass value="1.5"/>"#, r#"<mass value="-1.5"/>"#);
+    let e = parse_arm::<3>(&negative, "tcp").unwrap_err();
+    assert!(
+        matches!(&e, UrdfError::InvalidLink { link, body: BodyId::Link(0), .. } if link == "l1")
+    );
+    let text = causes(&e);
+    assert!(
+        text.contains("\"l1\"") && text.contains("arm link 0"),
+        "{text}"
+    );
+    assert!(!text.contains("root"), "{text}");
+    // A link fixed to the first moving one (the tool, fixed to l2: arm link 1's body).
+    let tool = URDF.replace(r#"<mass value="0.5"/>"#, r#"<mass value="NaN"/>"#);
+    let e = parse_arm::<3>(&tool, "tcp").unwrap_err();
+    assert!(
+        matches!(&e, UrdfError::InvalidLink { link, body: BodyId::Link(1), .. } if link == "tool"),
+        "{e:?}"
+    );
+    // A link of the root body is the root's.
+    let base = URDF.replace(r#"<mass value="2.0"/>"#, r#"<mass value="-2"/>"#);
+    let e = parse_arm::<3>(&base, "tcp").unwrap_err();
+    assert!(
+        matches!(&e, UrdfError::InvalidLink { link, body: BodyId::ArmRoot, .. } if link == "base"),
+        "{e:?}"
+    );
+    assert!(causes(&e).contains("\"base\""), "{}", causes(&e));
+}
+
+#[test]
+fn a_point_mass_on_the_last_axis_names_its_joint() {
+    // l3 (and the tcp fixed to it) a point mass on j3's axis: j3 turns nothing.
+    let point = URDF.replace(
+        r#"<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.001"/>"#,
+        r#"<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>"#,
+    );
+    let e = parse_arm::<3>(&point, "tcp").unwrap_err();
+    assert_eq!(
+        e,
+        UrdfError::NoInertiaAboutAxis {
+            joint: "j3".into(),
+            link: "l3".into()
+        }
+    );
+    assert!(
+        e.to_string().contains("\"j3\"") && e.to_string().contains("\"l3\""),
+        "{e}"
+    );
+    // Off the axis, the same point mass is turned: the arm is accepted.
+    let off_axis = point.replace(
+        r#"<mass value="0.4"/>"#,
+        r#"<origin xyz="0.1 0 0"/><mass value="0.4"/>"#,
+    );
+    assert!(parse_arm::<3>(&off_axis, "tcp").is_ok());
+}
+
+#[test]
+fn parse_errors_give_the_line() {
+    // Cut in the middle: where the text ends, and what that means.
+    let cut = &URDF[..URDF.find(r#"<link name="l2">"#).unwrap()];
+    let e = parse_arm::<3>(cut, "tcp").unwrap_err();
+    let lines = cut.lines().count();
+    assert!(
+        matches!(&e, UrdfError::Parse { line: Some(l), message, .. } if *l == lines && message.contains("truncated")),
+        "{e:?}"
+    );
+    assert!(!e.to_string().contains("No elements"), "{e}");
+    assert!(e.to_string().contains(&format!("line {lines}")), "{e}");
+    // Bad XML on a known line (an attribute value without quotes: the parser stops on it).
+    let at = URDF.find(r#"<link name="l2">"#).unwrap();
+    let line = URDF[..at].lines().count();
+    let broken = URDF.replace(r#"<link name="l2">"#, r#"<link name=l2>"#);
+    let e = parse_arm::<3>(&broken, "tcp").unwrap_err();
+    assert!(
+        matches!(&e, UrdfError::Parse { line: Some(l), column: Some(_), .. } if *l == line),
+        "{e:?} (line {line})"
+    );
+    assert!(matches!(
+        parse_arm::<3>("  \n", "tcp").unwrap_err(),
+        UrdfError::Parse { line: None, message, .. } if message.contains("empty")
+    ));
+}
+
+#[test]
+fn file_errors_name_the_file() {
+    let dir = std::env::temp_dir().join(format!("basedamp-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.urdf");
+    assert_eq!(
+        read_arm::<3>(&missing, "tcp").unwrap_err(),
+        UrdfError::FileNotFound {
+            path: missing.clone()
+        }
+    );
+    // A folder is not a file: an I/O error, not "not found".
+    let e = read_arm::<3>(&dir, "tcp").unwrap_err();
+    assert!(
+        matches!(&e, UrdfError::Io { path, .. } if *path == dir),
+        "{e:?}"
+    );
+    // The good file reads; errors in a file name it, then say what is wrong and where.
+    let good = dir.join("good.urdf");
+    std::fs::write(&good, URDF).unwrap();
+    assert!(read_arm::<3>(&good, "tcp").is_ok());
+    let e = read_arm::<3>(&good, "nowhere").unwrap_err();
+    assert_eq!(e.path(), Some(good.as_path()));
+    assert_eq!(
+        e.inner(),
+        &UrdfError::UnknownLink {
+            link: "nowhere".into()
+        }
+    );
+    let cut = dir.join("cut.urdf");
+    std::fs::write(&cut, &URDF[..URDF.len() / 2]).unwrap();
+    let e = read_arm::<3>(&cut, "tcp").unwrap_err();
+    assert!(
+        matches!(e.inner(), UrdfError::Parse { line: Some(_), .. }),
+        "{e:?}"
+    );
+    let text = causes(&e);
+    assert!(text.contains("cut.urdf") && text.contains("line"), "{text}");
+    // Not UTF-8: the line of the first bad byte.
+    let latin1 = dir.join("latin1.urdf");
+    let mut bytes = URDF.as_bytes().to_vec();
+    let at = URDF.find("world").unwrap();
+    bytes[at] = 0xe9;
+    std::fs::write(&latin1, &bytes).unwrap();
+    let e = read_arm::<3>(&latin1, "tcp").unwrap_err();
+    let line = URDF[..at].lines().count();
+    assert!(
+        matches!(e.inner(), UrdfError::Parse { line: Some(l), .. } if *l == line),
+        "{e:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn real_urdf_files_when_the_folder_is_given() {
     let Ok(dir) = std::env::var("BASEDAMP_URDF_DIR") else {
         println!("BASEDAMP_URDF_DIR not set: the UR5 and Panda files are not tested");
@@ -355,8 +525,10 @@ fn real_urdf_files_when_the_folder_is_given() {
     assert!((total_mass(&to_hand) - total_mass(&to_finger)).abs() < 1e-12);
     assert_eq!(to_finger.links[7].joint.kind, JointKind::Prismatic);
     assert_eq!(
-        read_arm::<7>(&panda, "panda_leftfinger").unwrap_err(),
-        UrdfError::JointCount {
+        read_arm::<7>(&panda, "panda_leftfinger")
+            .unwrap_err()
+            .inner(),
+        &UrdfError::JointCount {
             end_link: "panda_leftfinger".into(),
             expected: 7,
             found: 8
