@@ -185,7 +185,7 @@ impl fmt::Display for UrdfError {
                 "the URDF path to {end_link:?} has {found} moving joints, the arm has {expected}"
             ),
             Self::InvalidLink { link, body, .. } => {
-                write!(f, "URDF link {link:?} (part of the {body}) is invalid")
+                write!(f, "URDF link {link:?} (part of {body}) is invalid")
             }
             Self::NoInertiaAboutAxis { joint, link } => write!(
                 f,
