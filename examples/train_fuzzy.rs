@@ -6,27 +6,32 @@
 //! ```
 //!
 //! The initial system is MATLAB genfis1's grid partition over the data's range; one line is
-//! printed per epoch (progress within long epochs goes to standard error) and the best
-//! system is written as `.fis`, its variables named by the CSV's header when it has one.
-//! The data are read line by line and held once, as numbers. Supports 1 to 4 inputs and 2
-//! to 9 membership functions per input.
+//! printed per epoch, and a progress bar with the time left goes to standard error when
+//! it is a terminal. The best system is written as `.fis`, its variables named by the
+//! CSV's header when it has one, through a temporary file beside the target renamed over
+//! it (a symbolic link is written through; a device, FIFO, socket or folder at `--out` is
+//! refused before training). The data are read line by line and held once, as numbers.
+//! Supports 1 to 4 inputs and 2 to 9 membership functions per input; a system whose
+//! training would hold more than `--max-memory` is refused before training.
 
 // By path, so that the tests that include this file as a module find it too.
 #[path = "common/mod.rs"]
 mod common;
 
 use basedamp::fuzzy::anfis::{
-    AnfisOptions, Dataset, EpochObserver, EpochReport, MAX_EPOCHS, Pass, Progress, train,
+    AnfisOptions, Dataset, EpochObserver, EpochReport, MAX_EPOCHS, Pass, Progress, csv_columns,
+    train,
 };
 use basedamp::fuzzy::{FuzzyError, Tsk};
 use basedamp::integrate::Flow;
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs::File;
-use std::io::{BufRead, BufReader, Write};
-use std::path::PathBuf;
+use std::io::{BufReader, Write};
+use std::path::Path;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// `v` as a whole number in `range`.
 fn whole(v: &str, range: std::ops::RangeInclusive<usize>) -> Result<usize, String> {
@@ -54,7 +59,16 @@ fn number(v: &str) -> Result<f64, String> {
     v.parse::<f64>().map_err(|_| "expected a number".into())
 }
 
-/// A path that is not empty (`--out ''` would write `.partial` in the working folder).
+/// A memory limit in MiB: a whole number from 1 to the most MiB a `u64` of bytes counts.
+fn mebibytes(v: &str) -> Result<u64, String> {
+    const MOST: u64 = u64::MAX >> 20;
+    v.parse::<u64>()
+        .ok()
+        .filter(|n| (1..=MOST).contains(n))
+        .ok_or_else(|| format!("expected a whole number of MiB from 1 to {MOST}"))
+}
+
+/// A path that is not empty (`--out ''` names no file).
 fn file(v: &str) -> Result<String, String> {
     if v.is_empty() {
         return Err("an empty path".into());
@@ -67,58 +81,65 @@ fn file(v: &str) -> Result<String, String> {
 /// and writes the best system as .fis.
 #[derive(Parser)]
 #[command(name = "train_fuzzy", allow_negative_numbers = true)]
-struct Args {
+pub struct Args {
     /// Training data: CSV rows x1,...,xI,y, in the variables' own units (a header row
     /// names the variables).
     #[arg(value_name = "DATA.csv")]
-    data: String,
+    pub data: String,
     /// Checking data, the same columns: the best system is the one of least checking error
     /// [default: none: the training error].
     #[arg(long, value_name = "CHECK.csv")]
-    check: Option<String>,
-    /// Where the trained system goes, as .fis (created before training, so that an
-    /// unwritable path is found first).
+    pub check: Option<String>,
+    /// Where the trained system goes, as .fis: replaced whole once training is done (a
+    /// symbolic link is written through); checked before training, and refused if it is a
+    /// folder, device, FIFO or socket.
     #[arg(long, value_name = "FILE.fis", default_value = "trained.fis", value_parser = file)]
-    out: String,
+    pub out: String,
     /// Membership functions per input (count, 2 to 9).
     #[arg(long, value_name = "N", default_value_t = 5, value_parser = mfs)]
-    mfs: usize,
+    pub mfs: usize,
     /// Training epochs (count, 1 to 1000000).
     #[arg(long, value_name = "N", default_value_t = 50, value_parser = epochs)]
-    epochs: usize,
+    pub epochs: usize,
     /// Initial step size of the gradient pass (in the premise parameters' units).
     #[arg(long, value_name = "S", value_parser = number,
         default_value_t = AnfisOptions::default().initial_step)]
-    step: f64,
+    pub step: f64,
     /// Factor on the step after two oscillations of the error (dimensionless, in (0, 1]).
     #[arg(long, value_name = "F", value_parser = number,
         default_value_t = AnfisOptions::default().step_decrease)]
-    decrease: f64,
+    pub decrease: f64,
     /// Factor on the step after four decreases of the error (dimensionless, at least 1).
     #[arg(long, value_name = "F", value_parser = number,
         default_value_t = AnfisOptions::default().step_increase)]
-    increase: f64,
+    pub increase: f64,
     /// Training stops once the training RMSE is at most this (the output's unit).
     #[arg(long, value_name = "E", value_parser = number,
         default_value_t = AnfisOptions::default().error_goal)]
-    goal: f64,
+    pub goal: f64,
+    /// The most memory training may hold (MiB); a larger problem is refused before training.
+    #[arg(long, value_name = "MIB", value_parser = mebibytes,
+        default_value_t = AnfisOptions::default().max_bytes >> 20)]
+    pub max_memory: u64,
 }
 
 impl Args {
-    fn options(&self) -> AnfisOptions {
+    /// The training options the command line gives.
+    pub fn options(&self) -> AnfisOptions {
         AnfisOptions {
             epochs: self.epochs,
             error_goal: self.goal,
             initial_step: self.step,
             step_decrease: self.decrease,
             step_increase: self.increase,
+            max_bytes: self.max_memory << 20,
         }
     }
 }
 
 /// Parse and check the command line (`args` without the program name): the arguments, or
 /// clap's help or refusal (exit 2 naming the option).
-fn parse_args(args: &[String]) -> Result<Args, clap::Error> {
+pub fn parse_args(args: &[String]) -> Result<Args, clap::Error> {
     let program = std::iter::once("train_fuzzy");
     let a = Args::try_parse_from(program.chain(args.iter().map(String::as_str)))?;
     a.options()
@@ -150,101 +171,109 @@ fn load<const I: usize>(path: &str) -> Result<Dataset<I>, String> {
     Dataset::from_reader(BufReader::new(file)).map_err(|e| format!("{path}: {e}"))
 }
 
-/// Epoch lines on standard output, progress within epochs on standard error (at most one
-/// line a second).
+/// Epoch lines on standard output; progress on a bar on standard error (hidden when that
+/// is not a terminal), in rows of all passes of all epochs, with the time left.
 struct Report<'a> {
     out: &'a mut dyn Write,
-    err: &'a mut dyn Write,
-    last: Instant,
+    bar: ProgressBar,
+    /// Rows one epoch goes through: least squares, error (training and checking), gradient.
+    per_epoch: u64,
+    training: u64,
+    /// In the error pass: whether on the checking rows, and the rows done.
+    error: Option<(bool, u64)>,
+}
+
+impl<'a> Report<'a> {
+    fn new(
+        out: &'a mut dyn Write,
+        target: ProgressDrawTarget,
+        epochs: usize,
+        training: usize,
+        checking: usize,
+    ) -> Self {
+        let (training, checking) = (training as u64, checking as u64);
+        let per_epoch = 3 * training + checking;
+        let bar =
+            ProgressBar::with_draw_target(Some(per_epoch.saturating_mul(epochs as u64)), target);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {percent:>3}% {msg}, {eta} left",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        );
+        // Redrawn on a timer, so that a pass that is slow between rows still shows time
+        // passing.
+        bar.enable_steady_tick(Duration::from_millis(250));
+        Self {
+            out,
+            bar,
+            per_epoch,
+            training,
+            error: None,
+        }
+    }
 }
 
 impl EpochObserver for Report<'_> {
     fn observe(&mut self, r: &EpochReport) -> Flow {
-        let _ = match r.checking_rmse {
-            Some(c) => writeln!(self.out, "{} {:.6e} {:.6e}", r.epoch, r.training_rmse, c),
-            None => writeln!(self.out, "{} {:.6e}", r.epoch, r.training_rmse),
-        };
+        // Above the bar, not through it.
+        self.bar.suspend(|| {
+            let _ = match r.checking_rmse {
+                Some(c) => writeln!(self.out, "{} {:.6e} {:.6e}", r.epoch, r.training_rmse, c),
+                None => writeln!(self.out, "{} {:.6e}", r.epoch, r.training_rmse),
+            };
+        });
+        self.bar.set_position(self.per_epoch * r.epoch as u64);
         Flow::Continue
     }
 
     fn progress(&mut self, p: &Progress) {
-        if self.last.elapsed() < Duration::from_secs(1) {
-            return;
-        }
-        self.last = Instant::now();
-        let pass = match p.pass {
-            Pass::LeastSquares => "least squares",
-            Pass::Error => "error",
-            Pass::Gradient => "gradient",
+        let (t, done) = (self.training, p.done as u64);
+        let checking = self.per_epoch - 3 * t;
+        // The error pass runs over the training rows, then over the checking rows: a count
+        // that starts again (or another total) is the checking data's.
+        let on_checking = p.pass == Pass::Error
+            && match self.error {
+                Some((checking, last)) => checking || done <= last || p.total as u64 != t,
+                None => p.total as u64 != t,
+            };
+        self.error = (p.pass == Pass::Error).then_some((on_checking, done));
+        let (before, pass) = match p.pass {
+            Pass::LeastSquares => (0, "least squares"),
+            Pass::Error if on_checking => (2 * t, "checking error"),
+            Pass::Error => (t, "error"),
+            Pass::Gradient => (2 * t + checking, "gradient"),
         };
-        let _ = writeln!(
-            self.err,
-            "epoch {}: {pass} {}% ({} of {} rows)",
-            p.epoch,
-            100 * p.done / p.total.max(1),
-            p.done,
-            p.total
-        );
+        let epoch = p.epoch.saturating_sub(1) as u64;
+        self.bar
+            .set_position(self.per_epoch * epoch + before + done);
+        self.bar.set_message(format!("epoch {} {pass}", p.epoch));
     }
 }
 
-/// Where the result goes: `OUT.partial`, created before training (so that an unwritable
-/// `--out` is found before the work), renamed to `OUT` once written.
-struct Output {
-    path: PathBuf,
-    partial: PathBuf,
-    file: Option<File>,
-}
-
-impl Output {
-    fn create(out: &str) -> Result<Self, String> {
-        let path = PathBuf::from(out);
-        if path.is_dir() {
-            return Err(format!("--out {out}: is a directory"));
-        }
-        let partial = PathBuf::from(format!("{out}.partial"));
-        let file = File::create(&partial).map_err(|e| format!("--out {out}: {e}"))?;
-        Ok(Self {
-            path,
-            partial,
-            file: Some(file),
-        })
-    }
-
-    fn write(mut self, text: &str) -> Result<(), String> {
-        let name = self.path.display().to_string();
-        let mut file = self.file.take().ok_or("written twice")?;
-        file.write_all(text.as_bytes())
-            .and_then(|()| file.sync_all())
-            .and_then(|()| std::fs::rename(&self.partial, &self.path))
-            .map_err(|e| format!("--out {name}: {e}"))
-    }
-}
-
-impl Drop for Output {
+impl Drop for Report<'_> {
     fn drop(&mut self) {
-        // Unwritten (a failure after creating it): no file left behind. After the rename
-        // there is nothing to remove.
-        let _ = std::fs::remove_file(&self.partial);
+        self.bar.finish_and_clear();
     }
 }
 
 fn run<const I: usize, const M: usize>(
     a: &Args,
-    output: Output,
+    bar: ProgressDrawTarget,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), String> {
     let data = load::<I>(&a.data)?;
     let check = a.check.as_deref().map(load::<I>).transpose()?;
     let initial = Tsk::<I, M>::grid(data.ranges()).map_err(|e| format!("{}: {e}", a.data))?;
-    let observer = Report {
-        out,
-        err: &mut *err,
-        last: Instant::now(),
-    };
-    let result = train(&initial, &data, check.as_ref(), &a.options(), observer)
-        .map_err(|e| e.to_string())?;
+    let checking = check.as_ref().map_or(0, Dataset::len);
+    let observer = Report::new(out, bar, a.epochs, data.len(), checking);
+    let result =
+        train(&initial, &data, check.as_ref(), &a.options(), observer).map_err(|e| match e {
+            FuzzyError::MemoryLimit { .. } => format!("{e} (--max-memory, in MiB)"),
+            e => e.to_string(),
+        })?;
     let mut best = result.system;
     let (lo, hi) = data
         .targets()
@@ -263,7 +292,8 @@ fn run<const I: usize, const M: usize>(
         Ok(_) => return Err("the .fis text does not read back equal (a bug)".into()),
         Err(e) => return Err(format!("the .fis text does not read back: {e} (a bug)")),
     }
-    output.write(&text)?;
+    common::write_atomically(Path::new(&a.out), text.as_bytes())
+        .map_err(|e| format!("--out {}: {e}", a.out))?;
     let _ = writeln!(
         err,
         "best epoch {} ({:?}); wrote {}",
@@ -272,32 +302,21 @@ fn run<const I: usize, const M: usize>(
     Ok(())
 }
 
-/// The number of columns of the first numeric row.
+/// The number of columns of the first numeric row, as the reader splits it.
 fn columns(path: &str) -> Result<usize, String> {
     let file = File::open(path).map_err(|e| format!("{path}: {e}"))?;
-    for line in BufReader::new(file).split(b'\n') {
-        let line = line.map_err(|e| format!("{path}: {e}"))?;
-        let text = String::from_utf8_lossy(&line);
-        let fields: Vec<&str> = text
-            .trim_start_matches('\u{feff}')
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|f| !f.is_empty())
-            .collect();
-        if !fields.is_empty() && fields.iter().all(|v| v.parse::<f64>().is_ok()) {
-            return Ok(fields.len());
-        }
-    }
-    Err(format!("{path}: no numeric rows"))
+    csv_columns(BufReader::new(file))
+        .map_err(|e| format!("{path}: {e}"))?
+        .ok_or_else(|| format!("{path}: no numeric rows"))
 }
 
 macro_rules! dispatch {
-    ($a:expr, $o:expr, $out:expr, $err:expr, $inputs:expr; $($i:literal),*) => {
+    ($a:expr, $rest:tt, $inputs:expr; $($i:literal),*) => {
         match $inputs {
             $( $i => match $a.mfs {
-                2 => run::<$i, 2>($a, $o, $out, $err), 3 => run::<$i, 3>($a, $o, $out, $err),
-                4 => run::<$i, 4>($a, $o, $out, $err), 5 => run::<$i, 5>($a, $o, $out, $err),
-                6 => run::<$i, 6>($a, $o, $out, $err), 7 => run::<$i, 7>($a, $o, $out, $err),
-                8 => run::<$i, 8>($a, $o, $out, $err), 9 => run::<$i, 9>($a, $o, $out, $err),
+                2 => run::<$i, 2> $rest, 3 => run::<$i, 3> $rest, 4 => run::<$i, 4> $rest,
+                5 => run::<$i, 5> $rest, 6 => run::<$i, 6> $rest, 7 => run::<$i, 7> $rest,
+                8 => run::<$i, 8> $rest, 9 => run::<$i, 9> $rest,
                 m => Err(format!("--mfs {m}: supported 2 to 9")),
             }, )*
             n => Err(format!("{}: {n} input columns: supported 1 to 4", $a.data)),
@@ -305,24 +324,32 @@ macro_rules! dispatch {
     };
 }
 
-/// The command: `args` without the program name; the exit status (0 success, 1 error,
-/// 2 usage: a refused option, or an `--out` that cannot be written).
+/// The command, without its progress bar: `args` without the program name; the exit
+/// status (0 success, 1 error, 2 usage: a refused option, or an `--out` that cannot be
+/// written).
 pub fn cli(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    command(args, ProgressDrawTarget::hidden(), out, err)
+}
+
+/// [`cli`], the progress bar drawn on `bar` (standard error when run as the program).
+fn command(
+    args: &[String],
+    bar: ProgressDrawTarget,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
     let a = match parse_args(args) {
         Ok(a) => a,
         Err(e) => return common::usage(&e, out, err),
     };
-    // Before any work: the output file is created (and removed again on failure).
-    let output = match Output::create(&a.out) {
-        Ok(o) => o,
-        Err(e) => {
-            let _ = writeln!(err, "train_fuzzy: {e}");
-            return 2;
-        }
-    };
+    // Before any work: a file can be written where --out points (nothing is left there).
+    if let Err(e) = common::check_output_file(Path::new(&a.out)) {
+        let _ = writeln!(err, "train_fuzzy: --out {}: {e}", a.out);
+        return 2;
+    }
     let result = columns(&a.data).and_then(|n| {
         let inputs = n.saturating_sub(1);
-        dispatch!(&a, output, out, err, inputs; 1, 2, 3, 4)
+        dispatch!(&a, (&a, bar, out, err), inputs; 1, 2, 3, 4)
     });
     match result {
         Ok(()) => 0,
@@ -336,5 +363,8 @@ pub fn cli(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> u8 {
 #[allow(dead_code)] // the tests include this file as a module and call `cli`
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    ExitCode::from(cli(&args, &mut std::io::stdout(), &mut std::io::stderr()))
+    let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
+    // Hidden by indicatif when standard error is not a terminal.
+    let bar = ProgressDrawTarget::stderr();
+    ExitCode::from(command(&args, bar, &mut out, &mut err))
 }

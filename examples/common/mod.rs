@@ -10,7 +10,7 @@ use basedamp::sim::{Excitation, LoopOptions, Sensors, SimulationError, Spectrum}
 use clap::error::ErrorKind;
 use clap::{Args, CommandFactory, FromArgMatches, Parser, ValueEnum};
 use nalgebra::SVector;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// An error and its causes, outermost first: `the simulation failed: the controller gave no
 /// command at t = 0 s: the base rate ẋ_b is not measured: …`.
@@ -491,6 +491,155 @@ pub fn at(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> AtPath + '_ 
         path: path.to_path_buf(),
         source,
     }
+}
+
+/// The file that writing `path` replaces: `path`, or the end of its chain of symbolic
+/// links (a relative link read from the link's folder).
+fn link_target(path: &Path) -> std::io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    // Linux's own limit on links followed.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
+}
+
+/// The existing file at `target`, if any; an error if it is not a regular file (a folder,
+/// a device, a FIFO, a socket), which a rename would replace or a write would not reach.
+fn existing_file(target: &Path) -> std::io::Result<Option<std::fs::Metadata>> {
+    let m = match std::fs::metadata(target) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    if m.is_file() {
+        return Ok(Some(m));
+    }
+    let what = if m.is_dir() {
+        "a folder"
+    } else {
+        special_kind(&m.file_type())
+    };
+    Err(std::io::Error::other(format!(
+        "{what}, not a regular file: refused"
+    )))
+}
+
+/// The target's check, saying where a symbolic link led.
+fn check_target(path: &Path, target: &Path) -> std::io::Result<Option<std::fs::Metadata>> {
+    existing_file(target).map_err(|e| {
+        let what = if target == path {
+            format!("is {e}")
+        } else {
+            format!("links to {}, {e}", target.display())
+        };
+        std::io::Error::new(e.kind(), what)
+    })
+}
+
+#[cfg(unix)]
+fn special_kind(t: &std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if t.is_char_device() {
+        "a character device"
+    } else if t.is_block_device() {
+        "a block device"
+    } else if t.is_fifo() {
+        "a FIFO"
+    } else if t.is_socket() {
+        "a socket"
+    } else {
+        "a special file"
+    }
+}
+
+#[cfg(not(unix))]
+fn special_kind(_: &std::fs::FileType) -> &'static str {
+    "a special file"
+}
+
+/// A new, empty temporary file beside `target` (same folder, so that a rename replaces
+/// `target` in one step), and its path.
+fn temporary_beside(target: &Path) -> std::io::Result<(std::fs::File, PathBuf)> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = target
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    loop {
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let path = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+        {
+            Ok(f) => return Ok((f, path)),
+            // Left by another process of the same id, or a race: try the next number.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1 << 20 => {}
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// Check, before any work, that [`write_atomically`] can write `path`: a regular file or
+/// nothing there (through symbolic links), in a folder where a file can be created (a
+/// temporary one is created and removed). Errors say what is there (a folder, a device,
+/// a FIFO, a socket) or why the folder refuses; the caller names `path`.
+pub fn check_output_file(path: &Path) -> std::io::Result<()> {
+    let target = link_target(path)?;
+    check_target(path, &target)?;
+    let (file, temporary) = temporary_beside(&target)?;
+    drop(file);
+    std::fs::remove_file(temporary)
+}
+
+/// Write `bytes` to `path` whole or not at all: to a temporary file beside the target,
+/// flushed and synced to disk, then renamed over it, so that a reader sees the old file or
+/// the new one and a failure (a full disk) leaves the old one. A symbolic link is written
+/// through (the link stays, its target is replaced, keeping its permissions); a folder,
+/// a device, a FIFO or a socket at `path` is refused, never replaced.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let target = link_target(path)?;
+    let old = check_target(path, &target)?;
+    let (mut file, temporary) = temporary_beside(&target)?;
+    let written = file
+        .write_all(bytes)
+        .and_then(|()| file.flush())
+        .and_then(|()| file.sync_all())
+        .and_then(|()| match &old {
+            Some(m) => std::fs::set_permissions(&temporary, m.permissions()),
+            None => Ok(()),
+        })
+        // Again just before the rename: what is there may have changed since the check.
+        .and_then(|()| check_target(path, &target).map(drop))
+        .and_then(|()| std::fs::rename(&temporary, &target));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+        return written;
+    }
+    // The rename itself reaches the disk with the folder's entry (best effort: not every
+    // system opens folders).
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty())
+        && let Ok(d) = std::fs::File::open(dir)
+    {
+        let _ = d.sync_all();
+    }
+    Ok(())
 }
 
 /// Create `dir` and check that a file can be written in it, before any work is done.

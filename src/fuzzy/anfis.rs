@@ -14,6 +14,7 @@ use super::{FuzzyError, Tsk};
 use crate::error::check;
 use crate::integrate::Flow;
 use nalgebra::{DMatrix, DVector};
+use std::borrow::Cow;
 use std::io::BufRead;
 
 /// Input–output training patterns, with the column names of the CSV they came from.
@@ -24,8 +25,10 @@ pub struct Dataset<const I: usize> {
     names: Option<Vec<String>>,
 }
 
-/// Rows (lines) between two calls of [`EpochObserver::progress`].
-pub const PROGRESS_ROWS: usize = 1 << 16;
+/// Rows between two calls of [`EpochObserver::progress`]: often enough that an observer can
+/// report on a timer (a large system takes a long time a row), seldom enough to cost
+/// nothing next to a row's work.
+pub const PROGRESS_ROWS: usize = 1 << 10;
 
 impl<const I: usize> Dataset<I> {
     /// Patterns from inputs and targets of equal length, all finite.
@@ -52,8 +55,10 @@ impl<const I: usize> Dataset<I> {
     }
 
     /// Rows `x₁,…,x_I,y` of comma- (or whitespace-) separated numbers, with an optional
-    /// header line of column names. Errors name the line: ragged rows, non-numbers, NaN or
-    /// infinities, bytes that are not UTF-8.
+    /// header line of column names. Fields may be quoted as RFC 4180 has it (`"x 1","y"`,
+    /// `""` for a quote inside quotes), on one line. Errors name the line: ragged rows,
+    /// empty fields (`1,,3`, the column named), non-numbers, NaN or infinities, bytes that
+    /// are not UTF-8, an unclosed quote.
     pub fn from_csv(text: &str) -> Result<Self, FuzzyError> {
         Self::from_reader(text.as_bytes())
     }
@@ -67,38 +72,19 @@ impl<const I: usize> Dataset<I> {
         let mut names = None;
         let mut buf = Vec::new();
         for row in 1.. {
-            buf.clear();
-            let read = reader
-                .read_until(b'\n', &mut buf)
-                .map_err(|e| FuzzyError::Data {
-                    row,
-                    reason: format!("read error: {e}"),
-                })?;
-            if read == 0 {
+            let Some(t) = next_line(&mut reader, &mut buf, row)? else {
                 break;
-            }
-            let bad = |reason: String| FuzzyError::Data { row, reason };
-            let line = std::str::from_utf8(&buf).map_err(|e| {
-                bad(format!(
-                    "byte {} of the line is not UTF-8",
-                    e.valid_up_to() + 1
-                ))
-            })?;
-            let line = if row == 1 {
-                line.strip_prefix('\u{feff}').unwrap_or(line)
-            } else {
-                line
             };
-            let t = line.trim();
             if t.is_empty() {
                 continue;
             }
+            let bad = |reason: String| FuzzyError::Data { row, reason };
             let mut x = [0.0; I];
             let mut y = 0.0;
             let mut count = 0;
             let mut numeric = true;
-            for field in fields(t) {
-                let Ok(v) = field.parse::<f64>() else {
+            for field in Fields::new(t) {
+                let Ok(v) = field.map_err(|e| e.at(row))?.parse::<f64>() else {
                     numeric = false;
                     break;
                 };
@@ -111,7 +97,9 @@ impl<const I: usize> Dataset<I> {
             }
             if !numeric {
                 if row == 1 {
-                    let header: Vec<String> = fields(t).map(str::to_string).collect();
+                    let header = Fields::new(t)
+                        .map(|f| f.map(|f| f.into_owned()).map_err(|e| e.at(row)))
+                        .collect::<Result<Vec<String>, _>>()?;
                     if header.len() != I + 1 {
                         return Err(bad(format!(
                             "a header of {} names; expected {} ({I} inputs and 1 output)",
@@ -188,10 +176,184 @@ impl<const I: usize> Dataset<I> {
     }
 }
 
-/// A CSV line's fields: separated by commas or whitespace.
-fn fields(line: &str) -> impl Iterator<Item = &str> {
-    line.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|f| !f.is_empty())
+/// The columns of a CSV's first row of numbers (a header line before it is skipped), as
+/// [`Dataset::from_reader`] splits it: what its `I + 1` must be. `None` when no line is
+/// all numbers. Errors as [`Dataset::from_reader`]'s for the lines read (an empty field,
+/// bytes that are not UTF-8, an unclosed quote).
+pub fn csv_columns(mut reader: impl BufRead) -> Result<Option<usize>, FuzzyError> {
+    let mut buf = Vec::new();
+    for row in 1.. {
+        let Some(t) = next_line(&mut reader, &mut buf, row)? else {
+            break;
+        };
+        let mut count = 0;
+        let mut numeric = !t.is_empty();
+        for field in Fields::new(t) {
+            if field.map_err(|e| e.at(row))?.parse::<f64>().is_err() {
+                numeric = false;
+                break;
+            }
+            count += 1;
+        }
+        if numeric {
+            return Ok(Some(count));
+        }
+    }
+    Ok(None)
+}
+
+/// Line `row` of `reader` into `buf`, as text without the byte-order mark (on line 1) and
+/// surrounding whitespace; `None` at the end.
+fn next_line<'b>(
+    reader: &mut impl BufRead,
+    buf: &'b mut Vec<u8>,
+    row: usize,
+) -> Result<Option<&'b str>, FuzzyError> {
+    buf.clear();
+    let read = reader
+        .read_until(b'\n', buf)
+        .map_err(|e| FuzzyError::Data {
+            row,
+            reason: format!("read error: {e}"),
+        })?;
+    if read == 0 {
+        return Ok(None);
+    }
+    let line = std::str::from_utf8(buf).map_err(|e| FuzzyError::Data {
+        row,
+        reason: format!("byte {} of the line is not UTF-8", e.valid_up_to() + 1),
+    })?;
+    let line = if row == 1 {
+        line.strip_prefix('\u{feff}').unwrap_or(line)
+    } else {
+        line
+    };
+    Ok(Some(line.trim()))
+}
+
+/// What is wrong with a field of a CSV line (its 1-based column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FieldError {
+    /// Nothing between two commas, before the first or after the last, or `""`.
+    Empty(usize),
+    /// A quote that is not closed on the line.
+    Unclosed(usize),
+    /// Text right after a closing quote (`"a"b`).
+    AfterQuote(usize),
+}
+
+impl FieldError {
+    fn at(self, row: usize) -> FuzzyError {
+        match self {
+            Self::Empty(column) => FuzzyError::EmptyField { row, column },
+            Self::Unclosed(column) => FuzzyError::Data {
+                row,
+                reason: format!("column {column}: a quote is not closed on the line"),
+            },
+            Self::AfterQuote(column) => FuzzyError::Data {
+                row,
+                reason: format!("column {column}: text after the closing quote"),
+            },
+        }
+    }
+}
+
+/// A CSV line's fields (the line trimmed): separated by a comma (with any whitespace
+/// around it) or by whitespace alone; a field may be quoted (RFC 4180: `""` inside the
+/// quotes is one quote; commas and spaces inside are text). Borrowed from the line unless
+/// it holds an escaped quote, so that rows of numbers are split without allocating.
+struct Fields<'a> {
+    rest: &'a str,
+    column: usize,
+    /// A comma was the last separator: a field must follow.
+    after_comma: bool,
+    done: bool,
+}
+
+impl<'a> Fields<'a> {
+    fn new(line: &'a str) -> Self {
+        Self {
+            rest: line,
+            column: 0,
+            after_comma: false,
+            done: false,
+        }
+    }
+
+    /// The field at the start of `s` (not empty, not starting with a comma or space) and
+    /// what follows it.
+    fn split(&self, s: &'a str) -> Result<(Cow<'a, str>, &'a str), FieldError> {
+        let Some(quoted) = s.strip_prefix('"') else {
+            let end = s
+                .find(|c: char| c == ',' || c.is_whitespace())
+                .unwrap_or(s.len());
+            return Ok((Cow::Borrowed(&s[..end]), &s[end..]));
+        };
+        let mut owned: Option<String> = None;
+        let mut from = 0;
+        loop {
+            let k = from
+                + quoted[from..]
+                    .find('"')
+                    .ok_or(FieldError::Unclosed(self.column))?;
+            if quoted[k + 1..].starts_with('"') {
+                owned
+                    .get_or_insert_with(String::new)
+                    .push_str(&quoted[from..=k]);
+                from = k + 2;
+                continue;
+            }
+            let field = match owned {
+                None => Cow::Borrowed(&quoted[..k]),
+                Some(mut o) => {
+                    o.push_str(&quoted[from..k]);
+                    Cow::Owned(o)
+                }
+            };
+            let rest = &quoted[k + 1..];
+            if rest.starts_with(|c: char| c != ',' && !c.is_whitespace()) {
+                return Err(FieldError::AfterQuote(self.column));
+            }
+            return Ok((field, rest));
+        }
+    }
+}
+
+impl<'a> Iterator for Fields<'a> {
+    type Item = Result<Cow<'a, str>, FieldError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let s = self.rest.trim_start();
+        let empty = s.is_empty() || s.starts_with(',');
+        if empty && !(self.after_comma || s.starts_with(',')) {
+            // The end of the line after a field.
+            self.done = true;
+            return None;
+        }
+        self.column += 1;
+        // An error ends the line.
+        self.done = true;
+        if empty {
+            return Some(Err(FieldError::Empty(self.column)));
+        }
+        let (field, rest) = match self.split(s) {
+            Ok(split) => split,
+            Err(e) => return Some(Err(e)),
+        };
+        if field.is_empty() {
+            return Some(Err(FieldError::Empty(self.column)));
+        }
+        let rest = rest.trim_start();
+        match rest.strip_prefix(',') {
+            Some(r) => (self.rest, self.after_comma) = (r, true),
+            None => (self.rest, self.after_comma) = (rest, false),
+        }
+        self.done = false;
+        Some(Ok(field))
+    }
 }
 
 /// At most 80 characters of `s` (a message quoting a line of unknown length).
@@ -215,7 +377,14 @@ pub struct AnfisOptions {
     pub step_decrease: f64,
     /// Step-size increase rate (MATLAB: 1.1).
     pub step_increase: f64,
+    /// The most memory training may hold, in bytes ([`training_bytes`]; default
+    /// [`DEFAULT_MAX_BYTES`]): a larger problem is refused before anything is allocated,
+    /// rather than aborting the process when an allocation fails.
+    pub max_bytes: u64,
 }
+
+/// The default [`AnfisOptions::max_bytes`]: 2 GiB.
+pub const DEFAULT_MAX_BYTES: u64 = 2 << 30;
 
 /// The most epochs [`AnfisOptions::epochs`] may ask for.
 pub const MAX_EPOCHS: usize = 1_000_000;
@@ -266,6 +435,7 @@ impl Default for AnfisOptions {
             initial_step: 0.01,
             step_decrease: 0.9,
             step_increase: 1.1,
+            max_bytes: DEFAULT_MAX_BYTES,
         }
     }
 }
@@ -312,8 +482,9 @@ pub trait EpochObserver {
     /// Called after every epoch.
     fn observe(&mut self, report: &EpochReport) -> Flow;
 
-    /// Called within an epoch every [`PROGRESS_ROWS`] rows of a pass (never for smaller
-    /// data sets); does nothing unless implemented.
+    /// Called within an epoch every [`PROGRESS_ROWS`] rows of a pass (not for passes over
+    /// fewer rows); does nothing unless implemented. Often: an observer that prints should
+    /// limit itself by time.
     fn progress(&mut self, _progress: &Progress) {}
 }
 
@@ -402,12 +573,15 @@ impl StepRule {
 /// Train `initial` on `data` by hybrid learning.
 ///
 /// Errors: invalid options ([`FuzzyError::InvalidOption`], see
-/// [`AnfisOptions::validate`]), fewer patterns than consequent parameters, or checking data
-/// that is empty.
+/// [`AnfisOptions::validate`]), fewer patterns than consequent parameters, checking data
+/// that is empty, or more memory than [`AnfisOptions::max_bytes`]
+/// ([`FuzzyError::MemoryLimit`], checked before training).
 ///
-/// Memory: the data set, the system, and the least-squares factor of the consequents
-/// (`(p + 1)²` numbers for `p = rules · (I + 1)` parameters) and one block of rows of it;
-/// no copy of the data set's size.
+/// Memory ([`training_bytes`]): beside the data sets, copies of the system and the
+/// consequents' least squares: for `p = rules · (I + 1)` parameters, the regressor
+/// (`rows · p` numbers) of a small data set, or else its triangular factor (`(p + 1)²`
+/// numbers) and one block of rows, with the factorization's working copies; no copy of
+/// the data set's size.
 pub fn train<const I: usize, const M: usize>(
     initial: &Tsk<I, M>,
     data: &Dataset<I>,
@@ -425,6 +599,15 @@ pub fn train<const I: usize, const M: usize>(
     }
     if checking.is_some_and(|c| c.is_empty()) {
         return Err(FuzzyError::EmptyCheckingData);
+    }
+    let needed = training_bytes(initial, data.len());
+    if needed > options.max_bytes {
+        return Err(FuzzyError::MemoryLimit {
+            needed,
+            limit: options.max_bytes,
+            parameters: n_params,
+            rows: data.len(),
+        });
     }
     let o = options;
     let mut sys = initial.clone();
@@ -542,6 +725,48 @@ fn sum_squared_error_with<const I: usize, const M: usize>(
         .sum()
 }
 
+/// The bytes [`train`] holds at its peak to train `initial` on `rows` patterns, beyond the
+/// data sets and `initial` itself: the consequents' least squares, as [`train`] builds it
+/// for `p = rules · (I + 1)` parameters (a data set of up to `max(4096, 2 (p + 1))` rows
+/// as one regressor of `rows · p` numbers, with its QR, `Q`, `Qᵀ` and the rank-deficient
+/// fallback's SVD factors; a larger one block by block, the triangular factor `(p + 1)²`
+/// and a block, with the QR's copy and the final SVD's factors), and the system's
+/// working copies. An estimate from above of what the allocations add up to (the
+/// allocator's own overhead aside); saturates at `u64::MAX`.
+///
+/// ```
+/// use basedamp::fuzzy::Tsk;
+/// use basedamp::fuzzy::anfis::training_bytes;
+/// // 9 rules of 3 parameters on 1000 rows: well under a megabyte.
+/// let sys = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+/// assert!(training_bytes(&sys, 1000) < 1 << 20);
+/// ```
+#[must_use]
+pub fn training_bytes<const I: usize, const M: usize>(initial: &Tsk<I, M>, rows: usize) -> u64 {
+    let p = initial.consequents().len() as u128 * (I as u128 + 1);
+    let n = rows as u128;
+    let numbers = if rows <= dense_rows(p.try_into().unwrap_or(usize::MAX)) {
+        // `A`, its QR (a copy), `Q` and `Qᵀ` while `Qᵀy` is formed, then `R`; or `A`, the
+        // QR and `R` with the SVD's bidiagonal copy and its factors.
+        (4 * n * p + 2 * p * p).max(3 * n * p + 2 * p * p + p * p)
+    } else {
+        let q = p + 1;
+        let block = dense_rows(p.try_into().unwrap_or(usize::MAX)) as u128;
+        // `[R | z]` over a block, its copy for the QR and the new `R`; at the end the
+        // stack, `R`'s copy, and the SVD's copy and two factors.
+        (2 * (q + block) * q + q * q).max((q + block) * q + 4 * q * q)
+    };
+    // The system, the best one so far and its replacement; the regressor row, the
+    // gradient and the step.
+    // A rule, its consequent, its label's `String` and the evaluator's layouts of it.
+    let per_rule = size_of::<super::Rule<I>>() + 2 * size_of::<super::Linear<I>>() + 64;
+    let labels: usize = initial.consequent_labels().iter().map(String::len).sum();
+    let system = initial.rules().len() as u128 * per_rule as u128 + labels as u128;
+    let vectors = (p + 2 * premise_vector(initial).len() as u128) * 8;
+    let bytes = 8 * (numbers + 3 * p) + 3 * system + vectors;
+    bytes.try_into().unwrap_or(u64::MAX)
+}
+
 /// Up to how many rows the consequents' least squares is one QR of the whole regressor
 /// (as it always was for the data sets of the experiments); beyond, it goes block by block.
 fn dense_rows(n_params: usize) -> usize {
@@ -588,6 +813,7 @@ fn fit_consequents<const I: usize, const M: usize>(
             for (j, v) in row.iter().enumerate() {
                 a[(k, j)] = *v;
             }
+            maybe_tick(tick, Pass::LeastSquares, k, total);
         }
         let y = DVector::from_column_slice(&data.targets);
         least_squares(a, &y)?

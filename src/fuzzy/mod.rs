@@ -172,6 +172,13 @@ pub enum FuzzyError {
         /// What is wrong.
         reason: String,
     },
+    /// A field of training data that is empty (`1,,3`, a trailing comma, `""`).
+    EmptyField {
+        /// 1-based row (line) number.
+        row: usize,
+        /// 1-based column.
+        column: usize,
+    },
     /// Inputs and targets of different lengths.
     LengthMismatch {
         /// Input rows.
@@ -191,6 +198,18 @@ pub enum FuzzyError {
     EmptyCheckingData,
     /// Training ended without completing an epoch.
     NoEpoch,
+    /// Training would hold more memory than [`anfis::AnfisOptions::max_bytes`] allows
+    /// (estimated by [`anfis::training_bytes`] before anything is allocated).
+    MemoryLimit {
+        /// Bytes training would hold.
+        needed: u64,
+        /// The limit, `AnfisOptions::max_bytes`.
+        limit: u64,
+        /// Consequent parameters (rules × (inputs + 1)) of the least squares.
+        parameters: usize,
+        /// Training patterns.
+        rows: usize,
+    },
     /// The consequents' least squares could not be solved.
     LeastSquares {
         /// Why (overflow of data too large, an SVD that did not converge).
@@ -203,6 +222,9 @@ impl From<ParameterError> for FuzzyError {
         Self::InvalidOption(e)
     }
 }
+
+/// Bytes in a gibibyte, for messages.
+const GIB: f64 = (1u64 << 30) as f64;
 
 impl fmt::Display for FuzzyError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -294,6 +316,9 @@ impl fmt::Display for FuzzyError {
                 write!(f, "line {line}: expected {expected}, found '{found}'")
             }
             Self::Data { row, reason } => write!(f, "data row {row}: {reason}"),
+            Self::EmptyField { row, column } => {
+                write!(f, "data row {row}, column {column} is empty")
+            }
             Self::LengthMismatch { inputs, targets } => {
                 write!(f, "data: {inputs} input rows but {targets} targets")
             }
@@ -306,6 +331,19 @@ impl fmt::Display for FuzzyError {
             ),
             Self::EmptyCheckingData => write!(f, "data: the checking data is empty"),
             Self::NoEpoch => write!(f, "training ended before its first epoch"),
+            Self::MemoryLimit {
+                needed,
+                limit,
+                parameters,
+                rows,
+            } => write!(
+                f,
+                "training would hold {needed} bytes ({:.1} GiB) for {parameters} consequent \
+                 parameters and {rows} patterns, more than AnfisOptions::max_bytes = {limit} \
+                 ({:.1} GiB): use fewer inputs or membership functions, or raise the limit",
+                *needed as f64 / GIB,
+                *limit as f64 / GIB
+            ),
             Self::LeastSquares { reason } => {
                 write!(f, "the consequents' least squares failed: {reason}")
             }

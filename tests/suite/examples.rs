@@ -25,6 +25,7 @@ const EXAMPLES: &[(&str, &[&str])] = &[
             "--decrease",
             "--increase",
             "--goal",
+            "--max-memory",
         ],
     ),
 ];

@@ -583,7 +583,8 @@ impl basedamp::fuzzy::anfis::EpochObserver for Counting<'_> {
 #[test]
 fn long_epochs_report_progress() {
     use basedamp::fuzzy::anfis::{PROGRESS_ROWS, Pass, rmse};
-    let n = PROGRESS_ROWS + 1000;
+    // More rows than one QR takes (4096).
+    let n = 4 * PROGRESS_ROWS + 1000;
     let x: Vec<[f64; 1]> = (0..n).map(|k| [k as f64 / n as f64 * 4.0 - 2.0]).collect();
     let y: Vec<f64> = x.iter().map(|[v]| v.sin()).collect();
     let data = Dataset::new(x, y).unwrap();
@@ -594,16 +595,410 @@ fn long_epochs_report_progress() {
     };
     let mut seen = Vec::new();
     let t = train(&initial, &data, None, &options, Counting(&mut seen)).unwrap();
-    // Each of the three passes, each epoch, once at PROGRESS_ROWS rows.
-    assert_eq!(seen.len(), 6, "{seen:?}");
+    // Each of the three passes, each epoch, at every multiple of PROGRESS_ROWS rows.
+    assert_eq!(seen.len(), 2 * 3 * 4, "{seen:?}");
     for (k, p) in seen.iter().enumerate() {
-        assert_eq!((p.done, p.total, p.epoch), (PROGRESS_ROWS, n, 1 + k / 3));
+        let done = (1 + k % 4) * PROGRESS_ROWS;
+        assert_eq!((p.done, p.total, p.epoch), (done, n, 1 + k / 12));
     }
     assert_eq!(
-        seen[..3].iter().map(|p| p.pass).collect::<Vec<_>>(),
-        [Pass::LeastSquares, Pass::Error, Pass::Gradient]
+        seen[..12].iter().map(|p| p.pass).collect::<Vec<_>>(),
+        [
+            [Pass::LeastSquares; 4],
+            [Pass::Error; 4],
+            [Pass::Gradient; 4]
+        ]
+        .concat()
     );
     // Fitted block by block (more rows than one QR takes; the blocks against one QR are
     // checked in the library's unit tests): three bells follow the sine, whose rms is 0.75.
     assert!(rmse(&t.system, &data) < 0.05, "{}", rmse(&t.system, &data));
+}
+
+/// Issue 24 row 3: progress comes every `PROGRESS_ROWS` rows of every pass, however small
+/// the data set (it came every 65 536 rows: nothing for minutes on a large system).
+#[test]
+fn progress_comes_within_the_first_thousand_rows_of_each_pass() {
+    use basedamp::fuzzy::anfis::{PROGRESS_ROWS, Pass};
+    const { assert!(PROGRESS_ROWS <= 1024) };
+    let n = 3000;
+    let x: Vec<[f64; 2]> = (0..n)
+        .map(|k| [(k % 37) as f64 / 18.0 - 1.0, (k % 23) as f64 / 11.0 - 1.0])
+        .collect();
+    let y: Vec<f64> = x.iter().map(|[a, b]| a.sin() + b).collect();
+    let data = Dataset::new(x, y).unwrap();
+    let check = Dataset::new(
+        data.inputs()[..1500].to_vec(),
+        data.targets()[..1500].to_vec(),
+    )
+    .unwrap();
+    let initial = Tsk::<2, 3>::grid(data.ranges()).unwrap();
+    let mut seen = Vec::new();
+    let options = AnfisOptions {
+        epochs: 1,
+        ..Default::default()
+    };
+    train(&initial, &data, Some(&check), &options, Counting(&mut seen)).unwrap();
+    let passes: Vec<(Pass, usize, usize)> =
+        seen.iter().map(|p| (p.pass, p.done, p.total)).collect();
+    let every = |pass, total: usize| {
+        (1..=total / PROGRESS_ROWS).map(move |k| (pass, k * PROGRESS_ROWS, total))
+    };
+    let want: Vec<_> = every(Pass::LeastSquares, n)
+        .chain(every(Pass::Error, n))
+        .chain(every(Pass::Error, 1500))
+        .chain(every(Pass::Gradient, n))
+        .collect();
+    assert_eq!(passes, want);
+}
+
+/// Issue 24 row 2: the memory training would hold is estimated before anything is
+/// allocated, and a problem over `AnfisOptions::max_bytes` is refused with the numbers;
+/// the estimate bounds what training really allocates.
+#[test]
+fn training_that_would_not_fit_in_memory_is_refused_before_it_allocates() {
+    use crate::common::counting::peak_bytes_in;
+    use basedamp::fuzzy::anfis::{DEFAULT_MAX_BYTES, training_bytes};
+    // 4 inputs × 9 functions: 6561 rules, 32 805 parameters; 40 000 rows, whose regressor
+    // alone is the 10 497 600 000 bytes whose allocation aborted the process.
+    let rows = 40_000;
+    let x: Vec<[f64; 4]> = (0..rows)
+        .map(|k| std::array::from_fn(|i| ((k * (i + 3)) % 101) as f64 / 50.0 - 1.0))
+        .collect();
+    let y = x.iter().map(|v| v.iter().sum()).collect();
+    let data = Dataset::new(x, y).unwrap();
+    let big = Tsk::<4, 9>::grid(data.ranges()).unwrap();
+    let needed = training_bytes(&big, rows);
+    assert!(needed >= 10_497_600_000, "{needed}");
+    let mut result = None;
+    let peak = peak_bytes_in(|| {
+        result = Some(train(
+            &big,
+            &data,
+            None,
+            &AnfisOptions::default(),
+            |_: &_| Flow::Continue,
+        ));
+    });
+    let e = result.unwrap().unwrap_err();
+    assert_eq!(
+        e,
+        FuzzyError::MemoryLimit {
+            needed,
+            limit: DEFAULT_MAX_BYTES,
+            parameters: 32_805,
+            rows
+        }
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains(&needed.to_string())
+            && text.contains("max_bytes = 2147483648")
+            && text.contains("32805 consequent parameters"),
+        "{text}"
+    );
+    assert!(peak < 1 << 20, "allocated {peak} bytes before refusing");
+
+    // A small problem under a limit of exactly its estimate trains, and holds no more than
+    // the estimate; one byte less is refused. One QR (1000 rows) and block by block (9000).
+    for rows in [1000, 9000] {
+        let x: Vec<[f64; 2]> = (0..rows)
+            .map(|k| [(k % 37) as f64 / 18.0 - 1.0, (k % 23) as f64 / 11.0 - 1.0])
+            .collect();
+        let y = x.iter().map(|[a, b]| (a * b).tanh()).collect();
+        let data = Dataset::new(x, y).unwrap();
+        let initial = Tsk::<2, 5>::grid(data.ranges()).unwrap();
+        let needed = training_bytes(&initial, rows);
+        let at = |max_bytes| AnfisOptions {
+            epochs: 2,
+            max_bytes,
+            ..Default::default()
+        };
+        let mut result = None;
+        let peak = peak_bytes_in(|| {
+            result = Some(train(&initial, &data, None, &at(needed), |_: &_| {
+                Flow::Continue
+            }));
+        });
+        result.unwrap().unwrap();
+        assert!(
+            peak as u64 <= needed,
+            "{rows} rows: held {peak}, estimated {needed}"
+        );
+        assert!(matches!(
+            train(&initial, &data, None, &at(needed - 1), |_: &_| {
+                Flow::Continue
+            }),
+            Err(FuzzyError::MemoryLimit { .. })
+        ));
+    }
+}
+
+#[test]
+fn train_fuzzy_refuses_a_system_too_large_for_memory_before_training() {
+    let dir = scratch("memory");
+    let data = dir.join("four.csv");
+    let mut s = String::new();
+    for k in 0..40_000usize {
+        let x: [f64; 4] = std::array::from_fn(|i| ((k * (i + 3)) % 101) as f64 / 50.0 - 1.0);
+        s += &format!(
+            "{},{},{},{},{}\n",
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            x.iter().sum::<f64>()
+        );
+    }
+    std::fs::write(&data, s).unwrap();
+    let out = dir.join("never.fis");
+    let (code, stdout, stderr) = train_fuzzy(&[
+        data.to_str().unwrap(),
+        "--mfs",
+        "9",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stdout.is_empty(), "trained: {stdout}");
+    assert!(
+        stderr.contains("training would hold") && stderr.contains("--max-memory"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    // The limit is the user's to raise, and refused when it is not a number of MiB.
+    let (code, _, stderr) = train_fuzzy(&[data.to_str().unwrap(), "--max-memory", "0"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("'--max-memory <MIB>'"), "{stderr}");
+}
+
+/// Issue 24 row 1: `--out` is written through a temporary file renamed over a regular
+/// file only; a link is written through, anything else is refused before training.
+#[cfg(unix)]
+#[test]
+fn train_fuzzy_writes_through_links_and_refuses_special_files() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("special");
+    let data = dir.join("data.csv");
+    write_csv(&data, 300);
+    let d = data.to_str().unwrap().to_string();
+    let run = move |out: &Path| {
+        let out = out.to_str().unwrap().to_string();
+        let d = d.clone();
+        // On a thread: a FIFO opened for writing would block until a reader comes.
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = send.send(train_fuzzy(&[
+                &d, "--epochs", "2", "--mfs", "2", "--out", &out,
+            ]));
+        });
+        receive
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .expect("train_fuzzy blocked")
+    };
+    let leftovers = |dir: &Path| {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .count()
+    };
+
+    // A link (relative) to a file: the link stays, the file gets the system.
+    let target = dir.join("real.fis");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.fis");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink("real.fis", &link).unwrap();
+    let (code, stdout, stderr) = run(&link);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stdout.lines().count(), 2);
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    let text = std::fs::read_to_string(&target).unwrap();
+    assert!(Tsk::<2, 2>::from_fis(&text).is_ok(), "{text}");
+    // A dangling link: its target is created.
+    let dangling = dir.join("dangling.fis");
+    let _ = std::fs::remove_file(&dangling);
+    let _ = std::fs::remove_file(dir.join("new.fis"));
+    std::os::unix::fs::symlink(dir.join("new.fis"), &dangling).unwrap();
+    assert_eq!(run(&dangling).0, 0);
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(dir.join("new.fis").is_file());
+
+    // A FIFO: refused, without blocking, and still a FIFO (it was replaced by a file).
+    let fifo = dir.join("pipe.fis");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if made.is_ok_and(|s| s.success()) {
+        let (code, stdout, stderr) = run(&fifo);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stdout.is_empty(), "trained: {stdout}");
+        assert!(
+            stderr.contains(&format!("--out {}: is a FIFO", fifo.display())),
+            "{stderr}"
+        );
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+        // Through a link, the message says where it led.
+        let to_fifo = dir.join("to_pipe.fis");
+        let _ = std::fs::remove_file(&to_fifo);
+        std::os::unix::fs::symlink(&fifo, &to_fifo).unwrap();
+        let (code, _, stderr) = run(&to_fifo);
+        assert_eq!(code, 2);
+        assert!(
+            stderr.contains("links to") && stderr.contains("a FIFO"),
+            "{stderr}"
+        );
+    }
+
+    // A device (today it was replaced by a regular file, as root): refused, left alone.
+    let full = Path::new("/dev/full");
+    let is_device =
+        |p: &Path| std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_char_device());
+    if is_device(full) {
+        let (code, stdout, stderr) = run(full);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stdout.is_empty());
+        assert!(
+            stderr.contains("/dev/full: is a character device"),
+            "{stderr}"
+        );
+        assert!(is_device(full), "/dev/full is no longer a device");
+    }
+
+    // A folder: refused.
+    let (code, _, stderr) = run(&dir);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("is a folder"), "{stderr}");
+    assert_eq!(leftovers(&dir), 0);
+}
+
+/// The shared writer: whole or nothing, permissions kept, nothing left beside it.
+#[cfg(unix)]
+#[test]
+fn write_atomically_replaces_regular_files_only() {
+    use crate::cli::{check_output_file, write_atomically};
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("atomic");
+    let file = dir.join("a.txt");
+    std::fs::write(&file, "old").unwrap();
+    std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o600)).unwrap();
+    check_output_file(&file).unwrap();
+    write_atomically(&file, b"new").unwrap();
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "new");
+    let mode = std::fs::metadata(&file).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    // A chain of two links.
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    for l in [&one, &two] {
+        let _ = std::fs::remove_file(l);
+    }
+    std::os::unix::fs::symlink("a.txt", &one).unwrap();
+    std::os::unix::fs::symlink("one", &two).unwrap();
+    write_atomically(&two, b"through").unwrap();
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "through");
+    assert!(
+        std::fs::symlink_metadata(&one)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    // A folder, a missing folder.
+    assert!(write_atomically(&dir, b"x").is_err());
+    assert!(check_output_file(&dir.join("no").join("x")).is_err());
+    assert!(write_atomically(&dir.join("no").join("x"), b"x").is_err());
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+}
+
+/// Issue 24 row 16: RFC 4180 quotes are taken off (they were kept in the `.fis` names), and
+/// an empty field is named by row and column (it was "2 columns").
+#[test]
+fn csv_quotes_and_empty_fields() {
+    use basedamp::fuzzy::anfis::csv_columns;
+    let d = Dataset::<2>::from_csv("\"x1\",\"x2\",\"y\"\n1,2,3\n\"4\",5,\"6\"\n").unwrap();
+    assert_eq!(d.names().unwrap(), ["x1", "x2", "y"]);
+    assert_eq!(d.inputs(), [[1.0, 2.0], [4.0, 5.0]]);
+    assert_eq!(d.targets(), [3.0, 6.0]);
+    // Commas, spaces and doubled quotes inside quotes; whitespace around separators.
+    let d =
+        Dataset::<2>::from_csv("\"a, b\" , \"say \"\"hi\"\"\",\" y \"\n1 , 2 ,3\n4 5 6\n").unwrap();
+    assert_eq!(d.names().unwrap(), ["a, b", "say \"hi\"", " y "]);
+    assert_eq!(d.len(), 2);
+    for (text, row, column) in [
+        ("1,,3\n", 1, 2),
+        ("x,y,z\n1,2,3\n1,,3\n", 3, 2),
+        (",1,2\n", 1, 1),
+        ("1,2,3,\n", 1, 4),
+        ("1,2,\"\"\n", 1, 3),
+        ("a,,y\n", 1, 2),
+    ] {
+        let e = Dataset::<2>::from_csv(text).unwrap_err();
+        assert_eq!(e, FuzzyError::EmptyField { row, column }, "{text:?}");
+        assert!(
+            e.to_string()
+                .contains(&format!("row {row}, column {column} is empty")),
+            "{e}"
+        );
+    }
+    for (text, what) in [
+        ("\"x1,x2,y\n", "not closed"),
+        ("\"x1\"a,x2,y\n", "after the closing quote"),
+    ] {
+        match Dataset::<2>::from_csv(text) {
+            Err(FuzzyError::Data { row: 1, reason }) => assert!(reason.contains(what), "{reason}"),
+            other => panic!("{text:?}: {other:?}"),
+        }
+    }
+    assert_eq!(csv_columns(&b"\"a\",\"b\"\n\"1\",\"2\"\n"[..]), Ok(Some(2)));
+    assert_eq!(csv_columns(&b"a,b\n"[..]), Ok(None));
+    assert_eq!(
+        csv_columns(&b"a,b\n1,,2\n"[..]),
+        Err(FuzzyError::EmptyField { row: 2, column: 2 })
+    );
+
+    // Through train_fuzzy: the names in the .fis have no quotes; the empty field is named.
+    let dir = scratch("quotes");
+    let data = dir.join("quoted.csv");
+    let mut s = String::from("\"angle\",\"rate\",\"torque\"\n");
+    for k in 0..200 {
+        let (a, b) = ((k % 17) as f64 / 8.0 - 1.0, (k % 13) as f64 / 6.0 - 1.0);
+        s += &format!("{a},{b},{}\n", a + b);
+    }
+    std::fs::write(&data, &s).unwrap();
+    let out = dir.join("quoted.fis");
+    let (code, _, stderr) = train_fuzzy(&[
+        data.to_str().unwrap(),
+        "--epochs",
+        "1",
+        "--mfs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let sys = Tsk::<2, 2>::from_fis(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let names: Vec<&str> = sys.inputs().iter().map(|i| i.name.as_str()).collect();
+    assert_eq!((names, sys.output().0), (vec!["angle", "rate"], "torque"));
+    std::fs::write(&data, s.replacen("\n-1,", "\n,", 1)).unwrap();
+    let (code, _, stderr) = train_fuzzy(&[data.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("row 2, column 1 is empty"), "{stderr}");
 }
