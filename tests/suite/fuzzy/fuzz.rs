@@ -1,7 +1,9 @@
 //! A fuzz campaign that stays: the `.fis` reader and the CSV reader of `train_fuzzy`
 //! (`Dataset::from_csv`) on random and mutated input never panic, and what they accept is
 //! usable: a system that evaluates to finite values and writes a file that reads back
-//! equal, a data set of finite rows.
+//! equal, a data set of finite rows; and the examples' command lines (`train_fuzzy`,
+//! `fis_eval`, the experiments') on random option lists never panic and never run on a
+//! refused value.
 
 use basedamp::fuzzy::anfis::Dataset;
 use basedamp::fuzzy::{DynTsk, FuzzyError, Tsk, fis};
@@ -121,7 +123,7 @@ proptest! {
     }
 
     #[test]
-    fn csv_reader_on_random_text(text in "[0-9eE.,+\\- \\n\\tNnaIif\u{feff}x]{0,200}") {
+    fn csv_reader_on_random_text(text in "[0-9eE.,+\\- \\n\\tNnaIif\u{feff}x\"]{0,200}") {
         if let Ok(d) = Dataset::<2>::from_csv(&text) {
             prop_assert!(d.inputs().iter().flatten().chain(d.targets()).all(|v| v.is_finite()));
             prop_assert_eq!(d.inputs().len(), d.targets().len());
@@ -134,7 +136,7 @@ proptest! {
         rows in proptest::collection::vec((-1e3f64..1e3, -1e3f64..1e3, -1e3f64..1e3), 1..20),
         pos in 0usize..400,
         len in 0usize..4,
-        insert in "[0-9eE.,+\\- \\nNaIinf]{0,5}",
+        insert in "[0-9eE.,+\\- \\nNaIinf\"]{0,5}",
     ) {
         let mut text = String::from("a,b,y\n");
         for (a, b, y) in &rows {
@@ -148,6 +150,186 @@ proptest! {
                 d.inputs().iter().flatten().chain(d.targets()).all(|v| v.is_finite())
             ),
             Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
+}
+
+/// The examples' command lines: random option lists never panic; each is either accepted,
+/// with every value within what the command takes, or refused by clap with status 0
+/// (`--help`) or 2, before any work.
+mod command_lines {
+    use crate::{cli, fis_eval, train_fuzzy};
+    use proptest::prelude::*;
+
+    /// Values that options take, or are refused: numbers in and out of range, words,
+    /// things that look like options.
+    const VALUES: &[&str] = &[
+        "0",
+        "1",
+        "2",
+        "3",
+        "5",
+        "9",
+        "10",
+        "-1",
+        "0.5",
+        "-0.5",
+        "1.5",
+        "1e30",
+        "1e-300",
+        "99999999999999999999",
+        "17592186044415",
+        "17592186044416",
+        "NaN",
+        "inf",
+        "-inf",
+        "",
+        " ",
+        "x",
+        "1,2",
+        "0.1,2",
+        "-1,3",
+        "1,",
+        ",",
+        "--",
+        "-",
+        "damping",
+        "pole",
+        "off",
+        "composite",
+        "addon",
+        "measured",
+        "difference",
+        "kalman",
+        "-h",
+    ];
+
+    /// `flags` and `VALUES` mixed with arbitrary short strings.
+    fn tokens(flags: &'static [&'static str]) -> impl Strategy<Value = Vec<String>> {
+        let token = prop_oneof![
+            4 => proptest::sample::select(flags).prop_map(str::to_string),
+            4 => proptest::sample::select(VALUES).prop_map(str::to_string),
+            1 => "\\PC{0,6}",
+            1 => (proptest::sample::select(flags), proptest::sample::select(VALUES))
+                .prop_map(|(f, v)| format!("{f}={v}")),
+        ];
+        proptest::collection::vec(token, 0..8)
+    }
+
+    const TRAIN_FLAGS: &[&str] = &[
+        "--check",
+        "--out",
+        "--mfs",
+        "--epochs",
+        "--step",
+        "--decrease",
+        "--increase",
+        "--goal",
+        "--max-memory",
+        "--help",
+        "-h",
+        "--version",
+        "--bogus",
+        "data.csv",
+    ];
+
+    const EXPERIMENT_FLAGS: &[&str] = &[
+        "--sample-rate",
+        "--plant-step",
+        "--stabilizer",
+        "--zeta",
+        "--omega",
+        "--slow-omega",
+        "--paper-rate",
+        "--structure",
+        "--mismatch",
+        "--rate",
+        "--rate-cutoff",
+        "--process-noise",
+        "--encoder",
+        "--encoder-noise",
+        "--noise",
+        "--base-bias",
+        "--seed",
+        "--torque-limit",
+        "--rate-limit",
+        "--lag",
+        "--delay",
+        "--friction",
+        "--rocking",
+        "--sine",
+        "--sea",
+        "--testbed",
+        "--out",
+        "--help",
+        "--bogus",
+    ];
+
+    /// A refusal's status and where it went: help on stdout (0), an error on stderr (2).
+    fn refused(e: &clap::Error) -> Result<(), TestCaseError> {
+        let code = e.exit_code();
+        prop_assert!(code == 0 || code == 2, "status {code}: {e}");
+        prop_assert_eq!(code == 2, e.use_stderr());
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(1000))]
+
+        #[test]
+        fn train_fuzzy_options(args in tokens(TRAIN_FLAGS)) {
+            match train_fuzzy::parse_args(&args) {
+                Ok(a) => {
+                    prop_assert!(a.options().validate().is_ok(), "{args:?}");
+                    prop_assert!((2..=9).contains(&a.mfs) && !a.out.is_empty(), "{args:?}");
+                    // The limit in bytes is the MiB given, not wrapped around.
+                    prop_assert_eq!(a.options().max_bytes >> 20, a.max_memory, "{:?}", args);
+                    prop_assert!(a.max_memory >= 1, "{args:?}");
+                }
+                Err(e) => {
+                    refused(&e)?;
+                    // The command stops there: nothing trained, nothing written.
+                    let (mut out, mut err) = (Vec::new(), Vec::new());
+                    let code = train_fuzzy::cli(&args, &mut out, &mut err);
+                    prop_assert_eq!(i32::from(code), e.exit_code());
+                    let out = String::from_utf8_lossy(&out);
+                    prop_assert!(code == 0 || out.is_empty(), "{args:?}: {out}");
+                    prop_assert!(!String::from_utf8_lossy(&err).contains("best epoch"));
+                }
+            }
+        }
+
+        #[test]
+        fn fis_eval_options(
+            file in proptest::sample::select(&["two_by_two.fis", "missing.fis", "--help"][..]),
+            args in tokens(&["--help", "-h", "--bogus", "--", "0.5", "-3", "1e6"]),
+        ) {
+            let path = format!("{}/tests/fixtures/{file}", env!("CARGO_MANIFEST_DIR"));
+            let file = if file.starts_with("--") { file.to_string() } else { path };
+            let all: Vec<String> = std::iter::once(file).chain(args.iter().cloned()).collect();
+            let (mut out, mut err) = (Vec::new(), Vec::new());
+            let code = fis_eval::cli(&all, &mut &b""[..], &mut out, &mut err);
+            let (out, err) = (String::from_utf8_lossy(&out), String::from_utf8_lossy(&err));
+            prop_assert!(code <= 2, "{all:?}: {code}");
+            if code == 2 {
+                // A refusal: nothing evaluated.
+                prop_assert!(out.is_empty() && err.contains("error:"), "{all:?}: {out} {err}");
+            }
+            if code == 0 && !out.contains("Usage") {
+                // Evaluated: finite numbers (none for no rows on standard input).
+                for line in out.lines() {
+                    let y: Result<f64, _> = line.parse();
+                    prop_assert!(y.is_ok_and(f64::is_finite), "{all:?}: {out}");
+                }
+            }
+        }
+
+        #[test]
+        fn step_experiment_options(args in tokens(EXPERIMENT_FLAGS)) {
+            match cli::parse_args("step", "Step-pulse experiment", args.clone()) {
+                Ok(c) => prop_assert!(c.experiment.validate().is_ok(), "{args:?}"),
+                Err(e) => refused(&e)?,
+            }
         }
     }
 }
