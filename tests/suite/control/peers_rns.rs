@@ -408,7 +408,7 @@ mod rns {
             let l2 = options.dls.damping_squared(&jjt);
             let inv = (jjt + Matrix2::identity() * l2).try_inverse().unwrap();
             let p = Matrix3::identity() - js.transpose() * inv * js;
-            (out.u_f, p * delta)
+            (out.diagnostics.u_null, p * delta)
         };
         // ω ≠ 2, so that ω² and 2ω differ.
         let (u3, pd) = command(3.0);
