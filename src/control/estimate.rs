@@ -30,6 +30,11 @@ pub trait BaseEstimator<const N: usize, const P: usize> {
 
     /// Forget the past (before a new run).
     fn reset(&mut self);
+
+    /// The sample time (s) the estimator was designed for, if any (a discrete filter's).
+    fn designed_sample_time(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The base rate as the measured displacement's difference quotient, low-pass filtered
@@ -133,6 +138,13 @@ where
         Ok(out)
     }
 
+    /// The estimator's design rate, else the controller's.
+    fn designed_sample_time(&self) -> Option<f64> {
+        self.estimator
+            .designed_sample_time()
+            .or(self.controller.designed_sample_time())
+    }
+
     fn reset(&mut self) {
         self.controller.reset();
         self.estimator.reset();
@@ -219,6 +231,8 @@ pub struct SteadyStateKalman<M, const N: usize, const P: usize> {
     gain: [SMatrix<f64, P, P>; 2],
     /// The posterior estimate and the measured joint state of the last sample.
     last: Option<(SVector<f64, P>, SVector<f64, P>, Measurement<N, P>)>,
+    /// The sample time of the discretization (s).
+    sample_time: f64,
 }
 
 impl<M, const N: usize, const P: usize> SteadyStateKalman<M, N, P>
@@ -279,6 +293,7 @@ where
             gamma: [block(&gamma, 0, 0), block(&gamma, P, 0)],
             gain: [block(&l, 0, 0), block(&l, P, 0)],
             last: None,
+            sample_time: t,
         })
     }
 
@@ -342,6 +357,10 @@ where
         let v = v_prior + self.gain[1] * innovation;
         self.last = Some((x, v, *m));
         Ok((x, v))
+    }
+
+    fn designed_sample_time(&self) -> Option<f64> {
+        Some(self.sample_time)
     }
 
     fn reset(&mut self) {

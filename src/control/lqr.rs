@@ -261,6 +261,11 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
 {
     type Diagnostics = ControlOutput<N, P>;
 
+    /// The discrete design's sample time (`None` for the continuous one).
+    fn designed_sample_time(&self) -> Option<f64> {
+        self.sample_time
+    }
+
     fn control(
         &mut self,
         _t: f64,

@@ -149,6 +149,13 @@ pub trait Controller<const N: usize, const P: usize> {
 
     /// Forget what earlier samples taught (the default holds no state).
     fn reset(&mut self) {}
+
+    /// The sample time (s) the controller (or its estimator) was designed for, if it was
+    /// designed for one: the loop refuses to run it at another rate. `None` (the default)
+    /// for laws that work at any rate.
+    fn designed_sample_time(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &mut C {
@@ -165,6 +172,10 @@ impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N,
 
     fn reset(&mut self) {
         (**self).reset()
+    }
+
+    fn designed_sample_time(&self) -> Option<f64> {
+        (**self).designed_sample_time()
     }
 }
 
@@ -216,6 +227,10 @@ where
 
     fn reset(&mut self) {
         self.0.reset()
+    }
+
+    fn designed_sample_time(&self) -> Option<f64> {
+        self.0.designed_sample_time()
     }
 }
 

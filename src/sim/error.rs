@@ -3,6 +3,7 @@
 use crate::control::ControlError;
 use crate::error::ParameterError;
 use crate::integrate::IntegrationError;
+use crate::model::DynamicsError;
 use std::fmt;
 
 /// A simulation that could not go on, or not start.
@@ -31,6 +32,16 @@ pub enum SimulationError {
     },
     /// An option of the loop is invalid.
     Parameter(ParameterError),
+    /// A component of the initial state is not finite.
+    InitialState(DynamicsError),
+    /// The controller (or its estimator) was designed for another sample rate than the
+    /// loop's.
+    SampleRateMismatch {
+        /// The rate it was designed for (Hz).
+        designed: f64,
+        /// The loop's rate (Hz).
+        sample_rate: f64,
+    },
     /// The controller could not give a command.
     Control {
         /// The sample time (s).
@@ -59,6 +70,14 @@ impl fmt::Display for SimulationError {
                 limit / 1e9
             ),
             Self::Parameter(e) => write!(f, "{e}"),
+            Self::InitialState(_) => write!(f, "the initial state is invalid"),
+            Self::SampleRateMismatch {
+                designed,
+                sample_rate,
+            } => write!(
+                f,
+                "the controller was designed for {designed} Hz but the loop samples at {sample_rate} Hz (LoopOptions::sample_rate)"
+            ),
             Self::Control { time, .. } => {
                 write!(f, "the controller gave no command at t = {time} s")
             }
@@ -71,6 +90,8 @@ impl std::error::Error for SimulationError {
         match self {
             Self::Integration(e) => e.source(),
             Self::Parameter(e) => e.source(),
+            Self::InitialState(e) => Some(e),
+            Self::SampleRateMismatch { .. } => None,
             Self::TooManySamples { .. } | Self::RecordTooLarge { .. } => None,
             Self::Control { error, .. } => Some(error),
         }

@@ -158,8 +158,10 @@ where
 /// keep it, stream it, or stop the run: see [`crate::sim::observe`]). The controller is
 /// reset first.
 ///
-/// Errors: a [`SimulationError::Parameter`] naming an invalid option, before anything
-/// runs; the observer's refusal before the run; [`IntegrationError::TooManySteps`] for a
+/// Errors: a [`SimulationError::Parameter`] naming an invalid option, an
+/// [`SimulationError::InitialState`] naming a non-finite component of `x0`, a
+/// [`SimulationError::SampleRateMismatch`] for a controller designed at another rate, all
+/// before anything runs; the observer's refusal before the run; [`IntegrationError::TooManySteps`] for a
 /// run too long for its steps; [`SimulationError::Control`] when the controller gives no
 /// command; [`IntegrationError::Diverged`] naming the time and state when the state stops
 /// being finite (both of these inside [`SimulationError::Integration`]). Allocates the
@@ -187,6 +189,11 @@ where
         )
     };
     testbed.validate()?;
+    x0.check().map_err(SimulationError::InitialState)?;
+    check_rate(
+        controller.designed_sample_time(),
+        testbed.timing.sample_rate,
+    )?;
     let parts = Loop {
         plant,
         controller,
@@ -198,6 +205,20 @@ where
     match &testbed.excitation {
         Excitation::None => run(parts, stepper, x0, observer, |_t| SVector::zeros()),
         excitation => run(parts, stepper, x0, observer, |t| excitation.force(t)),
+    }
+}
+
+/// A controller designed for a sample time runs only at its rate (to a part in 10⁹: the
+/// rates are typed as numbers, and `1/T` need not round back exactly).
+fn check_rate(designed: Option<f64>, sample_rate: f64) -> Result<(), SimulationError> {
+    match designed {
+        Some(t) if ((1.0 / t) - sample_rate).abs() > 1e-9 * sample_rate => {
+            Err(SimulationError::SampleRateMismatch {
+                designed: 1.0 / t,
+                sample_rate,
+            })
+        }
+        _ => Ok(()),
     }
 }
 
@@ -233,9 +254,6 @@ where
     } = parts;
     let (n_samples, substeps, h) = testbed.timing.plan()?;
     let period = 1.0 / testbed.timing.sample_rate;
-    if !x0.is_finite() {
-        return Err(diverged(0.0, &x0, &x0));
-    }
     observer.start(n_samples + 1)?;
     let mut actuators = ActuatorState::new(&testbed.actuators, h);
     let dynamic = actuators.dynamic();

@@ -696,3 +696,99 @@ fn the_accelerometer_reads_the_acceleration_under_the_torque_applied() {
         }
     }
 }
+
+/// Issue 24, row 10: a NaN in the initial state is refused before the run, naming the
+/// component (it used to be reported as a divergence at t = 0).
+#[test]
+fn a_non_finite_initial_state_is_refused_naming_its_component() {
+    use basedamp::model::DynamicsError;
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let mut ctrl = Open(|_t: f64| -> Vector2<f64> { panic!("the run must not start") });
+    let mut start = x0();
+    start.q[1] = f64::NAN;
+    let r = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut ctrl,
+        &hold(),
+        start,
+        &Testbed::ideal(timing(0.1)),
+    );
+    match r {
+        Err(SimulationError::InitialState(DynamicsError::NotFinite { what, index, .. })) => {
+            assert_eq!((what, index), ("joint angle q", 1));
+        }
+        other => panic!("{other:?}"),
+    }
+    start = x0();
+    start.xbd[0] = f64::INFINITY;
+    let r = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut ctrl,
+        &hold(),
+        start,
+        &Testbed::ideal(timing(0.1)),
+    );
+    assert!(
+        matches!(
+            r,
+            Err(SimulationError::InitialState(DynamicsError::NotFinite {
+                what: "base rate ẋ_b",
+                index: 0,
+                ..
+            }))
+        ),
+        "{r:?}"
+    );
+}
+
+/// Issue 24, row 9: a Kalman filter (or a discrete LQR) designed at 1 kHz does not run in
+/// a 100 Hz loop: an error naming both rates, before the run; at its own rate it runs.
+#[test]
+fn a_controller_designed_for_another_sample_rate_is_refused() {
+    use basedamp::control::{
+        Estimated, FullStateLqr, FullStateWeights, KalmanOptions, SteadyStateKalman,
+    };
+    let paper = SeedPaper::default();
+    let plant = paper.closed_form().unwrap();
+    let options = KalmanOptions {
+        sample_time: 1e-3,
+        measurement_noise: 1e-4,
+        process_noise: 0.5,
+    };
+    let kalman = SteadyStateKalman::new(&plant, &SeedPaper::hanging(), &options).unwrap();
+    let composite = CompositeController::new(
+        &plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::try_damping(0.3).unwrap(),
+    );
+    let mut ctrl = Estimated::new(composite, kalman);
+    let at = |rate: f64| {
+        Testbed::ideal(LoopOptions {
+            sample_rate: rate,
+            ..timing(0.2)
+        })
+    };
+    match run_held(&plant, &mut ctrl, &at(100.0)) {
+        Err(SimulationError::SampleRateMismatch {
+            designed,
+            sample_rate,
+        }) => {
+            assert!((designed - 1000.0).abs() < 1e-9, "{designed}");
+            assert_eq!(sample_rate, 100.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(run_held(&plant, &mut ctrl, &at(1000.0)).is_ok());
+    let w = FullStateWeights::new(8.0, 1e7, 1e4).unwrap();
+    let mut lqr = FullStateLqr::discrete(&plant, w, 1e-3).unwrap();
+    assert!(matches!(
+        run_held(&plant, &mut lqr, &at(500.0)),
+        Err(SimulationError::SampleRateMismatch { .. })
+    ));
+    assert!(run_held(&plant, &mut lqr, &at(1000.0)).is_ok());
+    // A law that works at any rate runs at any rate.
+    let mut continuous = FullStateLqr::new(&plant, w).unwrap();
+    assert!(run_held(&plant, &mut continuous, &at(500.0)).is_ok());
+}
