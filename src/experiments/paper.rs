@@ -198,19 +198,39 @@ impl Report {
             "{:<46} {:>11} {:>11} {:>8}   {:>21}\n",
             "metric", "without", "with", "reduct.", "paper (w/o → with, %)"
         );
+        // A metric that is not defined (a 0/0: a run with none of the quantity) prints as
+        // a dash with the reason below the table, never as NaN.
+        let value = |v: f64| {
+            if v.is_finite() {
+                format!("{v:>11.3e}")
+            } else {
+                format!("{:>11}", "—")
+            }
+        };
+        let mut undefined = false;
         for r in &self.rows {
             let paper = if r.paper.0.is_nan() {
                 "—".to_string()
             } else {
                 format!("{:.3e} → {:.3e}, {:.1}%", r.paper.0, r.paper.1, r.paper.2)
             };
+            let reduction = r.reduction();
+            let reduction = if reduction.is_finite() {
+                format!("{reduction:>7.1}%")
+            } else {
+                format!("{:>8}", "—")
+            };
+            undefined |= !(r.without.is_finite() && r.with.is_finite()) || reduction.ends_with('—');
             s += &format!(
-                "{:<46} {:>11.3e} {:>11.3e} {:>7.1}%   {paper}\n",
+                "{:<46} {} {} {reduction}   {paper}\n",
                 r.name,
-                r.without,
-                r.with,
-                r.reduction(),
+                value(r.without),
+                value(r.with),
             );
+        }
+        if undefined {
+            s += "—: not defined, a 0/0 (the run without the stabilizer has none of the quantity to \
+                  compare with or normalize by)\n";
         }
         s
     }

@@ -3,6 +3,7 @@
 
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::*;
+use basedamp::experiments::paper::MetricRow;
 use basedamp::experiments::*;
 use basedamp::model::{SeedPaper, State, TipKinematics};
 use basedamp::reference::{JointSweep, StepPulse, Trajectory};
@@ -225,4 +226,41 @@ fn recorded_tips_are_the_plants_tips() {
             assert_eq!(s.tip, Vector3::new(want.x, want.y, 0.0), "t = {}", s.t);
         }
     }
+}
+
+/// Issue 24, row 5: a metric that is a 0/0 (a run with no base motion to normalize by, a
+/// reduction of nothing) prints as a dash with its reason, never as NaN.
+#[test]
+fn undefined_metrics_print_as_a_dash_with_the_reason() {
+    let nan = f64::NAN;
+    let report = Report {
+        without: Vec::new(),
+        with: Vec::new(),
+        rows: vec![
+            MetricRow {
+                name: "normalized rms base displacement",
+                without: nan,
+                with: nan,
+                paper: (0.632, 0.382, 40.0),
+            },
+            MetricRow {
+                name: "steady-state base displacement (m)",
+                without: 0.0,
+                with: 0.0,
+                paper: (nan, nan, nan),
+            },
+            MetricRow {
+                name: "link-2 steady-state error (rad)",
+                without: 2.0e-2,
+                with: 1.0e-2,
+                paper: (nan, nan, nan),
+            },
+        ],
+    };
+    let table = report.table();
+    assert!(!table.contains("NaN") && !table.contains("inf"), "{table}");
+    assert_eq!(table.matches('—').count(), 2 + 1 + 1 + 2 + 1, "{table}");
+    assert!(table.contains("not defined, a 0/0"), "{table}");
+    // A defined row is printed as before.
+    assert!(table.contains("2.000e-2    1.000e-2    50.0%"), "{table}");
 }
