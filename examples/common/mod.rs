@@ -414,8 +414,12 @@ impl ExperimentArgs {
             };
             invalid(flag, &err)
         })?;
+        // The excitation's own refusals (above the plant step's Nyquist rate) name the
+        // option that set it.
+        let excitation_flag = if a.sine.is_some() { "--sine" } else { "--sea" };
         e.validate().map_err(|err| match flag_of(&err) {
             Some(flag) => invalid(flag, &err),
+            None if causes(&err).contains("Excitation") => invalid(excitation_flag, &err),
             None => (ErrorKind::ValueValidation, causes(&err)),
         })?;
         Ok(e)

@@ -197,6 +197,8 @@ impl<const P: usize> Excitation<P> {
         frequency: f64,
         phase: f64,
     ) -> Result<Self, ParameterError> {
+        // Checked in the unit it was given in.
+        check::non_negative("Excitation::sinusoid frequency (Hz)", frequency)?;
         let s = Self::Sines(vec![Sine {
             amplitude,
             omega: TAU * frequency,
@@ -242,6 +244,14 @@ impl<const P: usize> Excitation<P> {
             })
             .collect();
         Ok(Self::Sines(sines))
+    }
+
+    /// The highest frequency it contains (Hz), where it is known (a sum of sines).
+    pub fn highest_frequency(&self) -> Option<f64> {
+        match self {
+            Self::Sines(sines) => sines.iter().map(|s| s.omega / TAU).reduce(f64::max),
+            _ => None,
+        }
     }
 
     /// Check every parameter: finite forces, amplitudes and phases, non-negative

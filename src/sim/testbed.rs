@@ -101,6 +101,18 @@ impl<const N: usize, const P: usize> Testbed<N, P> {
     pub fn validate(&self) -> Result<(), SimulationError> {
         self.timing.plan()?;
         self.excitation.validate()?;
+        // An excitation the plant step cannot resolve is meaningless work: refused at the
+        // step's Nyquist rate (the step used is at most `plant_step`).
+        if let Some(hz) = self.excitation.highest_frequency()
+            && hz >= 0.5 / self.timing.plant_step
+        {
+            return Err(ParameterError {
+                name: "Excitation frequency (Hz)",
+                value: hz,
+                expected: "below the plant step's Nyquist rate 1/(2 LoopOptions::plant_step)",
+            }
+            .into());
+        }
         self.actuators.validate()?;
         self.sensors.validate()?;
         Ok(())

@@ -139,7 +139,7 @@ fn experiment_options_are_checked_before_the_run() {
             Err(e.to_string())
         }
     };
-    let cases: [(&[&str], &[&str]); 24] = [
+    let cases: [(&[&str], &[&str]); 28] = [
         (
             &["--torque-limit", "-1"],
             &["--torque-limit", "Actuators::torque_limit"],
@@ -206,6 +206,18 @@ fn experiment_options_are_checked_before_the_run() {
         ),
         (&["--friction", "1"], &["--friction", "two numbers"]),
         (&["--bogus"], &["--bogus"]),
+        // Issue 24, row 14: frequencies the plant step cannot resolve, and errors in the
+        // unit the user typed.
+        (
+            &["--sine", "1,1e9"],
+            &["--sine", "Nyquist", "(Hz) = 1000000000"],
+        ),
+        (&["--sea", "1,1e-12"], &["--sea", "Nyquist"]),
+        (&["--sine", "0,-1"], &["--sine", "frequency (Hz) = -1"]),
+        (
+            &["--plant-step", "0.01", "--sine", "1,60"],
+            &["--sine", "Nyquist"],
+        ),
     ];
     for (args, needles) in cases {
         match parse(args) {
@@ -218,6 +230,9 @@ fn experiment_options_are_checked_before_the_run() {
         }
     }
     assert_eq!(parse(&["--testbed", "--structure", "addon"]), Ok(true));
+    // Below the Nyquist rate of the plant step: accepted.
+    assert_eq!(parse(&["--plant-step", "0.01", "--sine", "1,40"]), Ok(true));
+    assert_eq!(parse(&["--sea", "0.05,1"]), Ok(true));
     assert_eq!(
         parse(&[
             "--stabilizer",

@@ -792,3 +792,53 @@ fn a_controller_designed_for_another_sample_rate_is_refused() {
     let mut continuous = FullStateLqr::new(&plant, w).unwrap();
     assert!(run_held(&plant, &mut continuous, &at(500.0)).is_ok());
 }
+
+/// Issue 24, row 14: an excitation at or above the plant step's Nyquist rate is refused
+/// (meaningless work), and a sinusoid's frequency is checked in hertz, as it was given.
+#[test]
+fn excitations_the_plant_step_cannot_resolve_are_refused_in_hertz() {
+    let at = |hz: f64, plant_step: f64| Testbed::<2, 1> {
+        timing: LoopOptions {
+            plant_step,
+            ..timing(1.0)
+        },
+        excitation: Excitation::sinusoid(Vector1::new(1.0), hz, 0.0).unwrap(),
+        ..Testbed::default()
+    };
+    // The Nyquist rate of a 1e-4 s step is 5 kHz.
+    assert!(at(4999.0, 1e-4).validate().is_ok());
+    match at(5000.0, 1e-4).validate() {
+        Err(SimulationError::Parameter(e)) => {
+            assert_eq!((e.name, e.value), ("Excitation frequency (Hz)", 5000.0));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(at(60.0, 1e-2).validate().is_err());
+    // A sea state whose spectrum lies above it (a peak period of 1e-12 s).
+    let sea = Excitation::random(
+        &Spectrum::Jonswap {
+            hs: 1.0,
+            tp: 1e-12,
+            gamma: 3.3,
+        },
+        Vector1::new(200.0),
+        64,
+        1,
+    )
+    .unwrap();
+    let testbed = Testbed {
+        excitation: sea,
+        ..Testbed::<2, 1>::ideal(timing(1.0))
+    };
+    assert!(matches!(
+        testbed.validate(),
+        Err(SimulationError::Parameter(e)) if e.name == "Excitation frequency (Hz)"
+    ));
+    match Excitation::<1>::sinusoid(Vector1::new(1.0), -1.0, 0.0) {
+        Err(e) => assert_eq!(
+            (e.name, e.value),
+            ("Excitation::sinusoid frequency (Hz)", -1.0)
+        ),
+        Ok(_) => panic!("a negative frequency was accepted"),
+    }
+}
