@@ -30,7 +30,8 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ),
 ];
 
-const EXPERIMENT: &[&str] = &[
+/// The step and circle experiments' options (the command-line fuzz draws from them too).
+pub(crate) const EXPERIMENT: &[&str] = &[
     "--sample-rate",
     "--plant-step",
     "--stabilizer",
@@ -40,10 +41,10 @@ const EXPERIMENT: &[&str] = &[
     "--paper-rate",
     "--structure",
     "--mismatch",
-    "--rate ",
+    "--rate",
     "--rate-cutoff",
     "--process-noise",
-    "--encoder ",
+    "--encoder",
     "--encoder-noise",
     "--noise",
     "--base-bias",
@@ -89,9 +90,12 @@ fn help_exits_0_and_lists_every_option() {
         };
         assert_eq!(code, 0, "{example}: {stderr}");
         assert!(stdout.contains("Usage:"), "{example}: {stdout}");
+        // Whole words, so that `--rate-cutoff` does not stand for `--rate`.
         for option in *options {
             assert!(
-                stdout.contains(option),
+                stdout
+                    .split_whitespace()
+                    .any(|w| w.trim_end_matches(',') == *option),
                 "{example}: {option} missing\n{stdout}"
             );
         }

@@ -205,9 +205,9 @@ mod command_lines {
     ];
 
     /// `flags` and `VALUES` mixed with arbitrary short strings.
-    fn tokens(flags: &'static [&'static str]) -> impl Strategy<Value = Vec<String>> {
+    fn tokens(flags: Vec<&'static str>) -> impl Strategy<Value = Vec<String>> {
         let token = prop_oneof![
-            4 => proptest::sample::select(flags).prop_map(str::to_string),
+            4 => proptest::sample::select(flags.clone()).prop_map(str::to_string),
             4 => proptest::sample::select(VALUES).prop_map(str::to_string),
             1 => "\\PC{0,6}",
             1 => (proptest::sample::select(flags), proptest::sample::select(VALUES))
@@ -233,37 +233,15 @@ mod command_lines {
         "data.csv",
     ];
 
-    const EXPERIMENT_FLAGS: &[&str] = &[
-        "--sample-rate",
-        "--plant-step",
-        "--stabilizer",
-        "--zeta",
-        "--omega",
-        "--slow-omega",
-        "--paper-rate",
-        "--structure",
-        "--mismatch",
-        "--rate",
-        "--rate-cutoff",
-        "--process-noise",
-        "--encoder",
-        "--encoder-noise",
-        "--noise",
-        "--base-bias",
-        "--seed",
-        "--torque-limit",
-        "--rate-limit",
-        "--lag",
-        "--delay",
-        "--friction",
-        "--rocking",
-        "--sine",
-        "--sea",
-        "--testbed",
-        "--out",
-        "--help",
-        "--bogus",
-    ];
+    /// The experiments' options (as their `--help` test lists them), help and an unknown one.
+    fn experiment_flags() -> Vec<&'static str> {
+        let extra = ["--help", "--bogus"];
+        crate::examples::EXPERIMENT
+            .iter()
+            .copied()
+            .chain(extra)
+            .collect()
+    }
 
     /// A refusal's status and where it went: help on stdout (0), an error on stderr (2).
     fn refused(e: &clap::Error) -> Result<(), TestCaseError> {
@@ -277,7 +255,7 @@ mod command_lines {
         #![proptest_config(ProptestConfig::with_cases(1000))]
 
         #[test]
-        fn train_fuzzy_options(args in tokens(TRAIN_FLAGS)) {
+        fn train_fuzzy_options(args in tokens(TRAIN_FLAGS.to_vec())) {
             match train_fuzzy::parse_args(&args) {
                 Ok(a) => {
                     prop_assert!(a.options().validate().is_ok(), "{args:?}");
@@ -302,7 +280,7 @@ mod command_lines {
         #[test]
         fn fis_eval_options(
             file in proptest::sample::select(&["two_by_two.fis", "missing.fis", "--help"][..]),
-            args in tokens(&["--help", "-h", "--bogus", "--", "0.5", "-3", "1e6"]),
+            args in tokens(vec!["--help", "-h", "--bogus", "--", "0.5", "-3", "1e6"]),
         ) {
             let path = format!("{}/tests/fixtures/{file}", env!("CARGO_MANIFEST_DIR"));
             let file = if file.starts_with("--") { file.to_string() } else { path };
@@ -325,7 +303,7 @@ mod command_lines {
         }
 
         #[test]
-        fn step_experiment_options(args in tokens(EXPERIMENT_FLAGS)) {
+        fn step_experiment_options(args in tokens(experiment_flags())) {
             match cli::parse_args("step", "Step-pulse experiment", args.clone()) {
                 Ok(c) => prop_assert!(c.experiment.validate().is_ok(), "{args:?}"),
                 Err(e) => refused(&e)?,

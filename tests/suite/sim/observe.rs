@@ -19,6 +19,15 @@ fn plant() -> AppendixA {
     SeedPaper::default().closed_form().unwrap()
 }
 
+/// The step experiment's controller: PD slow part, the stabilizer at ζ = 0.3.
+fn composite(plant: &AppendixA) -> CompositeController<&AppendixA, Pd<2>, 2, 1> {
+    CompositeController::new(
+        plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::try_damping(0.3).unwrap(),
+    )
+}
+
 /// The step experiment's loop (composite controller, PD slow part, stabilizer), with a
 /// sinusoidal base force so that every column moves.
 fn testbed(duration: f64) -> Testbed<2, 1> {
@@ -37,11 +46,7 @@ fn observed<O: Observer<2, 1, ControlOutput<2, 1>> + ?Sized>(
     observer: &mut O,
 ) -> Result<RunEnd<2, 1>, SimulationError> {
     let plant = plant();
-    let mut controller = CompositeController::new(
-        &plant,
-        Pd::from_poles(8.0, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
-    );
+    let mut controller = composite(&plant);
     let pulse = StepPulse::paper(Vector2::new(0.0, 0.5));
     simulate_with(
         &plant,
@@ -56,11 +61,7 @@ fn observed<O: Observer<2, 1, ControlOutput<2, 1>> + ?Sized>(
 
 fn full(duration: f64) -> Vec<Sample<2, 1, ControlOutput<2, 1>>> {
     let plant = plant();
-    let mut controller = CompositeController::new(
-        &plant,
-        Pd::from_poles(8.0, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
-    );
+    let mut controller = composite(&plant);
     simulate(
         &plant,
         &mut CarriedTrigRk4::new(),
