@@ -21,6 +21,7 @@ mod paper;
 mod planar;
 pub mod spatial;
 mod spring;
+pub mod support;
 mod validate;
 
 pub use appendix::{AppendixA, PostureTrig};
@@ -29,6 +30,7 @@ pub use mass::{MassBlocks, MassFactor};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 pub use spring::BaseOrigin;
+pub use support::{SupportMotion, SupportState};
 
 use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};
