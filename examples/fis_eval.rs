@@ -21,15 +21,18 @@ use clap::{CommandFactory, Parser};
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
-/// Evaluate `eval` at the inputs given as arguments, or else at each row of `input`.
+/// Evaluate `eval` at the inputs given as arguments, or else at each row of `input`;
+/// where no rule of `sys` fires, say so on `err`.
 fn evaluate(
-    inputs: usize,
+    sys: &DynTsk,
     eval: &dyn Fn(&[f64]) -> Result<f64, FuzzyError>,
     args: &[String],
     input: &mut dyn BufRead,
     out: &mut dyn Write,
+    err: &mut dyn Write,
 ) -> Result<(), String> {
-    let value = |fields: &[&str], line: usize| -> Result<f64, String> {
+    let inputs = sys.inputs().len();
+    let mut value = |fields: &[&str], line: usize| -> Result<f64, String> {
         let place = if line == 0 {
             "arguments".to_string()
         } else {
@@ -48,7 +51,16 @@ fn evaluate(
                     .map_err(|_| format!("{place}: '{f}' is not a number"))
             })
             .collect::<Result<Vec<f64>, _>>()?;
-        eval(&x).map_err(|e| format!("{place}: {e}"))
+        let y = eval(&x).map_err(|e| format!("{place}: {e}"))?;
+        if !sys.fires(&x) {
+            let _ = writeln!(
+                err,
+                "fis_eval: {place}: no rule fires (every firing strength is 0); the output is \
+                 the consequent of the rule strongest in log terms, where MATLAB's evalfis \
+                 gives the middle of the output range"
+            );
+        }
+        Ok(y)
     };
     let io = |e: std::io::Error| e.to_string();
     if !args.is_empty() {
@@ -72,17 +84,18 @@ fn run<const I: usize, const M: usize>(
     args: &[String],
     input: &mut dyn BufRead,
     out: &mut dyn Write,
+    err: &mut dyn Write,
 ) -> Result<(), String> {
-    let sys = Tsk::<I, M>::from_dyn(sys).map_err(|e| e.to_string())?;
+    let fast = Tsk::<I, M>::from_dyn(sys).map_err(|e| e.to_string())?;
     let eval = |x: &[f64]| match <[f64; I]>::try_from(x) {
-        Ok(x) => sys.checked_eval(&x),
+        Ok(x) => fast.checked_eval(&x),
         Err(_) => Err(FuzzyError::Layout {
             what: "inputs (values given)".into(),
             found: x.len(),
             expected: I,
         }),
     };
-    evaluate(I, &eval, args, input, out)
+    evaluate(sys, &eval, args, input, out, err)
 }
 
 macro_rules! dispatch {
@@ -150,9 +163,9 @@ pub fn cli(
             let (n, m) = (sys.inputs().len(), sys.inputs()[0].mfs.len());
             let rest = &args[..];
             if sys.is_regular() && (1..=4).contains(&n) && (2..=9).contains(&m) {
-                dispatch!(n, m, (&sys, rest, input, out); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
+                dispatch!(n, m, (&sys, rest, input, out, err); 1, 2, 3, 4; 2, 3, 4, 5, 6, 7, 8, 9)
             } else {
-                evaluate(n, &|x| sys.eval(x), rest, input, out)
+                evaluate(&sys, &|x| sys.eval(x), rest, input, out, err)
             }
             .map_err(|e| format!("{path}: {e}"))
         });

@@ -267,9 +267,7 @@ impl DynTsk {
         }
         let (mut sw, mut swf) = (0.0, 0.0);
         for rule in &self.rules {
-            let w = self
-                .terms(rule, x)
-                .fold(rule.weight, |w, (mf, v)| w * mf.eval(v));
+            let w = self.firing(rule, x);
             sw += w;
             swf += w * self.consequent(rule.consequent, x);
         }
@@ -293,6 +291,19 @@ impl DynTsk {
         } else {
             Err(FuzzyError::OutputOverflow { value: y })
         }
+    }
+
+    /// Whether any rule fires at `x` (a firing strength above zero): where none does, the
+    /// output is the dominant rule's consequent ([`DynTsk::eval`]), which MATLAB's `evalfis`
+    /// replaces by the middle of the output range. False for `x` of the wrong length.
+    pub fn fires(&self, x: &[f64]) -> bool {
+        x.len() == self.inputs.len() && self.rules.iter().any(|r| self.firing(r, x) > 0.0)
+    }
+
+    /// The rule's firing strength at `x`: its weight times its memberships.
+    fn firing(&self, rule: &DynRule, x: &[f64]) -> f64 {
+        self.terms(rule, x)
+            .fold(rule.weight, |w, (mf, v)| w * mf.eval(v))
     }
 
     /// The rule's membership functions with their inputs (don't-cares left out).

@@ -129,3 +129,16 @@ pub fn log_log_slope(xs: &[f64], ys: &[f64]) -> f64 {
     let den: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
     num / den
 }
+
+/// A fuzz campaign's case count: `base` times `BASEDAMP_FUZZ_SCALE` (1 when unset), so that
+/// CI can run a longer campaign in a bounded time than the test suite does. The inputs are
+/// random on every run (proptest's default seed), so each campaign explores new ones.
+pub fn fuzz_cases(base: u32) -> u32 {
+    let scale = std::env::var("BASEDAMP_FUZZ_SCALE").map_or(1, |s| {
+        s.parse::<u32>()
+            .ok()
+            .filter(|&k| (1..=1000).contains(&k))
+            .unwrap_or_else(|| panic!("BASEDAMP_FUZZ_SCALE={s}: expected 1 to 1000"))
+    });
+    base * scale
+}

@@ -72,7 +72,7 @@ fn fixtures_are_usable() {
 const MUTATION: &str = "[\\[\\]=',:() 0-9a-zA-Z.\\-\\n%\u{feff}]{0,8}";
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(ProptestConfig::with_cases(crate::common::fuzz_cases(400)))]
 
     #[test]
     fn fis_reader_on_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
@@ -252,7 +252,7 @@ mod command_lines {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(1000))]
+        #![proptest_config(ProptestConfig::with_cases(crate::common::fuzz_cases(1000)))]
 
         #[test]
         fn train_fuzzy_options(args in tokens(TRAIN_FLAGS.to_vec())) {

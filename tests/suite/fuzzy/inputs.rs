@@ -115,6 +115,27 @@ fn nan_or_infinite_inputs_give_nan_not_a_plausible_output() {
 }
 
 #[test]
+fn fis_eval_says_where_no_rule_fires() {
+    let path = fixture_path("two_by_two.fis");
+    let sys = basedamp::fuzzy::DynTsk::from_fis(&fixture("two_by_two.fis")).unwrap();
+    // Inside the input ranges some rule fires; far outside every membership underflows.
+    assert!(sys.fires(&[0.5, 3.0]));
+    assert!(!sys.fires(&[1e200, -1e200]));
+    let (code, _, err) = fis_eval(&[path.to_str().unwrap(), "0.5", "3"], "");
+    assert_eq!(code, 0);
+    assert!(!err.contains("no rule fires"), "{err}");
+    let (code, out, err) = fis_eval(&[path.to_str().unwrap()], "0.5 3\n1e200 -1e200\n");
+    assert_eq!(code, 0, "{err}");
+    // Both rows evaluated; the warning names the second, and the output there is finite.
+    let rows: Vec<f64> = out.lines().map(|l| l.parse().unwrap()).collect();
+    assert!(rows.len() == 2 && rows[1].is_finite(), "{out}");
+    assert!(
+        err.contains("line 2: no rule fires") && !err.contains("line 1"),
+        "{err}"
+    );
+}
+
+#[test]
 fn fis_eval_refuses_nan_and_infinite_inputs() {
     let path = fixture_path("two_by_two.fis");
     let path = path.to_str().unwrap();

@@ -222,7 +222,7 @@ fn the_seeds_give_models_and_the_edits_bite() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(ProptestConfig::with_cases(crate::common::fuzz_cases(1000)))]
 
     #[test]
     fn mutated_small_description(edits in proptest::collection::vec(edit(), 1..4)) {
@@ -236,7 +236,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(crate::common::fuzz_cases(200)))]
 
     #[test]
     fn mutated_ur5_when_the_folder_is_given(edits in proptest::collection::vec(edit(), 1..4)) {
