@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release --example compare [-- --testbed] [--out DIR]` (a few seconds;
 //! `-- --help` lists the options).
-//! Prints one table and writes `pareto.svg` (or `pareto_testbed.svg`): the step's base
+//! Prints one table, writes each run's CSV into `DIR/runs/` (`runs_testbed/`) and
+//! `pareto.svg` (or `pareto_testbed.svg`): the step's base
 //! reduction against link 2's tracking error, each family swept over its tuning. Every
 //! controller tracks with the same PD (8 rad/s, critically damped) rather than the
 //! trained fuzzy controllers, so that the families differ only in how they treat the base.
@@ -20,19 +21,20 @@ use basedamp::control::{
 use basedamp::experiments::metrics::{
     base_peak, normalized_base_rms, normalized_tip_error, overshoot, rms, steady_state_error,
 };
-use basedamp::experiments::output::{Panel, Series, svg};
+use basedamp::experiments::output::{Panel, Series, svg, write_csv};
 use basedamp::experiments::{BaseRate, HoldExperiment, PaperExperiment, RedundantArm};
 use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State};
 use basedamp::reference::Trajectory;
 use basedamp::reference::{JointSweep, StepPulse};
 use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
+use basedamp::sim::observe::Columns;
 use basedamp::sim::{
     Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, simulate,
 };
 use clap::Parser;
 use nalgebra::{SVector, Vector2};
 use std::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -206,6 +208,26 @@ fn residual<const N: usize>(
     (sum / n.max(1) as f64).sqrt()
 }
 
+/// Write a run as `dir/EXPERIMENT--NAME.csv` (the name in ASCII words joined by `-`), what
+/// the controller saw included.
+fn save<const N: usize>(
+    dir: &Path,
+    experiment: &str,
+    name: &str,
+    run: &[Sample<N, 1, Acceleration<N>>],
+) -> Res<()> {
+    let slug = name
+        .replace('ζ', "zeta")
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '.'))
+        .filter(|w| !w.is_empty())
+        .collect::<Vec<_>>()
+        .join("-");
+    std::fs::create_dir_all(dir).map_err(common::at(dir))?;
+    let file = dir.join(format!("{experiment}--{slug}.csv"));
+    write_csv(&file, run, Columns::TruthAndSeen).map_err(common::at(&file))?;
+    Ok(())
+}
+
 fn torques<const N: usize>(run: &[Sample<N, 1, Acceleration<N>>]) -> (f64, f64) {
     (
         run.iter().map(|s| s.tau.amax()).fold(0.0, f64::max),
@@ -227,8 +249,9 @@ const STEP_T: f64 = 10.0;
 struct Cli {
     #[command(flatten)]
     preset: common::Preset,
-    /// Output folder for pareto.svg (pareto_testbed.svg with --testbed); created, and
-    /// checked writable before the run.
+    /// Output folder for pareto.svg (pareto_testbed.svg with --testbed) and each run's CSV
+    /// (in runs/ or runs_testbed/, what the controller saw included); created, and checked writable before
+    /// the run.
     #[arg(long, value_name = "DIR", default_value = "out/compare")]
     out: PathBuf,
 }
@@ -256,6 +279,7 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Res<()> {
     let Cli { preset, out } = cli;
     let testbed = preset.testbed;
+    let runs = out.join(if testbed { "runs_testbed" } else { "runs" });
     let mut e = PaperExperiment::default();
     if testbed {
         e = e.with_testbed();
@@ -332,6 +356,7 @@ fn run(cli: Cli) -> Res<()> {
     let mut step_runs = Vec::new();
     for (name, make, traj) in &step_set {
         let run = setting.run2(&mut *make()?, *traj, STEP_T)?;
+        save(&runs, "step", name, &run)?;
         let at = run[1500];
         let ns = setting.step_ns(&mut *make()?, &at, &traj.at(at.t))?;
         step_runs.push((*name, run, ns));
@@ -399,6 +424,7 @@ fn run(cli: Cli) -> Res<()> {
     let mut circle_tips = Vec::new();
     for (k, (name, make)) in circle_set.iter().enumerate() {
         let run = setting.run2(&mut *make()?, &sweep, 4.0)?;
+        save(&runs, "circle", name, &run)?;
         let at = run[1500];
         let ns = setting.step_ns(&mut *make()?, &at, &sweep.at(at.t))?;
         let b = rms(run.iter().map(|s| s.state.xb[0]));
@@ -461,6 +487,7 @@ fn run(cli: Cli) -> Res<()> {
     for (k, (name, make)) in rns_set.iter().enumerate() {
         let x0 = State::at_rest(start3, SVector::zeros());
         let run = setting.run3(&mut *make()?, &sweep3, x0, 4.0)?;
+        save(&runs, "circle3", name, &run)?;
         let at = run[1500];
         let ns = setting.step_ns(&mut *make()?, &at, &sweep3.at(at.t))?;
         let b = rms(run.iter().map(|s| s.state.xb[0]));
@@ -491,6 +518,8 @@ fn run(cli: Cli) -> Res<()> {
         let mut base_off = 0.0;
         for (k, (name, make)) in rns_set.iter().enumerate() {
             let run = setting.run3(&mut *make()?, &h.reference(), x0, 4.0)?;
+            let hold = if sign > 0.0 { "hold+5mm" } else { "hold-5mm" };
+            save(&runs, hold, name, &run)?;
             let metrics = h.metrics(&run);
             let at = run[500];
             let ns = setting.step_ns(&mut *make()?, &at, &h.reference())?;

@@ -22,6 +22,7 @@ use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
 use basedamp::model::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State};
 use basedamp::reference::StepPulse;
+use basedamp::sim::observe::Columns;
 use basedamp::sim::{
     Actuators, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum, Testbed, simulate,
 };
@@ -97,15 +98,17 @@ struct Cli {
     /// runs).
     #[arg(long, value_name = "DIR", default_value = "out/deck_arm")]
     out: PathBuf,
+    #[command(flatten)]
+    log: common::LogArgs,
 }
 
 fn main() -> ExitCode {
-    let Cli { out } = Cli::parse();
+    let Cli { out, log } = Cli::parse();
     if let Err(e) = common::writable(&out) {
         eprintln!("deck_arm: --out {}: {}", out.display(), common::causes(&e));
         return ExitCode::from(2);
     }
-    match run(&out) {
+    match run(&out, log.columns()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("deck_arm: {}", common::causes(&*e));
@@ -114,7 +117,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
+fn run(out: &std::path::Path, columns: Columns) -> Result<(), Box<dyn Error>> {
     // 1. The truth plant, and the controller's model (here the same structure; give the
     //    model other parameters to study a mismatch).
     let truth = plant()?;
@@ -203,9 +206,9 @@ fn run(out: &std::path::Path) -> Result<(), Box<dyn Error>> {
     line("tip rms error, world frame (m)", tip(&without), tip(&with));
 
     let file = out.join("without_stabilizer.csv");
-    write_csv(&file, &without).map_err(common::at(&file))?;
+    write_csv(&file, &without, columns).map_err(common::at(&file))?;
     let file = out.join("with_stabilizer.csv");
-    write_csv(&file, &with).map_err(common::at(&file))?;
+    write_csv(&file, &with, columns).map_err(common::at(&file))?;
     let figure = svg(&[
         Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]

@@ -17,6 +17,7 @@ use basedamp::model::spatial::urdf::parse_arm;
 use basedamp::model::spatial::{Joint, RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase};
 use basedamp::model::{BaseManipulator, BaseOrigin, State};
 use basedamp::reference::StepPulse;
+use basedamp::sim::observe::Columns;
 use basedamp::sim::{Excitation, LoopOptions, Rk4Stepper, Sample, Spectrum, Testbed, simulate};
 use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3};
 use std::error::Error;
@@ -133,10 +134,12 @@ struct Cli {
     /// runs).
     #[arg(long, value_name = "DIR", default_value = "out/ship_arm")]
     out: PathBuf,
+    #[command(flatten)]
+    log: common::LogArgs,
 }
 
 fn main() -> ExitCode {
-    let Cli { urdf, out } = Cli::parse();
+    let Cli { urdf, out, log } = Cli::parse();
     // The command line's paths, before the runs: an unwritable folder, an unreadable URDF.
     if let Err(e) = common::writable(&out) {
         eprintln!("ship_arm: --out {}: {}", out.display(), common::causes(&e));
@@ -155,7 +158,7 @@ fn main() -> ExitCode {
         }
         None => None,
     };
-    match run(description.as_ref(), &out) {
+    match run(description.as_ref(), &out, log.columns()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("ship_arm: {}", common::causes(&*e));
@@ -165,7 +168,11 @@ fn main() -> ExitCode {
 }
 
 /// Both runs on the arm of `urdf` (ur5_robot.urdf: its path and text) or the built-in one.
-fn run(urdf: Option<&(PathBuf, String)>, out: &Path) -> Result<(), Box<dyn Error>> {
+fn run(
+    urdf: Option<&(PathBuf, String)>,
+    out: &Path,
+    columns: Columns,
+) -> Result<(), Box<dyn Error>> {
     let (arm, source) = match urdf {
         Some((file, text)) => (
             parse_arm::<6>(text, "ee_link")
@@ -258,9 +265,9 @@ fn run(urdf: Option<&(PathBuf, String)>, out: &Path) -> Result<(), Box<dyn Error
         tip(&with),
     );
     let file = out.join("without_stabilizer.csv");
-    write_csv(&file, &without).map_err(common::at(&file))?;
+    write_csv(&file, &without, columns).map_err(common::at(&file))?;
     let file = out.join("with_stabilizer.csv");
-    write_csv(&file, &with).map_err(common::at(&file))?;
+    write_csv(&file, &with, columns).map_err(common::at(&file))?;
     let figure = svg(&[
         Panel::without_with("deck heave", "x_b1 (mm)", None, &without, &with, |s| {
             1e3 * s.state.xb[0]

@@ -6,6 +6,7 @@ use basedamp::experiments::{
     BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
 };
 use basedamp::integrate::IntegrationError;
+use basedamp::sim::observe::Columns;
 use basedamp::sim::{Excitation, LoopOptions, Sensors, SimulationError, Spectrum};
 use clap::error::ErrorKind;
 use clap::{Args, CommandFactory, FromArgMatches, Parser, ValueEnum};
@@ -142,6 +143,14 @@ pub struct ExperimentArgs {
     #[arg(long, value_name = "SIGMA", value_parser = finite, help_heading = "Sensors",
         default_value_t = Sensors::default().encoder_noise)]
     pub encoder_noise: f64,
+    /// Joint-rate noise, standard deviation (rad/s).
+    #[arg(long, value_name = "SIGMA", value_parser = finite, help_heading = "Sensors",
+        default_value_t = Sensors::default().joint_rate_noise)]
+    pub joint_rate_noise: f64,
+    /// Joint-rate resolution (rad/s per count): measured rates are rounded to it [default:
+    /// none].
+    #[arg(long, value_name = "RES", value_parser = finite, help_heading = "Sensors")]
+    pub rate_resolution: Option<f64>,
     /// Base displacement sensor noise, standard deviation (m) [default: 0; --testbed:
     /// 0.0001]; a measured rate gets 15x that (m/s).
     #[arg(long, value_name = "SIGMA", value_parser = finite, help_heading = "Sensors")]
@@ -208,11 +217,34 @@ struct ExperimentCli {
     /// Output folder for the CSV and SVG files (created, and checked writable before the run).
     #[arg(long, value_name = "DIR", help_heading = "Output")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    log: LogArgs,
+}
+
+/// The CSV columns option, shared by the examples that write runs.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct LogArgs {
+    /// Also write what the controller saw into the CSVs: measured joint angles and rates,
+    /// the base displacement and rate it acted on, and that rate's error.
+    #[arg(long, help_heading = "Output")]
+    pub measurements: bool,
+}
+
+impl LogArgs {
+    /// The columns the option asks for.
+    pub fn columns(&self) -> Columns {
+        if self.measurements {
+            Columns::TruthAndSeen
+        } else {
+            Columns::Truth
+        }
+    }
 }
 
 pub struct Cli {
     pub experiment: PaperExperiment,
     pub out: PathBuf,
+    pub columns: Columns,
 }
 
 /// The command-line flag of a library parameter, for messages: the library names the
@@ -235,6 +267,8 @@ const FLAGS: &[(&str, &str)] = &[
     ("Actuators::rate_limit", "--rate-limit"),
     ("Sensors::encoder_resolution", "--encoder"),
     ("Sensors::encoder_noise", "--encoder-noise"),
+    ("Sensors::joint_rate_noise", "--joint-rate-noise"),
+    ("Sensors::rate_resolution", "--rate-resolution"),
     ("Sensors::base_noise", "--noise"),
     ("Sensors::base_rate", "--noise"),
     ("Sensors::base_bias", "--base-bias"),
@@ -325,6 +359,10 @@ impl ExperimentArgs {
             e.sensors.encoder_resolution = Some(r);
         }
         e.sensors.encoder_noise = a.encoder_noise;
+        e.sensors.joint_rate_noise = a.joint_rate_noise;
+        if let Some(r) = a.rate_resolution {
+            e.sensors.rate_resolution = Some(r);
+        }
         e.sensors.base_bias = a.base_bias;
         e.sensors.seed = a.seed;
         if let Some(t) = a.torque_limit {
@@ -455,7 +493,11 @@ pub fn parse_args(
         .experiment()
         .map_err(|(kind, message)| cmd.error(kind, message))?;
     let out = cli.out.unwrap_or_else(|| PathBuf::from("out").join(name));
-    Ok(Cli { experiment, out })
+    Ok(Cli {
+        experiment,
+        out,
+        columns: cli.log.columns(),
+    })
 }
 
 /// Clap's help (exit 0) or refusal (exit 2) written to the stream it belongs on, for the
@@ -695,9 +737,22 @@ pub fn run(
         cli.experiment.truth_description()
     );
     print!("{}", report.table());
+    let columns = cli.columns;
     let written = std::fs::create_dir_all(&cli.out)
-        .and_then(|_| write_csv(&cli.out.join("without_stabilizer.csv"), &report.without))
-        .and_then(|_| write_csv(&cli.out.join("with_stabilizer.csv"), &report.with))
+        .and_then(|_| {
+            let file = |run| cli.out.join(format!("{run}_stabilizer.csv"));
+            write_csv(&file("without"), &report.without, columns)?;
+            write_csv(&file("with"), &report.with, columns)?;
+            // A truth plant with more base DOF than the model: all of them, in files of
+            // their own (the metrics and the files above read its translation).
+            match &report.truth {
+                Some(t) => {
+                    write_csv(&file("truth_without"), &t.without, columns)?;
+                    write_csv(&file("truth_with"), &t.with, columns)
+                }
+                None => Ok(()),
+            }
+        })
         .and_then(|_| {
             figures(&report)
                 .iter()

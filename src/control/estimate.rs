@@ -7,7 +7,7 @@
 //! [`SteadyStateKalman`] filter on the base model. [`Estimated`] puts one in front of any
 //! [`Controller`].
 
-use super::{Command, Controller, JointAcceleration, Measurement};
+use super::{BaseEstimate, Command, Controller, JointAcceleration, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::linalg::{MatrixError, RiccatiError, dare, ldlt, zoh};
@@ -93,27 +93,30 @@ impl<const N: usize, const P: usize> BaseEstimator<N, P> for FilteredDifference<
 /// A controller fed by a base-state estimator: the estimate replaces the measured base
 /// displacement and supplies the rate, whether or not the loop measures one.
 #[derive(Debug, Clone)]
-pub struct Estimated<C, E, const N: usize> {
+pub struct Estimated<C, E, const N: usize, const P: usize> {
     /// The controller.
     pub controller: C,
     /// Its estimator.
     pub estimator: E,
     /// The joint acceleration commanded at the last sample, `ū + u_f`.
     qdd_command: SVector<f64, N>,
+    /// The last sample's estimate.
+    last: Option<BaseEstimate<P>>,
 }
 
-impl<C, E, const N: usize> Estimated<C, E, N> {
+impl<C, E, const N: usize, const P: usize> Estimated<C, E, N, P> {
     /// `controller` fed by `estimator`.
     pub fn new(controller: C, estimator: E) -> Self {
         Self {
             controller,
             estimator,
             qdd_command: SVector::zeros(),
+            last: None,
         }
     }
 }
 
-impl<C, E, const N: usize, const P: usize> Controller<N, P> for Estimated<C, E, N>
+impl<C, E, const N: usize, const P: usize> Controller<N, P> for Estimated<C, E, N, P>
 where
     C: Controller<N, P>,
     C::Diagnostics: JointAcceleration<N>,
@@ -128,6 +131,7 @@ where
         reference: &Reference<N>,
     ) -> Result<Command<N, C::Diagnostics>, ControlError> {
         let (xb, xbd) = self.estimator.estimate(t, measurement, &self.qdd_command)?;
+        self.last = Some(BaseEstimate { xb, xbd });
         let estimated = Measurement {
             xb,
             xbd: Some(xbd),
@@ -149,6 +153,11 @@ where
         self.controller.reset();
         self.estimator.reset();
         self.qdd_command = SVector::zeros();
+        self.last = None;
+    }
+
+    fn base_estimate(&self) -> Option<BaseEstimate<P>> {
+        self.last
     }
 }
 

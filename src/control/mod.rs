@@ -156,6 +156,22 @@ pub trait Controller<const N: usize, const P: usize> {
     fn designed_sample_time(&self) -> Option<f64> {
         None
     }
+
+    /// The base displacement and rate the controller acted on at its last sample, where it
+    /// estimates them ([`Estimated`]); `None` (the default) where it takes the measurement
+    /// as it is. The loop logs it beside the truth.
+    fn base_estimate(&self) -> Option<BaseEstimate<P>> {
+        None
+    }
+}
+
+/// The base state a controller's estimator gave it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseEstimate<const P: usize> {
+    /// Base displacement `x̂_b` (m or rad).
+    pub xb: SVector<f64, P>,
+    /// Base rate `x̂̇_b` (m/s or rad/s).
+    pub xbd: SVector<f64, P>,
 }
 
 impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &mut C {
@@ -176,6 +192,10 @@ impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N,
 
     fn designed_sample_time(&self) -> Option<f64> {
         (**self).designed_sample_time()
+    }
+
+    fn base_estimate(&self) -> Option<BaseEstimate<P>> {
+        (**self).base_estimate()
     }
 }
 
@@ -231,6 +251,10 @@ where
 
     fn designed_sample_time(&self) -> Option<f64> {
         self.0.designed_sample_time()
+    }
+
+    fn base_estimate(&self) -> Option<BaseEstimate<P>> {
+        self.0.base_estimate()
     }
 }
 

@@ -7,7 +7,8 @@ pub mod paper;
 pub mod redundant;
 
 pub use paper::{
-    BaseRate, JointFriction, PaperExperiment, PaperSample, Report, Rocking, Structure,
+    BaseRate, JointFriction, PaperExperiment, PaperSample, Report, Rocking, RockingRuns,
+    RockingSample, Structure,
 };
 pub use redundant::{HoldExperiment, HoldMetrics, RedundantArm, SelfMotionPoint};
 

@@ -2,7 +2,7 @@
 
 use crate::control::Diagnostics;
 use crate::sim::Sample;
-use crate::sim::observe::{write_header, write_row};
+use crate::sim::observe::{Columns, write_header, write_row};
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -13,21 +13,25 @@ use std::path::Path;
 /// controller's command `tau_cmd` and the applied torque `tau` (N m), the controller's
 /// diagnostics ([`Diagnostics::COLUMNS`]: the stabilizer's `u_f` (rad/s²) for the composite
 /// controller), the base excitation `f_d` (N or N m), and the tip and desired tip
-/// (m, world frame).
+/// (m, world frame); with [`Columns::TruthAndSeen`], what the controller saw after them.
 pub fn write_csv<const N: usize, const P: usize, D: Diagnostics>(
     path: &Path,
     samples: &[Sample<N, P, D>],
+    columns: Columns,
 ) -> io::Result<()> {
-    std::fs::write(path, csv(samples))
+    std::fs::write(path, csv(samples, columns))
 }
 
 /// The CSV text [`write_csv`] writes (the format [`crate::sim::observe::CsvLog`] streams).
-pub fn csv<const N: usize, const P: usize, D: Diagnostics>(samples: &[Sample<N, P, D>]) -> String {
+pub fn csv<const N: usize, const P: usize, D: Diagnostics>(
+    samples: &[Sample<N, P, D>],
+    columns: Columns,
+) -> String {
     let mut out = Vec::new();
     // Writing into memory cannot fail.
-    let _ = write_header::<N, P, D>(&mut out);
+    let _ = write_header::<N, P, D>(&mut out, columns);
     for x in samples {
-        let _ = write_row(&mut out, x);
+        let _ = write_row(&mut out, x, columns);
     }
     String::from_utf8(out).unwrap_or_default()
 }

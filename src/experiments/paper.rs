@@ -21,8 +21,8 @@ use crate::model::{
 use crate::reference::Trajectory;
 use crate::reference::{JointSweep, StepPulse};
 use crate::sim::{
-    Actuators, CarriedTrigRk4, Excitation, LoopOptions, PlantStepper, Rk4Stepper, Sample, Sensors,
-    Testbed, simulate,
+    Actuators, CarriedTrigRk4, Excitation, LoopOptions, PlantStepper, Rk4Stepper, Sample, Seen,
+    Sensors, Testbed, simulate,
 };
 use nalgebra::{Matrix2, SVector, Vector2};
 
@@ -189,7 +189,26 @@ pub struct Report {
     pub with: Vec<PaperSample>,
     /// The metrics.
     pub rows: Vec<MetricRow>,
+    /// Both runs with every DOF of the truth plant, where it has more base DOF than the
+    /// controller's model (the unmodelled rocking): the runs above hold its translation.
+    pub truth: Option<RockingRuns>,
 }
+
+/// A sample of the rocking truth plant: the translation and the rocking angle.
+pub type RockingSample = Sample<2, 2, ControlOutput<2, 1>>;
+
+/// Both runs on the rocking truth plant, every base DOF kept.
+#[derive(Debug, Clone)]
+pub struct RockingRuns {
+    /// The run without the stabilizer.
+    pub without: Vec<RockingSample>,
+    /// The run with it.
+    pub with: Vec<RockingSample>,
+}
+
+/// One run: its samples as the controller's model has them, and on a truth plant with more
+/// base DOF, all of them.
+type Run = (Vec<PaperSample>, Option<Vec<RockingSample>>);
 
 impl Report {
     /// The metrics as a plain-text table.
@@ -428,6 +447,21 @@ impl PaperExperiment {
         duration: f64,
         stabilized: bool,
     ) -> Result<Vec<PaperSample>, ExperimentError> {
+        Ok(self
+            .run_all(tracking, trajectory, x0, duration, stabilized)?
+            .0)
+    }
+
+    /// [`run`](Self::run), and the samples with every truth DOF where the truth plant has
+    /// more base DOF than the model.
+    fn run_all<T: Trajectory<2>>(
+        &self,
+        tracking: &FuzzyTracking<2, 5>,
+        trajectory: &T,
+        x0: State<2, 1>,
+        duration: f64,
+        stabilized: bool,
+    ) -> Result<Run, ExperimentError> {
         self.validate()?;
         let model = self.build_model()?;
         let stabilizer = if stabilized {
@@ -476,7 +510,7 @@ impl PaperExperiment {
         trajectory: &T,
         x0: State<2, 1>,
         duration: f64,
-    ) -> Result<Vec<PaperSample>, ExperimentError> {
+    ) -> Result<Run, ExperimentError> {
         match self.base_rate {
             BaseRate::Measured => self.on_truth(controller, trajectory, x0, duration),
             BaseRate::FilteredDifference { cutoff } => {
@@ -505,7 +539,7 @@ impl PaperExperiment {
         trajectory: &T,
         x0: State<2, 1>,
         duration: f64,
-    ) -> Result<Vec<PaperSample>, ExperimentError> {
+    ) -> Result<Run, ExperimentError> {
         let timing = LoopOptions {
             duration,
             ..self.timing
@@ -526,18 +560,19 @@ impl PaperExperiment {
                 x0,
                 &self.testbed(timing, self.excitation.embed()),
             )?;
-            return Ok(run.iter().map(translation_only).collect());
+            return Ok((run.iter().map(translation_only).collect(), Some(run)));
         }
         let testbed = self.testbed(timing, self.excitation.clone());
         let truth = self.truth_paper().closed_form()?;
-        loop_on(
+        let run = loop_on(
             &truth,
             CarriedTrigRk4::new(),
             &mut controller,
             trajectory,
             x0,
             &testbed,
-        )
+        )?;
+        Ok((run, None))
     }
 
     /// The step-pulse experiment (Figs. 8–11): 1 rad pulses on both joints switching every
@@ -551,8 +586,8 @@ impl PaperExperiment {
     pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let without = self.run(tracking, &traj, x0, 10.0, false)?;
-        let with = self.run(tracking, &traj, x0, 10.0, true)?;
+        let (without, truth_without) = self.run_all(tracking, &traj, x0, 10.0, false)?;
+        let (with, truth_with) = self.run_all(tracking, &traj, x0, 10.0, true)?;
         let switches = traj.switch_times(10.0);
         let peak = base_peak(&without, 0);
         let rows = vec![
@@ -585,6 +620,7 @@ impl PaperExperiment {
             without,
             with,
             rows,
+            truth: rocking_runs(truth_without, truth_with),
         })
     }
 
@@ -602,8 +638,8 @@ impl PaperExperiment {
             duration: 3.0,
         };
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let without = self.run(tracking, &traj, x0, 4.0, false)?;
-        let with = self.run(tracking, &traj, x0, 4.0, true)?;
+        let (without, truth_without) = self.run_all(tracking, &traj, x0, 4.0, false)?;
+        let (with, truth_with) = self.run_all(tracking, &traj, x0, 4.0, true)?;
         let radius = self.plant.a1 + self.plant.a2;
         let travel = (0.0, traj.duration);
         let rows = vec![
@@ -624,6 +660,7 @@ impl PaperExperiment {
             without,
             with,
             rows,
+            truth: rocking_runs(truth_without, truth_with),
         })
     }
 }
@@ -653,6 +690,17 @@ where
     )?)
 }
 
+/// Both runs on the rocking truth plant, where there is one.
+fn rocking_runs(
+    without: Option<Vec<RockingSample>>,
+    with: Option<Vec<RockingSample>>,
+) -> Option<RockingRuns> {
+    Some(RockingRuns {
+        without: without?,
+        with: with?,
+    })
+}
+
 /// A sample of a 2-DOF-base run with only its translation.
 fn translation_only<D: Copy>(s: &Sample<2, 2, D>) -> Sample<2, 1, D> {
     let one = |v: &SVector<f64, 2>| SVector::<f64, 1>::new(v[0]);
@@ -671,5 +719,11 @@ fn translation_only<D: Copy>(s: &Sample<2, 2, D>) -> Sample<2, 1, D> {
         f_d: one(&s.f_d),
         tip: s.tip,
         tip_d: s.tip_d,
+        seen: Seen {
+            q: s.seen.q,
+            qd: s.seen.qd,
+            xb: one(&s.seen.xb),
+            xbd: one(&s.seen.xbd),
+        },
     }
 }

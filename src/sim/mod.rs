@@ -31,7 +31,7 @@ pub use error::SimulationError;
 pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
 pub use observe::{Flow, Observer, Record};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
-pub use sample::Sample;
+pub use sample::{Sample, Seen};
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
 pub use testbed::{LoopOptions, RunEnd, Testbed, simulate, simulate_with};

@@ -164,21 +164,41 @@ impl<const N: usize, const P: usize, D, O: Observer<N, P, D>> Observer<N, P, D> 
     }
 }
 
+/// Which columns a run's CSV holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Columns {
+    /// The truth, the reference, the commands, the diagnostics, the excitation, the tip.
+    #[default]
+    Truth,
+    /// Those, then what the controller saw ([`Seen`](crate::sim::Seen)): the measured joint
+    /// angles `q_m` and rates `qd_m`, the base displacement `x_b_c` and rate `xd_b_c` it
+    /// acted on, and that rate's error from the truth `xd_b_err`. An empty cell is what it
+    /// did not see.
+    TruthAndSeen,
+}
+
 /// Writes each sample as a CSV row as the run goes (the header, with each column's unit,
 /// before the first): [`crate::experiments::output::csv`]'s format, streamed. A write error
 /// stops the run and is kept for [`finish`](Self::finish).
 #[derive(Debug)]
 pub struct CsvLog<W: Write> {
     out: W,
+    columns: Columns,
     error: Option<io::Error>,
     header: bool,
 }
 
 impl<W: Write> CsvLog<W> {
-    /// A log into `out` (wrap a file in a `BufWriter`).
+    /// A log of the truth columns into `out` (wrap a file in a `BufWriter`).
     pub fn new(out: W) -> Self {
+        Self::with_columns(out, Columns::Truth)
+    }
+
+    /// A log of `columns` into `out`.
+    pub fn with_columns(out: W, columns: Columns) -> Self {
         Self {
             out,
+            columns,
             error: None,
             header: false,
         }
@@ -200,9 +220,9 @@ impl<const N: usize, const P: usize, D: Diagnostics, W: Write> Observer<N, P, D>
             Ok(())
         } else {
             self.header = true;
-            write_header::<N, P, D>(&mut self.out)
+            write_header::<N, P, D>(&mut self.out, self.columns)
         }
-        .and_then(|()| write_row(&mut self.out, sample));
+        .and_then(|()| write_row(&mut self.out, sample, self.columns));
         match written {
             Ok(()) => Flow::Continue,
             Err(e) => {
@@ -216,32 +236,42 @@ impl<const N: usize, const P: usize, D: Diagnostics, W: Write> Observer<N, P, D>
 /// The CSV header: each column's name and unit.
 pub(crate) fn write_header<const N: usize, const P: usize, D: Diagnostics>(
     out: &mut impl Write,
+    columns: Columns,
 ) -> io::Result<()> {
-    write!(out, "t (s)")?;
-    let mut columns = |name: &str, count: usize, unit: &str| {
+    let numbered = |out: &mut dyn Write, name: &str, count: usize, unit: &str| {
         (1..=count).try_for_each(|i| write!(out, ",{name}{i} ({unit})"))
     };
+    write!(out, "t (s)")?;
     for name in ["q", "q_d", "e"] {
-        columns(name, N, "rad")?;
+        numbered(out, name, N, "rad")?;
     }
-    columns("x_b", P, "m|rad")?;
-    columns("xd_b", P, "m/s|rad/s")?;
-    columns("tau_cmd", N, "N m")?;
-    columns("tau", N, "N m")?;
+    numbered(out, "x_b", P, "m|rad")?;
+    numbered(out, "xd_b", P, "m/s|rad/s")?;
+    numbered(out, "tau_cmd", N, "N m")?;
+    numbered(out, "tau", N, "N m")?;
     for (name, count, unit) in D::COLUMNS {
-        columns(name, *count, unit)?;
+        numbered(out, name, *count, unit)?;
     }
-    columns("f_d", P, "N|N m")?;
-    writeln!(
+    numbered(out, "f_d", P, "N|N m")?;
+    write!(
         out,
         ",tip_x (m),tip_y (m),tip_z (m),tip_d_x (m),tip_d_y (m),tip_d_z (m)"
-    )
+    )?;
+    if columns == Columns::TruthAndSeen {
+        numbered(out, "q_m", N, "rad")?;
+        numbered(out, "qd_m", N, "rad/s")?;
+        numbered(out, "x_b_c", P, "m|rad")?;
+        numbered(out, "xd_b_c", P, "m/s|rad/s")?;
+        numbered(out, "xd_b_err", P, "m/s|rad/s")?;
+    }
+    writeln!(out)
 }
 
 /// One sample as a CSV row.
 pub(crate) fn write_row<const N: usize, const P: usize, D: Diagnostics>(
     out: &mut impl Write,
     x: &Sample<N, P, D>,
+    columns: Columns,
 ) -> io::Result<()> {
     write!(out, "{}", x.t)?;
     let e = x.error();
@@ -261,11 +291,30 @@ pub(crate) fn write_row<const N: usize, const P: usize, D: Diagnostics>(
     {
         write!(out, ",{v:e}")?;
     }
-    writeln!(
+    write!(
         out,
         ",{:e},{:e},{:e},{:e},{:e},{:e}",
         x.tip.x, x.tip.y, x.tip.z, x.tip_d.x, x.tip_d.y, x.tip_d.z
-    )
+    )?;
+    if columns == Columns::TruthAndSeen {
+        let s = &x.seen;
+        let err = s.xbd - x.state.xbd;
+        for v in
+            s.q.iter()
+                .chain(&s.qd)
+                .chain(&s.xb)
+                .chain(&s.xbd)
+                .chain(&err)
+        {
+            // What the controller did not see is an empty cell, not a NaN.
+            if v.is_nan() {
+                write!(out, ",")?;
+            } else {
+                write!(out, ",{v:e}")?;
+            }
+        }
+    }
+    writeln!(out)
 }
 
 /// Reports progress, `(samples seen, samples in the run)`, every `every` samples and at the

@@ -15,6 +15,9 @@ pub struct Sensors {
     pub encoder_noise: f64,
     /// Standard deviation of the joint-rate noise (rad/s).
     pub joint_rate_noise: f64,
+    /// Joint-rate resolution (rad/s per count): measured joint rates are rounded to it (an
+    /// encoder difference over a sample period: the encoder resolution over the period).
+    pub rate_resolution: Option<f64>,
     /// Standard deviation of the base displacement sensor's noise (m or rad).
     pub base_noise: f64,
     /// Constant bias of the base displacement sensor (m or rad).
@@ -35,6 +38,7 @@ impl Default for Sensors {
             encoder_resolution: None,
             encoder_noise: 0.0,
             joint_rate_noise: 0.0,
+            rate_resolution: None,
             base_noise: 0.0,
             base_bias: 0.0,
             base_rate: Some(0.0),
@@ -52,6 +56,9 @@ impl Sensors {
         }
         check::non_negative("Sensors::encoder_noise (rad)", self.encoder_noise)?;
         check::non_negative("Sensors::joint_rate_noise (rad/s)", self.joint_rate_noise)?;
+        if let Some(r) = self.rate_resolution {
+            check::positive("Sensors::rate_resolution (rad/s)", r)?;
+        }
         check::non_negative("Sensors::base_noise", self.base_noise)?;
         check::finite("Sensors::base_bias", self.base_bias)?;
         if let Some(s) = self.base_rate {
@@ -106,12 +113,12 @@ impl SensorState {
                 v
             }
         };
-        let mut q = x.q;
-        if let Some(res) = s.encoder_resolution {
-            q = q.map(|v| (v / res).round() * res);
-        }
-        let q = q.map(|v| add(v, s.encoder_noise));
-        let qd = x.qd.map(|v| add(v, s.joint_rate_noise));
+        let quantized = |v: SVector<f64, N>, resolution: Option<f64>| match resolution {
+            Some(res) => v.map(|v| (v / res).round() * res),
+            None => v,
+        };
+        let q = quantized(x.q, s.encoder_resolution).map(|v| add(v, s.encoder_noise));
+        let qd = quantized(x.qd, s.rate_resolution).map(|v| add(v, s.joint_rate_noise));
         let xb = SVector::<f64, PC>::from_fn(|i, _| add(x.xb[i] + s.base_bias, s.base_noise));
         let xbd = s
             .base_rate

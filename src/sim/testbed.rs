@@ -6,7 +6,7 @@
 use super::actuator::{ActuatorState, Actuators};
 use super::excitation::Excitation;
 use super::observe::{Flow, Observer, Record};
-use super::sample::Sample;
+use super::sample::{Sample, Seen};
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
 use crate::control::Controller;
@@ -307,6 +307,7 @@ where
             f_d: force,
             tip: plant.tip_position(&x),
             tip_d,
+            seen: Seen::of(&measured, controller.base_estimate()),
         };
         let stop = observer.observe(&sample) == Flow::Stop;
         if stop || k == n_samples {

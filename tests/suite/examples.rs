@@ -46,6 +46,8 @@ pub(crate) const EXPERIMENT: &[&str] = &[
     "--process-noise",
     "--encoder",
     "--encoder-noise",
+    "--joint-rate-noise",
+    "--rate-resolution",
     "--noise",
     "--base-bias",
     "--seed",
@@ -59,6 +61,7 @@ pub(crate) const EXPERIMENT: &[&str] = &[
     "--sea",
     "--testbed",
     "--out",
+    "--measurements",
 ];
 
 /// The examples of this test's own profile: `cargo test` builds them beside the test
@@ -132,6 +135,16 @@ fn bad_values_exit_2_naming_the_option_before_any_work() {
             "--torque-limit",
         ),
         ("step_experiment", &["--out", "/dev/null/x"], "/dev/null/x"),
+        (
+            "step_experiment",
+            &["--joint-rate-noise", "-1"],
+            "--joint-rate-noise",
+        ),
+        (
+            "step_experiment",
+            &["--rate-resolution", "0"],
+            "--rate-resolution",
+        ),
         ("compare", &["--out", "/dev/null/x"], "/dev/null/x"),
         ("deck_arm", &["--out", "/dev/null/x"], "/dev/null/x"),
         ("ship_arm", &["--out", "/dev/null/x"], "/dev/null/x"),
@@ -158,4 +171,94 @@ fn bad_values_exit_2_naming_the_option_before_any_work() {
             "not a not-found error: {stderr}"
         );
     }
+}
+
+/// Issue 24, the logs: `--measurements` adds what the controller saw to the CSVs, a rocking
+/// truth plant's every base DOF is written (its rocking angle moves), and `compare` writes
+/// each of its runs.
+#[test]
+fn the_csvs_hold_what_the_controller_saw_and_every_truth_dof() {
+    let dir = std::env::temp_dir().join(format!("basedamp-logs-{}", std::process::id()));
+    let out = dir.join("step");
+    let args = [
+        "--rocking",
+        "3",
+        "--testbed",
+        "--measurements",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let Some((code, stdout, stderr)) = run("step_experiment", &args) else {
+        return;
+    };
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let read = |file: &str| std::fs::read_to_string(out.join(file)).unwrap();
+    let header = |text: &str| text.lines().next().unwrap().to_string();
+    let with = read("with_stabilizer.csv");
+    for column in [
+        "q_m1 (rad)",
+        "qd_m2 (rad/s)",
+        "x_b_c1 (m|rad)",
+        "xd_b_err1 (m/s|rad/s)",
+    ] {
+        assert!(
+            header(&with).contains(column),
+            "{column}: {}",
+            header(&with)
+        );
+    }
+    let truth = read("truth_with_stabilizer.csv");
+    let names: Vec<String> = header(&truth).split(',').map(str::to_string).collect();
+    let rocking = names.iter().position(|h| h == "x_b2 (m|rad)").unwrap();
+    let peak = truth
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .nth(rocking)
+                .unwrap()
+                .parse::<f64>()
+                .unwrap()
+                .abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(peak > 1e-3, "rocking peak {peak} rad");
+    // The controller models the translation only: it sees no rocking (empty cells).
+    let seen = names.iter().position(|h| h == "x_b_c2 (m|rad)").unwrap();
+    assert!(
+        truth
+            .lines()
+            .skip(1)
+            .all(|l| l.split(',').nth(seen) == Some(""))
+    );
+
+    let out = dir.join("compare");
+    let Some((code, stdout, stderr)) = run("compare", &["--out", out.to_str().unwrap()]) else {
+        return;
+    };
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let runs: Vec<String> = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|f| f.unwrap().file_name().into_string().unwrap())
+        .collect();
+    for experiment in [
+        "step--",
+        "circle--",
+        "circle3--",
+        "hold+5mm--",
+        "hold-5mm--",
+    ] {
+        assert!(
+            runs.iter().any(|f| f.starts_with(experiment)),
+            "{experiment}: {runs:?}"
+        );
+    }
+    assert!(
+        runs.contains(&"step--composite-stabilizer-zeta-0.3.csv".to_string()),
+        "{runs:?}"
+    );
+    let none = std::fs::read_to_string(out.join("runs/step--no-damping.csv")).unwrap();
+    assert_eq!(none.lines().count(), 1 + 10_001);
+    assert!(header(&none).contains("xd_b_c1"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

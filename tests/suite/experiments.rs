@@ -8,7 +8,7 @@ use basedamp::experiments::*;
 use basedamp::model::{SeedPaper, State, TipKinematics};
 use basedamp::reference::{JointSweep, StepPulse, Trajectory};
 use basedamp::sim::SimulationError;
-use basedamp::sim::{Actuators, LoopOptions, Rk4Stepper, Sample, Sensors, Testbed, simulate};
+use basedamp::sim::{Actuators, LoopOptions, Rk4Stepper, Sample, Seen, Sensors, Testbed, simulate};
 use nalgebra::{SVector, Vector1, Vector2, Vector3};
 
 fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
@@ -25,6 +25,7 @@ fn sample(t: f64, e2: f64, xb: f64, tip_err: f64) -> Sample<2, 1> {
         f_d: Vector1::zeros(),
         tip: Vector3::new(tip_err, 0.0, 0.0),
         tip_d: Vector3::zeros(),
+        seen: Seen::exact(&State::zeros()),
     }
 }
 
@@ -256,6 +257,7 @@ fn undefined_metrics_print_as_a_dash_with_the_reason() {
                 paper: (nan, nan, nan),
             },
         ],
+        truth: None,
     };
     let table = report.table();
     assert!(!table.contains("NaN") && !table.contains("inf"), "{table}");

@@ -136,6 +136,7 @@ fn a_test_bed_loop_step_allocates_nothing() {
             encoder_resolution: Some(1e-3),
             encoder_noise: 1e-4,
             joint_rate_noise: 1e-3,
+            rate_resolution: Some(1e-3),
             base_noise: 1e-4,
             base_bias: 1e-5,
             base_rate: None,

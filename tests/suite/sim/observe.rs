@@ -4,13 +4,15 @@
 //! streamed run allocates nothing per sample (its memory does not grow with its length).
 
 use crate::common::counting::allocations_in;
-use basedamp::control::{CompositeController, ControlOutput, Pd, Stabilizer};
+use basedamp::control::{
+    CompositeController, ControlOutput, Estimated, FilteredDifference, Pd, Stabilizer,
+};
 use basedamp::experiments::output::csv;
 use basedamp::model::{AppendixA, SeedPaper, State};
 use basedamp::reference::StepPulse;
-use basedamp::sim::observe::{CsvLog, Every, Progress};
+use basedamp::sim::observe::{Columns, CsvLog, Every, Progress};
 use basedamp::sim::{
-    CarriedTrigRk4, Excitation, Flow, LoopOptions, Observer, Record, RunEnd, Sample,
+    CarriedTrigRk4, Excitation, Flow, LoopOptions, Observer, Record, RunEnd, Sample, Seen, Sensors,
     SimulationError, Testbed, simulate, simulate_with,
 };
 use nalgebra::{Vector1, Vector2};
@@ -93,7 +95,7 @@ fn a_streamed_csv_equals_the_recorded_one_byte_for_byte() {
     let mut log = CsvLog::new(Vec::new());
     observed(0.5, &mut log).unwrap();
     let streamed = String::from_utf8(log.finish().unwrap()).unwrap();
-    assert_eq!(streamed, csv(&full(0.5)));
+    assert_eq!(streamed, csv(&full(0.5), Columns::Truth));
     assert_eq!(streamed.lines().count(), 1 + 501);
 }
 
@@ -196,4 +198,99 @@ fn a_streamed_run_allocates_nothing_per_sample() {
         })
     };
     assert!(growing(2.0) > growing(0.5) + 1000);
+}
+
+/// The logged measurement is what the controller saw: exact in the ideal loop; quantized
+/// joint angles and rates to their resolutions; the estimator's base rate (not the truth's)
+/// where an estimator feeds the controller, with its error from the truth in its column.
+#[test]
+fn the_log_shows_what_the_controller_saw() {
+    let plant = plant();
+    let pulse = StepPulse::paper(Vector2::new(0.0, 0.5));
+    let x0 = State::at_rest(Vector2::new(0.0, 0.5), Vector1::zeros());
+    let ideal = full(0.5);
+    for s in &ideal {
+        assert_eq!(s.seen, Seen::exact(&s.state), "t = {}", s.t);
+    }
+    let (q_res, qd_res) = (std::f64::consts::TAU / 4096.0, 1e-2);
+    let sensors = Sensors {
+        encoder_resolution: Some(q_res),
+        rate_resolution: Some(qd_res),
+        base_rate: None,
+        ..Sensors::default()
+    };
+    let bed = Testbed {
+        sensors,
+        ..testbed(0.5)
+    };
+    let mut controller = Estimated::new(composite(&plant), FilteredDifference::new(60.0).unwrap());
+    let run = simulate(
+        &plant,
+        &mut CarriedTrigRk4::new(),
+        &mut controller,
+        &pulse,
+        x0,
+        &bed,
+    )
+    .unwrap();
+    let on_grid = |v: f64, res: f64| ((v / res).round() * res - v).abs() < 1e-12;
+    let mut rate_differs = 0;
+    for s in &run {
+        for i in 0..2 {
+            assert!(on_grid(s.seen.q[i], q_res) && on_grid(s.seen.qd[i], qd_res));
+            assert!((s.seen.q[i] - s.state.q[i]).abs() <= 0.5 * q_res + 1e-15);
+            assert!((s.seen.qd[i] - s.state.qd[i]).abs() <= 0.5 * qd_res + 1e-15);
+        }
+        // The filtered difference passes the displacement and estimates the rate.
+        assert_eq!(s.seen.xb, s.state.xb);
+        assert!(s.seen.xbd[0].is_finite());
+        rate_differs += usize::from(s.seen.xbd[0] != s.state.xbd[0]);
+    }
+    assert!(
+        rate_differs > 400,
+        "{rate_differs} of {} samples",
+        run.len()
+    );
+    let text = csv(&run, Columns::TruthAndSeen);
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| h.starts_with(name)).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(300)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let s = &run[299];
+    assert_eq!(row[col("q_m2 (rad)")], s.seen.q[1]);
+    assert_eq!(row[col("xd_b_c1 (m/s|rad/s)")], s.seen.xbd[0]);
+    assert_eq!(
+        row[col("xd_b_err1 (m/s|rad/s)")],
+        s.seen.xbd[0] - s.state.xbd[0]
+    );
+    // The truth columns alone are the default, and unchanged.
+    assert!(!csv(&run, Columns::Truth).contains("q_m1"));
+}
+
+/// A controller that models fewer base DOF than the truth plant has sees only its own: the
+/// others are NaN in the sample and empty in the log, not zeros that would pass for data.
+#[test]
+fn what_the_controller_does_not_see_is_empty_in_the_log() {
+    use basedamp::control::Measurement;
+    let m = Measurement::<2, 1> {
+        q: Vector2::new(0.1, 0.2),
+        qd: Vector2::zeros(),
+        xb: Vector1::new(0.01),
+        xbd: None,
+        xbdd: None,
+    };
+    let seen = Seen::<2, 2>::of(&m, None);
+    assert_eq!(seen.xb[0], 0.01);
+    assert!(seen.xb[1].is_nan() && seen.xbd[0].is_nan() && seen.xbd[1].is_nan());
+    let mut s = full(0.01)[0];
+    s.seen = Seen::<2, 1>::of(&m, None);
+    let text = csv(&[s], Columns::TruthAndSeen);
+    let last = text.lines().nth(1).unwrap();
+    // x_b_c1 given, then xd_b_c1 and xd_b_err1 empty.
+    assert!(last.ends_with(",1e-2,,"), "{last}");
 }
