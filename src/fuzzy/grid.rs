@@ -5,7 +5,7 @@
 //! `Σ w f = Σᵢ μ₁ᵢ (Σⱼ μ₂ⱼ fᵢⱼ)` and `Σ w = (Σ μ₁)(Σ μ₂)`. The inner sums run over the
 //! first input's labels two at a time, in two-lane SIMD registers ([`wide::f64x2`]):
 //! written lane by lane the compiler paired them the other way round, across `j`, with
-//! a shuffle per load (22 against 13 ns for the paper's 25 rules).
+//! a shuffle per load, which was slower (BENCHMARKS.md).
 
 use super::rule::{Linear, Sums};
 use wide::f64x2;

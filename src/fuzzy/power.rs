@@ -111,10 +111,9 @@ pub fn pow_abs(x: f64, y: f64) -> f64 {
 /// [`pow_abs`] elementwise over an `I × M` array (the bells of a grid partition), two
 /// elements at a time in packed instructions and stage by stage over all of them: every
 /// logarithm, then every exponential. Each power is one long dependency chain, and this
-/// order lets the chains of different pairs overlap (for the paper's 2 × 5 bells the
-/// 25-rule evaluation took 62 ns with each pair carried through both stages at once, 53
-/// ns this way). Elements outside the fast path are redone by the platform `pow` after the
-/// packed stages.
+/// order lets the chains of different pairs overlap (faster than carrying each pair
+/// through both stages at once: BENCHMARKS.md). Elements outside the fast path are redone
+/// by the platform `pow` after the packed stages.
 #[inline(always)]
 #[must_use]
 pub fn pow_abs_grid<const I: usize, const M: usize>(
