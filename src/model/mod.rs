@@ -17,6 +17,7 @@
 mod appendix;
 mod error;
 mod mass;
+mod mount;
 mod paper;
 mod planar;
 pub mod spatial;
@@ -27,10 +28,13 @@ mod validate;
 pub use appendix::{AppendixA, PostureTrig};
 pub use error::{DynamicsError, ModelError};
 pub use mass::{MassBlocks, MassFactor};
+pub use mount::MountLoad;
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 pub use spring::BaseOrigin;
-pub use support::{SupportMotion, SupportState};
+pub use support::{
+    AtRest, Mounting, SupportMotion, SupportState, rigid_forward_dynamics, rigid_inverse_dynamics,
+};
 
 use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};

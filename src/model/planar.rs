@@ -755,6 +755,20 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
     }
 }
 
+impl<const N: usize, const P: usize> super::MountLoad<N, P> for PlanarArmOnBase<N, P> {
+    /// The base rows of eq. (4) less the base's own constant `M_b` and weight (the planar
+    /// base has no velocity terms of its own), reversed.
+    fn mount_force(&self, state: &State<N, P>, acc: &Accelerations<N, P>) -> SVector<f64, P> {
+        let t = self.terms(state);
+        let arm_inertia = t.mass.m_bb - self.base.inertia;
+        -(t.mass.m_rb.transpose() * acc.qdd
+            + arm_inertia * acc.xbdd
+            + t.base.coupling
+            + t.base.gravity
+            - self.base.own_weight)
+    }
+}
+
 impl<const N: usize, const P: usize> TipKinematics<N, P> for PlanarArmOnBase<N, P> {
     fn tip(&self, state: &State<N, P>) -> TipMotion {
         PlanarArmOnBase::tip(self, state)

@@ -23,6 +23,7 @@ mod sample;
 mod sensor;
 mod state;
 mod stepper;
+mod support;
 mod testbed;
 
 pub use actuator::{Actuators, MAX_DELAY};
@@ -34,4 +35,5 @@ pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use sample::Sample;
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
+pub use support::{MountLog, SupportStepper};
 pub use testbed::{LoopOptions, RunEnd, Testbed, simulate, simulate_with};

@@ -13,9 +13,12 @@ mod aba;
 mod algebra;
 mod chain;
 mod crba;
+mod mount;
 mod rnea;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+
+pub use mount::MountWrench;
 
 pub use chain::{
     BodyId, Joint, JointFriction, JointId, JointKind, RigidBody, SpatialArm, SpatialBase,
@@ -210,12 +213,14 @@ impl JointData {
     }
 }
 
-/// The chain at one posture: joint motion vectors, body inertias (world), and the last
-/// link's world pose.
+/// The chain at one posture: joint motion vectors, body inertias (world), the base body's
+/// and the last link's world pose.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Positions<const N: usize, const P: usize> {
     pub s: Split<V6, N, P>,
     pub body: Split<Inertia, N, P>,
+    pub base_rot: M3,
+    pub base_trans: V3,
     pub last_rot: M3,
     pub last_trans: V3,
 }
@@ -365,6 +370,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         let mut s = Split::<_, N, P>::splat(V6::zeros());
         let mut body = Split::<_, N, P>::splat(Inertia::ZERO);
         let (mut rot, mut trans) = (M3::identity(), V3::zeros());
+        let (mut base_rot, mut base_trans) = (rot, trans);
         for k in 0..N + P {
             let jd = &self.joints[k];
             let t0 = trans + rot * jd.trans;
@@ -387,10 +393,15 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
                 let c = trans + rot * jd.com;
                 body[k] = Inertia::from_com(jd.mass, &c, &rotate_inertia(&rot, &jd.ic));
             }
+            if k + 1 == P {
+                (base_rot, base_trans) = (rot, trans);
+            }
         }
         Positions {
             s,
             body,
+            base_rot,
+            base_trans,
             last_rot: rot,
             last_trans: trans,
         }

@@ -57,6 +57,19 @@ pub(crate) fn rnea<const N: usize, const P: usize>(
     qdd: Option<&Split<f64, N, P>>,
     gravity: Option<&V3>,
 ) -> Split<f64, N, P> {
+    project(pos, &body_forces(pos, vel, qdd, gravity))
+}
+
+/// The outward pass of [`rnea`]: each body's net force `f_k = I_k a_k + v_k ×* I_k v_k`
+/// (world coordinates, about the origin), with gravity as a base acceleration `−g`: the
+/// wrench its inboard joint must transmit to it beyond what its outboard bodies take.
+#[inline]
+pub(crate) fn body_forces<const N: usize, const P: usize>(
+    pos: &Positions<N, P>,
+    vel: &Velocities<N, P>,
+    qdd: Option<&Split<f64, N, P>>,
+    gravity: Option<&V3>,
+) -> Split<V6, N, P> {
     let mut a = gravity.map_or(V6::zeros(), |g| join(V3::zeros(), -g));
     let mut f = Split::<_, N, P>::splat(V6::zeros());
     for k in 0..N + P {
@@ -70,7 +83,7 @@ pub(crate) fn rnea<const N: usize, const P: usize>(
             f[k] = body.apply(&a) + cross_force(&v, &body.apply(&v));
         }
     }
-    project(pos, &f)
+    f
 }
 
 /// Gravity generalized forces `∂V_g/∂X`: the forces of the bodies' weights, reversed.
