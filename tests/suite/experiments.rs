@@ -264,3 +264,39 @@ fn undefined_metrics_print_as_a_dash_with_the_reason() {
     // A defined row is printed as before.
     assert!(table.contains("2.000e-2    1.000e-2    50.0%"), "{table}");
 }
+
+/// The load summary of two sinusoids about a mean: peak, mean and RMS in closed form, the
+/// dominant period the larger sinusoid's; bad input is a typed error naming the argument.
+#[test]
+fn load_summary_has_the_closed_forms_and_refuses_bad_series() {
+    use std::f64::consts::TAU;
+    let dt = 1e-3;
+    let (mean, a, b, ta, tb) = (5.0, 2.0, 0.8, 0.7, 0.23);
+    // 50 periods of the first, so that the series holds whole periods of it.
+    let n = (50.0 * ta / dt) as usize;
+    let x = (0..n).map(|i| {
+        let t = i as f64 * dt;
+        mean + a * (TAU * t / ta).sin() + b * (TAU * t / tb + 0.4).cos()
+    });
+    let s = load_summary(x, dt).unwrap();
+    assert!((s.mean - mean).abs() < 2e-3 * mean, "{s:?}");
+    let fluctuation = ((a * a + b * b) / 2.0).sqrt();
+    assert!((s.fluctuation / fluctuation - 1.0).abs() < 2e-3, "{s:?}");
+    assert!((s.rms / (mean * mean + fluctuation * fluctuation).sqrt() - 1.0).abs() < 2e-3);
+    assert!(s.peak <= mean + a + b && s.peak > mean + a, "{s:?}");
+    let period = s.dominant_period.unwrap();
+    assert!(
+        (period / ta - 1.0).abs() < 2e-3,
+        "{period} s against {ta} s"
+    );
+    // A constant load has no dominant period.
+    assert_eq!(load_summary([3.0; 10], dt).unwrap().dominant_period, None);
+    for (series, dt, name) in [
+        (vec![1.0, f64::NAN, 2.0], 1e-3, "load_summary loads"),
+        (vec![1.0, 2.0], 0.0, "load_summary sample_time (s)"),
+        (vec![1.0], 1e-3, "load_summary loads (count)"),
+    ] {
+        let e = load_summary(series, dt).unwrap_err();
+        assert_eq!(e.name, name);
+    }
+}

@@ -3,7 +3,7 @@ mod appendix;
 mod dynamics;
 mod energy;
 mod input;
-mod spatial;
+pub(crate) mod spatial;
 mod support;
 #[cfg(feature = "urdf")]
 mod urdf;

@@ -72,7 +72,7 @@ impl Stream {
 
 /// A random 3-D chain: revolute and prismatic joints on random axes and placements, general
 /// inertias, friction; a 6-DOF base (translations and rotations on random axes).
-pub(super) fn random_model<const N: usize, const P: usize>(
+pub(crate) fn random_model<const N: usize, const P: usize>(
     seed: u64,
     damped: bool,
     friction: bool,

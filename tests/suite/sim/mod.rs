@@ -1,3 +1,4 @@
 mod allocations;
 mod observe;
+mod support;
 mod testbed;
