@@ -170,6 +170,7 @@ fn compliant_base_tends_to_the_rigid_limit_as_one_over_stiffness() {
     let models: Vec<_> = ks.iter().map(|k| planar_stiffened(&planar, *k)).collect();
     let g = gaps(&models, &d, x0, &tau);
     let order = log_log_slope(&ks, &g);
+    eprintln!("rigid limit, planar: gaps {g:?} over stiffness scales {ks:?}, order {order:.3}");
     assert!(
         (order + 1.0).abs() < 0.08,
         "planar gaps {g:?}, order {order}"
@@ -185,6 +186,7 @@ fn compliant_base_tends_to_the_rigid_limit_as_one_over_stiffness() {
     let models: Vec<_> = ks.iter().map(|k| spatial_stiffened(&spatial, *k)).collect();
     let g = gaps(&models, &d, x0, &tau);
     let order = log_log_slope(&ks, &g);
+    eprintln!("rigid limit, spatial: gaps {g:?}, order {order:.3}");
     assert!(
         (order + 1.0).abs() < 0.08,
         "spatial gaps {g:?}, order {order}"
@@ -269,6 +271,9 @@ fn check_energy_balance<M: BaseManipulator<N, P>, const N: usize, const P: usize
         .map(|h| energy_residual(m, deck, x0, &tau, *h))
         .unzip();
     let order = log_log_slope(&hs, &res);
+    eprintln!(
+        "energy balance, {what}: residuals {res:?} at steps {hs:?}, work {scale:?}, order {order:.2}"
+    );
     assert!(
         order > 3.6,
         "{what}: residuals {res:?} (scale {scale:?}), order {order}"
@@ -332,6 +337,10 @@ fn spatial_mount_force_equals_the_whole_chains_base_reaction() {
         };
         let f = m.mount_force(&s, &acc);
         let reference = -rnea_arm_part(&m, &s, &acc);
+        eprintln!(
+            "mount force against RNEA, seed {seed}: relative {:.1e}",
+            relative(&f, &reference)
+        );
         assert!(relative(&f, &reference) < 1e-10, "{f} vs {reference}");
     }
     let m = random_model::<3, 4>(9, false, false);
