@@ -11,7 +11,7 @@ use basedamp::experiments::metrics::load_summary;
 use basedamp::model::{BaseManipulator, Mounting, State, SupportMotion, SupportState};
 use basedamp::reference::Reference;
 use basedamp::sim::{
-    Excitation, LoopOptions, MountLog, Observer, PlantStepper, Record, Rk4Stepper, Sample,
+    Excitation, LoopOptions, MountLog, Observer, PlantStepper, Record, Rk4Stepper, Sample, Seen,
     SupportStepper, Testbed, no_excitation, simulate, simulate_with,
 };
 use nalgebra::SVector;
@@ -246,6 +246,7 @@ fn support_steps_and_mount_logging_allocate_nothing() {
             f_d: SVector::zeros(),
             tip: Default::default(),
             tip_d: Default::default(),
+            seen: Seen::exact(&x),
         };
         let n = allocations_in(|| {
             for k in 0..100 {
