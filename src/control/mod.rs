@@ -3,16 +3,19 @@
 //! composite control `u = ū + u_f` through the linearizing torque of eq. (9) (eq. 19).
 
 mod addon;
+mod compensation;
 mod composite;
 mod error;
 mod estimate;
 mod lqr;
 mod pd;
+mod predict;
 mod rns;
 mod stabilizer;
 mod world;
 
 pub use addon::AddOnController;
+pub use compensation::{CompensationOptions, CompensationOutput, MotionCompensation, ToolTask};
 pub use composite::{CompositeController, ControlOutput};
 pub use error::ControlError;
 pub use estimate::{
@@ -20,6 +23,7 @@ pub use estimate::{
 };
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
+pub use predict::{DeckPredictor, PredictionError, PredictorOptions};
 pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, RnsOutput};
 pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};

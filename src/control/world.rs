@@ -23,10 +23,11 @@ use super::{Command, CompositeController, ControlOutput, Controller, Measurement
 use super::{Stabilizer, TrackingController};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
+use crate::linalg::{ldlt, symmetric_eigenvalues};
 use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, TipKinematics};
 use crate::reference::Reference;
-use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
+use nalgebra::{SMatrix, SVector};
 
 /// The DLS options of [`WorldTipTracking`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,12 +65,10 @@ impl DampedLeastSquares {
         Ok(())
     }
 
-    /// `λ²` for a Jacobian whose `JJᵀ` is `jjt`.
-    pub fn damping_squared(&self, jjt: &Matrix2<f64>) -> f64 {
-        // Smallest eigenvalue of the symmetric 2×2 JJᵀ, σ_min².
-        let (a, b, d) = (jjt[(0, 0)], jjt[(0, 1)], jjt[(1, 1)]);
-        let mean = 0.5 * (a + d);
-        let s2 = (mean - (0.25 * (a - d) * (a - d) + b * b).sqrt()).max(0.0);
+    /// `λ²` for a Jacobian whose `JJᵀ` is `jjt` (any task dimension `M`): from its
+    /// smallest eigenvalue `σ_min²`.
+    pub fn damping_squared<const M: usize>(&self, jjt: &SMatrix<f64, M, M>) -> f64 {
+        let s2 = symmetric_eigenvalues(jjt)[0].max(0.0);
         let r = s2 / (self.sigma0 * self.sigma0);
         if r < 1.0 {
             self.lambda_max * self.lambda_max * (1.0 - r)
@@ -78,19 +77,19 @@ impl DampedLeastSquares {
         }
     }
 
-    /// `Jᵀ(JJᵀ + λ²I)⁻¹ v` with the variable `λ`.
-    pub fn solve<const N: usize>(
+    /// `Jᵀ(JJᵀ + λ²I)⁻¹ v` with the variable `λ`, for a task of `M` rows.
+    pub fn solve<const M: usize, const N: usize>(
         &self,
-        j: &SMatrix<f64, 2, N>,
-        v: &Vector2<f64>,
+        j: &SMatrix<f64, M, N>,
+        v: &SVector<f64, M>,
     ) -> Result<SVector<f64, N>, ControlError> {
         let jjt = j * j.transpose();
         let l2 = self.damping_squared(&jjt);
-        let m = jjt + Matrix2::identity() * l2;
-        let inv = m.try_inverse().ok_or(DynamicsError::Singular {
+        let m = jjt + SMatrix::<f64, M, M>::identity() * l2;
+        let f = ldlt(&m).ok_or(DynamicsError::Singular {
             what: "damped tip Jacobian JJᵀ + λ²I",
         })?;
-        Ok(j.transpose() * (inv * v))
+        Ok(j.transpose() * f.solve(v))
     }
 }
 

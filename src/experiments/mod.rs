@@ -5,6 +5,7 @@ pub mod metrics;
 pub mod output;
 pub mod paper;
 pub mod redundant;
+pub mod vessel;
 
 pub use paper::{
     BaseRate, JointFriction, PaperExperiment, PaperSample, Report, Rocking, Structure,

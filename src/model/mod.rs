@@ -16,21 +16,25 @@
 
 mod appendix;
 mod error;
+mod limits;
 mod mass;
 mod paper;
 mod planar;
 pub mod spatial;
 mod spring;
 pub mod support;
+mod tip;
 mod validate;
 
 pub use appendix::{AppendixA, PostureTrig};
 pub use error::{DynamicsError, ModelError};
+pub use limits::JointLimits;
 pub use mass::{MassBlocks, MassFactor};
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 pub use spring::BaseOrigin;
 pub use support::{SupportMotion, SupportState};
+pub use tip::{TipFrame, TipFrameKinematics, twist};
 
 use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};

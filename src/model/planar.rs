@@ -755,6 +755,21 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
     }
 }
 
+impl<const N: usize, const P: usize> super::TipFrameKinematics<N, P> for PlanarArmOnBase<N, P> {
+    /// The last link's frame at the tip, in the plane `z = 0`, turning about `z`.
+    fn tip_frame(&self, state: &State<N, P>) -> super::TipFrame {
+        let f = self.kinematics(state).tip;
+        super::TipFrame {
+            pose: nalgebra::Isometry3::new(
+                Vector3::new(f.o.x, f.o.y, 0.0),
+                Vector3::new(0.0, 0.0, f.phi),
+            ),
+            velocity: Vector3::new(f.v.x, f.v.y, 0.0),
+            angular_velocity: Vector3::new(0.0, 0.0, f.omega),
+        }
+    }
+}
+
 impl<const N: usize, const P: usize> TipKinematics<N, P> for PlanarArmOnBase<N, P> {
     fn tip(&self, state: &State<N, P>) -> TipMotion {
         PlanarArmOnBase::tip(self, state)

@@ -14,8 +14,10 @@
 
 mod actuator;
 mod carried;
+mod deck;
 mod error;
 mod excitation;
+mod mru;
 pub(crate) mod noise;
 pub mod observe;
 mod plant;
@@ -27,8 +29,10 @@ mod testbed;
 
 pub use actuator::{Actuators, MAX_DELAY};
 pub use carried::{CarriedTrigRk4, REANCHOR};
+pub use deck::{DeckLoop, DeckSample, simulate_on_deck};
 pub use error::SimulationError;
 pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
+pub use mru::{MAX_MRU_LATENCY, Mru, MruReader};
 pub use observe::{Flow, Observer, Record};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use sample::Sample;

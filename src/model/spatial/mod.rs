@@ -24,7 +24,10 @@ pub use chain::{
 
 use super::spring::{BaseOrigin, Spring};
 use super::validate::{finite, symmetric_definite};
-use super::{Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms};
+use super::{
+    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipFrame,
+    TipFrameKinematics,
+};
 use crate::model::ModelError;
 use algebra::{Inertia, M3, V3, V6, join, rotate_inertia, skew};
 use nalgebra::{Isometry3, Rotation3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3};
@@ -236,16 +239,9 @@ pub struct SpatialArmOnBase<const N: usize, const P: usize> {
     spring: Spring<P>,
 }
 
-/// The tip frame of a spatial arm and its motion, in world coordinates.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpatialTip {
-    /// The tip frame's pose.
-    pub pose: Isometry3<f64>,
-    /// The velocity of the tip point (m/s).
-    pub velocity: Vector3<f64>,
-    /// The tip frame's angular velocity (rad/s).
-    pub angular_velocity: Vector3<f64>,
-}
+/// The tip frame of a spatial arm and its motion, in world coordinates: the crate's
+/// [`TipFrame`], which planar arms report too.
+pub type SpatialTip = TipFrame;
 
 impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     /// Build and validate a model, with `x_b = 0` at the unstretched spring.
@@ -564,6 +560,49 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         );
         let (qdd, xbdd) = aba::accelerations(&pos, &vel, &forces, &self.gravity).parts();
         Accelerations { qdd, xbdd }
+    }
+}
+
+impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
+    /// The world tip point at a posture pass.
+    fn tip_point(&self, pos: &Positions<N, P>) -> V3 {
+        pos.last_trans + pos.last_rot * self.arm.tip.translation.vector
+    }
+}
+
+/// The twist `[v_tip; ω]` of a joint motion vector `s = [ω; v_O]` at the tip point `p`.
+fn twist_at(s: &V6, p: &V3) -> SVector<f64, 6> {
+    let w = algebra::top(s);
+    let v = algebra::bottom(s) + w.cross(p);
+    SVector::<f64, 6>::new(v.x, v.y, v.z, w.x, w.y, w.z)
+}
+
+impl<const N: usize, const P: usize> TipFrameKinematics<N, P> for SpatialArmOnBase<N, P> {
+    fn tip_frame(&self, state: &State<N, P>) -> TipFrame {
+        self.tip(state)
+    }
+
+    /// Column `i` is joint `i`'s world motion vector moved to the tip point: one posture
+    /// pass, no velocities.
+    fn geometric_jacobian(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> SMatrix<f64, 6, N> {
+        let pos = self.positions(q, xb);
+        let p = self.tip_point(&pos);
+        let mut j = SMatrix::<f64, 6, N>::zeros();
+        for i in 0..N {
+            j.set_column(i, &twist_at(&pos.s.arm[i], &p));
+        }
+        j
+    }
+
+    fn base_twist(
+        &self,
+        q: &SVector<f64, N>,
+        xb: &SVector<f64, P>,
+        xbd: &SVector<f64, P>,
+    ) -> SVector<f64, 6> {
+        let pos = self.positions(q, xb);
+        let p = self.tip_point(&pos);
+        (0..P).map(|k| twist_at(&pos.s.base[k], &p) * xbd[k]).sum()
     }
 }
 

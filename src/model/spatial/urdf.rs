@@ -11,7 +11,11 @@
 //! - Links off the path (a gripper's fingers, say) are welded to the path link they hang
 //!   from at their joints' zero positions: their mass is carried, their DOF are not modelled.
 //! - `<dynamics damping friction>` become the joint's viscous and Coulomb friction
-//!   (sharpness [`JointFriction::NONE`]'s); joint limits are ignored.
+//!   (sharpness [`JointFriction::NONE`]'s).
+//! - `<limit lower upper velocity effort>` become the arm's [`JointLimits`]
+//!   ([`arm_limits`], [`parse_arm_with_limits`]): a `continuous` joint, a range with
+//!   `lower ≥ upper` (an omitted `<limit>` reads as zeros) and a non-positive speed or effort
+//!   mean no limit (`±∞`); NaN is refused.
 //!
 //! Errors ([`UrdfError`]) name the link or joint and its place in the arm; from
 //! [`read_arm`] they also name the file ([`UrdfError::InFile`]), and a parse error carries
@@ -19,6 +23,7 @@
 
 use super::chain::{check_body, check_pose};
 use super::{BodyId, Joint, JointFriction, RigidBody, SpatialArm, SpatialError, SpatialLink};
+use crate::model::{JointLimits, ModelError};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use std::collections::{HashMap, HashSet};
 use std::fmt;
@@ -421,6 +426,74 @@ pub fn arm_from_robot<const N: usize>(
     robot: &Robot,
     end_link: &str,
 ) -> Result<SpatialArm<N>, UrdfError> {
+    Ok(arm_and_joints(robot, end_link)?.0)
+}
+
+/// Parse a URDF document: the arm from its root to `end_link` (as [`parse_arm`]) and its
+/// joints' limits (as [`arm_limits`]).
+pub fn parse_arm_with_limits<const N: usize>(
+    xml: &str,
+    end_link: &str,
+) -> Result<(SpatialArm<N>, [JointLimits; N]), UrdfError> {
+    let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::parse(&e, xml))?;
+    let (arm, joints) = arm_and_joints(&robot, end_link)?;
+    Ok((arm, limits_of(&robot, &joints)?))
+}
+
+/// The limits of the arm's `N` moving joints from the root of `robot` to `end_link`, in
+/// the arm's order (see the module documentation). Errors as [`arm_from_robot`]'s, and
+/// [`UrdfError::InvalidJoint`] naming a joint whose limit is NaN.
+pub fn arm_limits<const N: usize>(
+    robot: &Robot,
+    end_link: &str,
+) -> Result<[JointLimits; N], UrdfError> {
+    let (_, joints) = arm_and_joints::<N>(robot, end_link)?;
+    limits_of(robot, &joints)
+}
+
+fn limits_of<const N: usize>(
+    robot: &Robot,
+    joints: &[usize; N],
+) -> Result<[JointLimits; N], UrdfError> {
+    let mut out = [JointLimits::NONE; N];
+    for (i, &j) in joints.iter().enumerate() {
+        let joint = &robot.joints[j];
+        let l = &joint.limit;
+        for (what, v) in [
+            ("joint limit lower", l.lower),
+            ("joint limit upper", l.upper),
+            ("joint limit velocity", l.velocity),
+            ("joint limit effort", l.effort),
+        ] {
+            if v.is_nan() {
+                return Err(UrdfError::InvalidJoint {
+                    joint: joint.name.clone(),
+                    error: ModelError::NotFinite {
+                        what,
+                        index: i,
+                        value: v,
+                    }
+                    .into(),
+                });
+            }
+        }
+        let ranged = joint.joint_type != JointType::Continuous && l.lower < l.upper;
+        let positive_or_none = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+        out[i] = JointLimits {
+            lower: if ranged { l.lower } else { f64::NEG_INFINITY },
+            upper: if ranged { l.upper } else { f64::INFINITY },
+            velocity: positive_or_none(l.velocity),
+            effort: positive_or_none(l.effort),
+        };
+    }
+    Ok(out)
+}
+
+/// The arm and the indices in `robot.joints` of its moving joints, in order.
+fn arm_and_joints<const N: usize>(
+    robot: &Robot,
+    end_link: &str,
+) -> Result<(SpatialArm<N>, [usize; N]), UrdfError> {
     const { assert!(N > 0, "a URDF arm needs at least one moving joint (N > 0)") }
     let mut tree = Tree {
         robot,
@@ -599,11 +672,15 @@ pub fn arm_from_robot<const N: usize>(
         expected: N,
         found,
     })?;
-    Ok(SpatialArm {
-        links,
-        root: root_body,
-        tip: offset,
-    })
+    let joints: [usize; N] = std::array::from_fn(|i| moving_joints[i]);
+    Ok((
+        SpatialArm {
+            links,
+            root: root_body,
+            tip: offset,
+        },
+        joints,
+    ))
 }
 
 /// Refuse a revolute joint that turns no inertia (the mass matrix would be singular, and

@@ -4,6 +4,7 @@ mod dynamics;
 mod energy;
 mod input;
 mod spatial;
+mod tip;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]

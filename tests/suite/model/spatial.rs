@@ -72,7 +72,7 @@ impl Stream {
 
 /// A random 3-D chain: revolute and prismatic joints on random axes and placements, general
 /// inertias, friction; a 6-DOF base (translations and rotations on random axes).
-fn random_model<const N: usize, const P: usize>(
+pub(super) fn random_model<const N: usize, const P: usize>(
     seed: u64,
     damped: bool,
     friction: bool,
@@ -135,7 +135,7 @@ fn random_model<const N: usize, const P: usize>(
 /// translations, the last one optionally a rotation with the base body's centre of mass on
 /// its pivot: then the planar model's constant `M_b` and own weight are the base body's.
 #[allow(clippy::type_complexity)]
-fn planar_pair<const N: usize, const P: usize>(
+pub(super) fn planar_pair<const N: usize, const P: usize>(
     seed: u64,
     last_rotation: bool,
     origin_at_equilibrium: bool,
@@ -245,8 +245,11 @@ fn planar_pair<const N: usize, const P: usize>(
             },
         }
     });
+    // The tip at the last link's end, as the planar model puts it.
+    let mut spatial_arm = SpatialArm::new(spatial_links);
+    spatial_arm.tip = at(links[N - 1].length, 0.0);
     let spatial = SpatialArmOnBase::new(
-        SpatialArm::new(spatial_links),
+        spatial_arm,
         SpatialBase {
             joints: base_joints,
             body: RigidBody {

@@ -1,0 +1,315 @@
+//! A UR5 on a supply vessel's deck holding its tool at a world point while the vessel moves
+//! in a sea state: the tool's world-frame error without motion compensation, with it, and
+//! with it and deck-motion prediction over the MRU's and the actuators' latency.
+//!
+//! `cargo run --release --example vessel_arm [-- --urdf DIR] [--hs M] [--tp S] [--out DIR] …`
+//!
+//! With `--urdf DIR` (or `BASEDAMP_URDF_DIR`) the arm is `DIR/ur5_robot.urdf` (a UR5
+//! description, chain to `ee_link`, its joint limits read from it); by default it is the
+//! built-in UR5-class URDF of `ship_arm`. The arm's pedestal stands 5 m aft, 3 m to
+//! port and 2 m above the vessel's centre of motion; the deck heaves, rolls and pitches
+//! in a JONSWAP sea through parametric RAOs. Writes `vessel_arm.csv` and `vessel_arm.svg`
+//! to `out/vessel_arm`.
+
+mod common;
+
+use basedamp::control::{PredictorOptions, ToolTask};
+use basedamp::experiments::output::{Panel, Series, svg};
+use basedamp::experiments::vessel::{ProvisionalSeaDeck, ToolScore, VesselCase, on_deck};
+use basedamp::model::JointLimits;
+use basedamp::model::spatial::SpatialArm;
+use basedamp::model::spatial::urdf::parse_arm_with_limits;
+use basedamp::sim::{Actuators, DeckLoop, LoopOptions, Mru};
+use clap::Parser;
+use nalgebra::{Isometry3, SVector};
+use std::error::Error;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const BUILTIN_URDF: &str = include_str!("common/ur5_class.urdf");
+
+/// A UR5 on a supply vessel's deck holding its tool at a world point in a sea state.
+#[derive(Parser)]
+#[command(name = "vessel_arm")]
+struct Cli {
+    /// Folder holding ur5_robot.urdf (a UR5 description, chain to ee_link) [default:
+    /// $BASEDAMP_URDF_DIR, else the built-in UR5-class URDF].
+    #[arg(long, value_name = "DIR")]
+    urdf: Option<PathBuf>,
+    /// Significant wave height (m).
+    #[arg(long, default_value_t = 1.5, value_parser = common::finite)]
+    hs: f64,
+    /// Peak period (s).
+    #[arg(long, default_value_t = 9.0, value_parser = common::finite)]
+    tp: f64,
+    /// Wave heading (degrees; 180 = head seas).
+    #[arg(long, default_value_t = 180.0, value_parser = common::finite)]
+    heading: f64,
+    /// Total latency, MRU and actuators half each (ms).
+    #[arg(long, default_value_t = 20.0, value_parser = common::finite)]
+    latency: f64,
+    /// Length of each run (s).
+    #[arg(long, default_value_t = 40.0, value_parser = common::finite)]
+    duration: f64,
+    /// Seed of the sea state.
+    #[arg(long, default_value_t = 3)]
+    seed: u64,
+    /// Output folder for the CSV and SVG files (created, and checked writable before the
+    /// runs).
+    #[arg(long, value_name = "DIR", default_value = "out/vessel_arm")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Err(e) = common::writable(&cli.out) {
+        eprintln!(
+            "vessel_arm: --out {}: {}",
+            cli.out.display(),
+            common::causes(&e)
+        );
+        return ExitCode::from(2);
+    }
+    let dir = cli
+        .urdf
+        .clone()
+        .or_else(|| std::env::var_os("BASEDAMP_URDF_DIR").map(PathBuf::from));
+    let description = match &dir {
+        Some(dir) => {
+            let file = dir.join("ur5_robot.urdf");
+            match std::fs::read_to_string(&file).map_err(common::at(&file)) {
+                Ok(text) => Some((file, text)),
+                Err(e) => {
+                    eprintln!(
+                        "vessel_arm: --urdf {}: {}",
+                        dir.display(),
+                        common::causes(&e)
+                    );
+                    return ExitCode::from(2);
+                }
+            }
+        }
+        None => None,
+    };
+    match run(&cli, description.as_ref()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("vessel_arm: {}", common::causes(&*e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The arm and its limits from `urdf` (its path and text) or the built-in URDF.
+fn arm(
+    urdf: Option<&(PathBuf, String)>,
+) -> Result<(SpatialArm<6>, [JointLimits; 6], &'static str), Box<dyn Error>> {
+    Ok(match urdf {
+        Some((file, text)) => {
+            let (arm, limits) = parse_arm_with_limits::<6>(text, "ee_link")
+                .map_err(|e| format!("{}: {}", file.display(), common::causes(&e)))?;
+            (arm, limits, "UR5 URDF")
+        }
+        None => {
+            let (arm, limits) = parse_arm_with_limits::<6>(BUILTIN_URDF, "tool")?;
+            (arm, limits, "built-in UR5-class URDF")
+        }
+    })
+}
+
+/// The posture whose tool point the arm holds: forearm out, tool level, mid-reach.
+fn posture() -> SVector<f64, 6> {
+    SVector::from([0.0, 0.643, 1.96, -1.03, 1.5708, 0.0])
+}
+
+/// The vessel case at a total latency (s), half in the MRU and half in the actuators.
+fn case(
+    arm: SpatialArm<6>,
+    limits: [JointLimits; 6],
+    latency: f64,
+    duration: f64,
+) -> Result<VesselCase, Box<dyn Error>> {
+    let pedestal = Isometry3::translation(-5.0, 3.0, 2.0);
+    let rate = 1000.0;
+    let mut compensation = basedamp::control::CompensationOptions {
+        limits,
+        task: ToolTask::Pose,
+        ..Default::default()
+    };
+    compensation.dls.iterations = 2;
+    Ok(VesselCase {
+        model: on_deck(arm, pedestal)?,
+        posture: posture(),
+        deck_loop: DeckLoop {
+            timing: LoopOptions {
+                sample_rate: rate,
+                plant_step: 1e-3,
+                duration,
+            },
+            mru: Mru {
+                latency: 0.5 * latency,
+                position_noise: SVector::from([0.0, 0.0, 0.002, 2e-4, 2e-4, 0.0]),
+                rate_noise: SVector::from([0.0, 0.0, 0.002, 2e-4, 2e-4, 0.0]),
+                acceleration_noise: SVector::from([0.0, 0.0, 0.01, 1e-3, 1e-3, 0.0]),
+                bias_drift: SVector::from([0.0, 0.0, 1e-4, 1e-5, 1e-5, 0.0]),
+                seed: 7,
+            },
+            actuators: Actuators {
+                delay: (0.5 * latency * rate).round() as usize,
+                ..Actuators::default()
+            },
+        },
+        compensation,
+        score_from: (duration * 0.5).min(20.0),
+    })
+}
+
+fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>> {
+    let (arm, limits, source) = arm(urdf)?;
+    let latency = cli.latency * 1e-3;
+    let sea = ProvisionalSeaDeck::new(cli.hs, cli.tp, cli.heading.to_radians(), 200, cli.seed)?;
+    let plain = case(arm, limits, latency, cli.duration)?;
+    let predicted = plain
+        .clone()
+        .with_prediction(Some(PredictorOptions::default()));
+    let out = &cli.out;
+    let mut rows: Vec<[f64; 7]> = Vec::new();
+    let started = std::time::Instant::now();
+    let without = plain.run(&sea, |s, locked| {
+        let target = plain.target().translation.vector;
+        rows.push([
+            s.t,
+            (locked - target).norm(),
+            (s.tool.translation.vector - target).norm(),
+            0.0,
+            s.state.xb[2],
+            s.state.xb[3],
+            s.state.xb[4],
+        ]);
+    })?;
+    let mut k = 0;
+    let with = predicted.run(&sea, |s, _| {
+        rows[k][3] = (s.tool.translation.vector - predicted.target().translation.vector).norm();
+        k += 1;
+    })?;
+    let elapsed = started.elapsed();
+    report(cli, source, &plain, &without, &with);
+    write_outputs(out, &rows)?;
+    println!(
+        "wrote CSV and SVG to {}/ ({:.0} ms for both {} s runs)",
+        out.display(),
+        elapsed.as_secs_f64() * 1e3,
+        cli.duration
+    );
+    Ok(())
+}
+
+fn report(cli: &Cli, source: &str, case: &VesselCase, plain: &ToolScore, pred: &ToolScore) {
+    println!(
+        "UR5 ({source}) on a supply vessel's deck, pedestal (-5, 3, 2) m from the centre of \
+         motion; JONSWAP Hs {} m Tp {} s, heading {}°; {} ms total latency; scored from {} s",
+        cli.hs, cli.tp, cli.heading, cli.latency, case.score_from
+    );
+    println!(
+        "{:<44} {:>10} {:>10} {:>8}",
+        "world-frame tool error", "rms (mm)", "peak (mm)", "of exc."
+    );
+    let line = |name: &str, rms: f64, peak: f64| {
+        println!(
+            "{name:<44} {:>10.2} {:>10.2} {:>7.2}%",
+            rms * 1e3,
+            peak * 1e3,
+            100.0 * rms / plain.excursion_rms
+        )
+    };
+    line(
+        "without compensation (joints locked)",
+        plain.excursion_rms,
+        plain.excursion_peak,
+    );
+    line("compensation", plain.error_rms, plain.error_peak);
+    line(
+        "compensation with prediction",
+        pred.error_rms,
+        pred.error_peak,
+    );
+    if let Some(p) = pred.prediction {
+        println!(
+            "deck prediction over {} ms, rms error: heave {:.2} mm (held {:.2}), roll {:.3} mrad \
+             (held {:.3}), pitch {:.3} mrad (held {:.3})",
+            cli.latency,
+            p.predicted[2] * 1e3,
+            p.held[2] * 1e3,
+            p.predicted[3] * 1e3,
+            p.held[3] * 1e3,
+            p.predicted[4] * 1e3,
+            p.held[4] * 1e3
+        );
+    }
+    println!("joint demands against the UR5's limits (peak / limit), with prediction:");
+    let limits = &case.compensation.limits;
+    for i in 0..6 {
+        println!(
+            "  joint {}: speed {:.2} of {:.2} rad/s, torque {:.2} of {:.0} N m",
+            i + 1,
+            pred.speed_demand[i] * limits[i].velocity,
+            limits[i].velocity,
+            pred.torque_demand[i] * limits[i].effort,
+            limits[i].effort
+        );
+    }
+    println!(
+        "commands clipped by a limit: {:.2}% of samples",
+        100.0 * pred.limited
+    );
+}
+
+fn write_outputs(out: &Path, rows: &[[f64; 7]]) -> Result<(), Box<dyn Error>> {
+    let mut csv = String::from(
+        "t (s),excursion (m),error compensated (m),error with prediction (m),heave (m),roll (rad),pitch (rad)\n",
+    );
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|v| format!("{v:.6e}")).collect();
+        let _ = writeln!(csv, "{}", cells.join(","));
+    }
+    let file = out.join("vessel_arm.csv");
+    std::fs::write(&file, csv).map_err(common::at(&file))?;
+    let series = |label: &str, color: &'static str, dash: &'static str, col: usize| Series {
+        label: label.into(),
+        color,
+        dash,
+        points: rows.iter().map(|r| (r[0], 1e3 * r[col])).collect(),
+    };
+    let panel = |title: &str, y: &str, series: Vec<Series>| Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        x_range: None,
+        equal_aspect: false,
+        series,
+    };
+    let figure = svg(&[
+        panel(
+            "tool excursion without compensation",
+            "|p − p_target| (mm)",
+            vec![series("joints locked", "#1f5fbf", "6 3", 1)],
+        ),
+        panel(
+            "world-frame tool error with compensation",
+            "|p − p_target| (mm)",
+            vec![
+                series("without prediction", "#1f5fbf", "6 3", 2),
+                series("with prediction", "#c0392b", "", 3),
+            ],
+        ),
+        panel(
+            "deck heave",
+            "heave (mm)",
+            vec![series("heave", "#333333", "", 4)],
+        ),
+    ]);
+    let file = out.join("vessel_arm.svg");
+    std::fs::write(&file, figure).map_err(common::at(&file))?;
+    Ok(())
+}

@@ -1,0 +1,294 @@
+//! An arm on a vessel's deck holding its tool at a world point: the deck's motion from a sea
+//! state, the MRU and the actuators' latency, and the tool's world-frame error without
+//! compensation, with it, and with it and deck-motion prediction.
+//!
+//! The arm rides a rigid deck ([`simulate_on_deck`]); its pedestal stands at a lever arm from
+//! the vessel's centre of motion, where the deck's six DOF (surge, sway, heave along the
+//! world axes, then roll, pitch, yaw about them, as [`SpatialBase::six_dof`] chains them)
+//! are given. The *uncompensated tool excursion* is how far the tool moves from its world
+//! target with the joints locked at the start posture: the deck's motion at the tool,
+//! computed from the kinematics alone.
+
+use crate::control::{CompensationOptions, MotionCompensation, PredictionError, PredictorOptions};
+use crate::model::spatial::{RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError};
+use crate::model::{State, SupportMotion, TipFrameKinematics};
+use crate::sim::{DeckLoop, DeckSample, SimulationError, simulate_on_deck};
+use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
+
+/// The arm on a 6-DOF deck: a [`SpatialArmOnBase`] whose base coordinates are the deck's
+/// motion at the centre of motion. The base's stiffness and body are nominal (a rigid deck
+/// uses neither).
+pub fn on_deck(
+    arm: SpatialArm<6>,
+    pedestal: Isometry3<f64>,
+) -> Result<SpatialArmOnBase<6, 6>, SpatialError> {
+    let body = RigidBody {
+        mass: 1.0,
+        com: Vector3::zeros(),
+        inertia: SMatrix::identity() * 0.1,
+    };
+    let base = SpatialBase::six_dof(body, SMatrix::identity(), SMatrix::zeros(), pedestal);
+    SpatialArmOnBase::new(arm, base, Vector3::new(0.0, 0.0, -9.81))
+}
+
+/// What a run on the deck scores, over the samples from `VesselCase::score_from` on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToolScore {
+    /// RMS of the tool's world-frame position error (m).
+    pub error_rms: f64,
+    /// Peak of the tool's world-frame position error (m).
+    pub error_peak: f64,
+    /// RMS of the uncompensated tool excursion (m).
+    pub excursion_rms: f64,
+    /// Peak of the uncompensated tool excursion (m).
+    pub excursion_peak: f64,
+    /// Peak joint speed over its limit, per joint (1 is at the limit).
+    pub speed_demand: SVector<f64, 6>,
+    /// Peak joint torque over its limit, per joint (1 is at the limit).
+    pub torque_demand: SVector<f64, 6>,
+    /// The fraction of scored samples at which a limit clipped the command.
+    pub limited: f64,
+    /// The deck predictor's error, with prediction on.
+    pub prediction: Option<PredictionError<6>>,
+}
+
+impl ToolScore {
+    /// The tool error's RMS as a fraction of the uncompensated excursion's RMS.
+    pub fn relative_error(&self) -> f64 {
+        self.error_rms / self.excursion_rms
+    }
+}
+
+/// A vessel-arm case: the arm on its deck, its posture, the loop, the compensation.
+#[derive(Debug, Clone)]
+pub struct VesselCase {
+    /// The arm on the deck.
+    pub model: SpatialArmOnBase<6, 6>,
+    /// The start posture; the tool's world target is where it puts the tool with the deck
+    /// at rest at zero.
+    pub posture: SVector<f64, 6>,
+    /// The loop (timing, MRU, actuators).
+    pub deck_loop: DeckLoop<6, 6>,
+    /// The compensating controller's options (its prediction's horizon is set from the
+    /// loop's total latency by [`with_prediction`](Self::with_prediction)).
+    pub compensation: CompensationOptions<6>,
+    /// Samples before this time (s) are not scored (the predictor's warm-up).
+    pub score_from: f64,
+}
+
+impl VesselCase {
+    /// The total latency (s): the MRU's and the actuators' delay.
+    pub fn latency(&self) -> f64 {
+        self.deck_loop.mru.latency
+            + self.deck_loop.actuators.delay as f64 / self.deck_loop.timing.sample_rate
+    }
+
+    /// This case with deck-motion prediction over its total latency (`options`' other
+    /// fields kept), or without it (`None`).
+    pub fn with_prediction(mut self, options: Option<PredictorOptions>) -> Self {
+        let latency = self.latency();
+        self.compensation.prediction = options.map(|o| PredictorOptions {
+            horizon: latency,
+            sample_time: 1.0 / self.deck_loop.timing.sample_rate,
+            ..o
+        });
+        self
+    }
+
+    /// The tool's world target pose.
+    pub fn target(&self) -> Isometry3<f64> {
+        self.model
+            .tip_frame(&State::at_rest(self.posture, SVector::zeros()))
+            .pose
+    }
+
+    /// The compensating controller of this case.
+    pub fn controller(
+        &self,
+    ) -> Result<MotionCompensation<&SpatialArmOnBase<6, 6>, 6, 6>, SimulationError> {
+        Ok(MotionCompensation::new(
+            &self.model,
+            self.target(),
+            self.compensation,
+        )?)
+    }
+
+    /// Run the case with compensation on the deck `support`, each sample handed to
+    /// `observe` with the uncompensated tool position; the score.
+    pub fn run<S, F>(&self, support: &S, mut observe: F) -> Result<ToolScore, SimulationError>
+    where
+        S: SupportMotion<6> + ?Sized,
+        F: FnMut(&DeckSample<6, 6, crate::control::CompensationOutput<6, 6>>, &Vector3<f64>),
+    {
+        let mut controller = self.controller()?;
+        let target = self.target().translation.vector;
+        // Start on the references at the deck's initial state: no start-up transient.
+        let deck0 = support.at(0.0);
+        let at_start = |error| SimulationError::Control { time: 0.0, error };
+        let mut q0 = self.posture;
+        for _ in 0..20 {
+            q0 = controller
+                .joint_references(&deck0, &q0)
+                .map_err(at_start)?
+                .0
+                .q;
+        }
+        let start = controller
+            .joint_references(&deck0, &q0)
+            .map_err(at_start)?
+            .0;
+        let limits = self.compensation.limits;
+        let mut score = Accumulator::default();
+        simulate_on_deck(
+            &self.model,
+            support,
+            &mut controller,
+            (start.q, start.qd),
+            &self.deck_loop,
+            |s| {
+                let locked = self
+                    .model
+                    .tip_frame(&State::at_rest(self.posture, s.state.xb))
+                    .pose
+                    .translation
+                    .vector;
+                observe(s, &locked);
+                if s.t + 1e-12 < self.score_from {
+                    return;
+                }
+                score.add(
+                    (s.tool.translation.vector - target).norm(),
+                    (locked - target).norm(),
+                );
+                for i in 0..6 {
+                    score.speed[i] = score.speed[i].max(s.state.qd[i].abs() / limits[i].velocity);
+                    score.torque[i] = score.torque[i].max(s.tau.abs()[i] / limits[i].effort);
+                }
+                score.limited += usize::from(s.diagnostics.limited);
+            },
+        )?;
+        Ok(score.finish(controller.prediction_error()))
+    }
+}
+
+/// Running sums of a score.
+#[derive(Debug, Default)]
+struct Accumulator {
+    n: usize,
+    error_sq: f64,
+    error_peak: f64,
+    excursion_sq: f64,
+    excursion_peak: f64,
+    speed: SVector<f64, 6>,
+    torque: SVector<f64, 6>,
+    limited: usize,
+}
+
+impl Accumulator {
+    fn add(&mut self, error: f64, excursion: f64) {
+        self.n += 1;
+        self.error_sq += error * error;
+        self.error_peak = self.error_peak.max(error);
+        self.excursion_sq += excursion * excursion;
+        self.excursion_peak = self.excursion_peak.max(excursion);
+    }
+
+    fn finish(self, prediction: Option<PredictionError<6>>) -> ToolScore {
+        let n = self.n.max(1) as f64;
+        ToolScore {
+            error_rms: (self.error_sq / n).sqrt(),
+            error_peak: self.error_peak,
+            excursion_rms: (self.excursion_sq / n).sqrt(),
+            excursion_peak: self.excursion_peak,
+            speed_demand: self.speed,
+            torque_demand: self.torque,
+            limited: self.limited as f64 / n,
+            prediction,
+        }
+    }
+}
+
+/// One wave component's motion on the six deck DOF.
+#[derive(Debug, Clone, Copy)]
+struct DeckComponent {
+    omega: f64,
+    phase: [f64; 6],
+    amplitude: [f64; 6],
+}
+
+/// PROVISIONAL (until the seakeeping synthesis of the `sea` branch merges; it will replace
+/// this): a deck motion of a JONSWAP sea (`γ = 3.3`) at heading `heading` (rad, π = head
+/// seas) through parametric RAOs — heave a second-order resonance of period 6 s and damping
+/// 0.4 (gain 1 at low frequency), roll and pitch the wave slope `k a = ω² a / g` times
+/// resonances of periods 10 s and 5 s, damping 0.15 and 0.6 — summed directly over
+/// `components` random-phase sinusoids.
+#[doc(hidden)]
+#[derive(Debug, Clone)]
+pub struct ProvisionalSeaDeck {
+    components: Vec<DeckComponent>,
+}
+
+impl ProvisionalSeaDeck {
+    /// The deck of a sea state `(hs, tp)` (m, s) at `heading`, seeded.
+    pub fn new(
+        hs: f64,
+        tp: f64,
+        heading: f64,
+        components: usize,
+        seed: u64,
+    ) -> Result<Self, crate::error::ParameterError> {
+        let spectrum = crate::sim::Spectrum::Jonswap { hs, tp, gamma: 3.3 };
+        spectrum.validate()?;
+        crate::error::check::finite("ProvisionalSeaDeck heading (rad)", heading)?;
+        let (lo, hi) = spectrum.band();
+        let dw = (hi - lo) / components.max(1) as f64;
+        let mut rng = crate::sim::noise::Gaussian::new(seed);
+        let resonance = |omega: f64, period: f64, zeta: f64| {
+            let r = omega * period / std::f64::consts::TAU;
+            let (re, im) = (1.0 - r * r, 2.0 * zeta * r);
+            let d = re * re + im * im;
+            ((1.0 / d.sqrt()), (-im).atan2(re))
+        };
+        let comps = (0..components.max(1))
+            .map(|i| {
+                let omega = lo + (i as f64 + rng.uniform()) * dw;
+                let a = (2.0 * spectrum.density(omega) * dw).sqrt();
+                let phi = std::f64::consts::TAU * rng.uniform();
+                let slope = omega * omega / 9.81 * a;
+                let (gh, ph) = resonance(omega, 6.0, 0.4);
+                let (gr, pr) = resonance(omega, 10.0, 0.15);
+                let (gp, pp) = resonance(omega, 5.0, 0.6);
+                DeckComponent {
+                    omega,
+                    phase: [0.0, 0.0, phi + ph, phi + pr, phi + pp, 0.0],
+                    amplitude: [
+                        0.0,
+                        0.0,
+                        a * gh,
+                        slope * gr * heading.sin(),
+                        -slope * gp * heading.cos(),
+                        0.0,
+                    ],
+                }
+            })
+            .collect();
+        Ok(Self { components: comps })
+    }
+}
+
+impl SupportMotion<6> for ProvisionalSeaDeck {
+    fn at(&self, t: f64) -> crate::model::SupportState<6> {
+        let mut s = crate::model::SupportState::at_rest();
+        for c in &self.components {
+            let w = c.omega;
+            for k in 2..5 {
+                let (sin, cos) = (w * t + c.phase[k]).sin_cos();
+                let a = c.amplitude[k];
+                s.position[k] += a * cos;
+                s.velocity[k] -= a * w * sin;
+                s.acceleration[k] -= a * w * w * cos;
+            }
+        }
+        s
+    }
+}
