@@ -13,15 +13,13 @@
 
 mod common;
 
-use basedamp::control::{PredictorOptions, ToolTask};
+use basedamp::control::PredictorOptions;
 use basedamp::experiments::output::{Panel, Series, svg};
-use basedamp::experiments::vessel::{ProvisionalSeaDeck, ToolScore, VesselCase, on_deck};
+use basedamp::experiments::vessel::{ProvisionalSeaDeck, ToolScore, VesselCase};
 use basedamp::model::JointLimits;
 use basedamp::model::spatial::SpatialArm;
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
-use basedamp::sim::{Actuators, DeckLoop, LoopOptions, Mru};
 use clap::Parser;
-use nalgebra::{Isometry3, SVector};
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -52,6 +50,9 @@ struct Cli {
     /// Length of each run (s).
     #[arg(long, default_value_t = 40.0, value_parser = common::finite)]
     duration: f64,
+    /// Scale of the MRU's noise and bias drift (0 for an ideal MRU).
+    #[arg(long, default_value_t = 1.0, value_parser = common::finite)]
+    mru_noise: f64,
     /// Seed of the sea state.
     #[arg(long, default_value_t = 3)]
     seed: u64,
@@ -118,58 +119,11 @@ fn arm(
     })
 }
 
-/// The posture whose tool point the arm holds: forearm out, tool level, mid-reach.
-fn posture() -> SVector<f64, 6> {
-    SVector::from([0.0, 0.643, 1.96, -1.03, 1.5708, 0.0])
-}
-
-/// The vessel case at a total latency (s), half in the MRU and half in the actuators.
-fn case(
-    arm: SpatialArm<6>,
-    limits: [JointLimits; 6],
-    latency: f64,
-    duration: f64,
-) -> Result<VesselCase, Box<dyn Error>> {
-    let pedestal = Isometry3::translation(-5.0, 3.0, 2.0);
-    let rate = 1000.0;
-    let mut compensation = basedamp::control::CompensationOptions {
-        limits,
-        task: ToolTask::Pose,
-        ..Default::default()
-    };
-    compensation.dls.iterations = 2;
-    Ok(VesselCase {
-        model: on_deck(arm, pedestal)?,
-        posture: posture(),
-        deck_loop: DeckLoop {
-            timing: LoopOptions {
-                sample_rate: rate,
-                plant_step: 1e-3,
-                duration,
-            },
-            mru: Mru {
-                latency: 0.5 * latency,
-                position_noise: SVector::from([0.0, 0.0, 0.002, 2e-4, 2e-4, 0.0]),
-                rate_noise: SVector::from([0.0, 0.0, 0.002, 2e-4, 2e-4, 0.0]),
-                acceleration_noise: SVector::from([0.0, 0.0, 0.01, 1e-3, 1e-3, 0.0]),
-                bias_drift: SVector::from([0.0, 0.0, 1e-4, 1e-5, 1e-5, 0.0]),
-                seed: 7,
-            },
-            actuators: Actuators {
-                delay: (0.5 * latency * rate).round() as usize,
-                ..Actuators::default()
-            },
-        },
-        compensation,
-        score_from: (duration * 0.5).min(20.0),
-    })
-}
-
 fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>> {
     let (arm, limits, source) = arm(urdf)?;
     let latency = cli.latency * 1e-3;
     let sea = ProvisionalSeaDeck::new(cli.hs, cli.tp, cli.heading.to_radians(), 200, cli.seed)?;
-    let plain = case(arm, limits, latency, cli.duration)?;
+    let plain = VesselCase::ur5(arm, limits, latency, cli.duration, cli.mru_noise)?;
     let predicted = plain
         .clone()
         .with_prediction(Some(PredictorOptions::default()));

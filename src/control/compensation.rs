@@ -55,20 +55,26 @@ pub struct CompensationOptions<const N: usize> {
     pub task: ToolTask,
     /// The deck-motion prediction over the latency, or `None` to act on the measurement.
     pub prediction: Option<PredictorOptions>,
+    /// The actuators' transport delay (samples). With prediction on, the references are
+    /// solved for the time the torque takes effect, and the feedback compares the joints
+    /// with the references solved this many samples earlier for now (a Smith predictor):
+    /// comparing them with references for the future would push the arm ahead of them.
+    pub actuator_delay: usize,
 }
 
 impl<const N: usize> Default for CompensationOptions<N> {
     fn default() -> Self {
         Self {
             dls: DampedLeastSquares {
-                lambda_max: 0.02,
-                sigma0: 0.05,
+                lambda_max: 0.1,
+                sigma0: 0.1,
                 iterations: 2,
             },
             limits: [JointLimits::NONE; N],
             gains: Pd::from_poles(15.0, 1.0),
             task: ToolTask::Pose,
             prediction: None,
+            actuator_delay: 0,
         }
     }
 }
@@ -143,6 +149,10 @@ pub struct MotionCompensation<M, const N: usize, const P: usize> {
     predictor: Option<DeckPredictor<P>>,
     /// The last sample's position reference: the next solve starts there.
     q_r: Option<SVector<f64, N>>,
+    /// The references of the last `actuator_delay` samples (with prediction on), the
+    /// oldest at `head`: the one for now.
+    pipeline: Vec<Reference<N>>,
+    head: usize,
 }
 
 /// The velocity-product term's difference step (s).
@@ -169,12 +179,19 @@ where
             crate::error::check::finite("MotionCompensation target pose", *v)?;
         }
         let predictor = options.prediction.map(DeckPredictor::new).transpose()?;
+        let stages = if predictor.is_some() {
+            options.actuator_delay
+        } else {
+            0
+        };
         Ok(Self {
             model,
             target,
             options,
             predictor,
             q_r: None,
+            pipeline: vec![Reference::hold(SVector::zeros()); stages],
+            head: 0,
         })
     }
 
@@ -286,7 +303,18 @@ where
         };
         let start = self.q_r.unwrap_or(state.q);
         let (r, mut limited) = self.joint_references(&deck, &start)?;
+        if self.q_r.is_none() {
+            self.pipeline.fill(r);
+        }
         self.q_r = Some(r.q);
+        // The reference for now: the one solved an actuator delay ago (or this one).
+        let now = match self.pipeline.get_mut(self.head) {
+            Some(slot) => std::mem::replace(slot, r),
+            None => r,
+        };
+        if !self.pipeline.is_empty() {
+            self.head = (self.head + 1) % self.pipeline.len();
+        }
         let at_deck = State {
             xb: deck.position,
             xbd: deck.velocity,
@@ -294,8 +322,9 @@ where
         };
         let terms = self.model.terms(&at_deck);
         let g = &self.options.gains;
-        let u =
-            r.qdd + g.kp.component_mul(&(r.q - state.q)) + g.kd.component_mul(&(r.qd - state.qd));
+        let u = r.qdd
+            + g.kp.component_mul(&(now.q - state.q))
+            + g.kd.component_mul(&(now.qd - state.qd));
         let tau = terms.mass.m_r * u + terms.arm + terms.mass.m_rb * deck.acceleration;
         let limits = &self.options.limits;
         let clamped = SVector::from_fn(|i, _| tau[i].clamp(-limits[i].effort, limits[i].effort));
@@ -314,6 +343,7 @@ where
 
     fn reset(&mut self) {
         self.q_r = None;
+        self.head = 0;
         if let Some(p) = &mut self.predictor {
             p.reset();
         }

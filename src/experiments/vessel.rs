@@ -9,10 +9,15 @@
 //! target with the joints locked at the start posture: the deck's motion at the tool,
 //! computed from the kinematics alone.
 
-use crate::control::{CompensationOptions, MotionCompensation, PredictionError, PredictorOptions};
+use crate::control::{
+    CompensationOptions, MotionCompensation, PredictionError, PredictorOptions, ToolTask,
+};
+use crate::model::JointLimits;
 use crate::model::spatial::{RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError};
 use crate::model::{State, SupportMotion, TipFrameKinematics};
-use crate::sim::{DeckLoop, DeckSample, SimulationError, simulate_on_deck};
+use crate::sim::{
+    Actuators, DeckLoop, DeckSample, LoopOptions, Mru, SimulationError, simulate_on_deck,
+};
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
 /// The arm on a 6-DOF deck: a [`SpatialArmOnBase`] whose base coordinates are the deck's
@@ -77,6 +82,54 @@ pub struct VesselCase {
 }
 
 impl VesselCase {
+    /// The `vessel_arm` case for a UR5-class arm (six joints, the UR5's layout) and its
+    /// limits: the pedestal 5 m aft, 3 m to port and 2 m above the centre of motion, the
+    /// arm at mid-reach with its forearm out and its tool level; 1 kHz control and a 1 ms
+    /// plant step; a total latency `latency` (s), half in the MRU and half in the actuators;
+    /// an MRU of 2 mm and 0.2 mrad position noise (the same per second on the rates, 10 mm/s²
+    /// and 1 mrad/s² on the accelerations) and a bias drifting by 0.1 mm/√s and 0.01 mrad/√s
+    /// on heave, roll and pitch, all scaled by `noise`; runs of `duration` (s) scored from
+    /// half-way (at most from 20 s).
+    pub fn ur5(
+        arm: SpatialArm<6>,
+        limits: [JointLimits; 6],
+        latency: f64,
+        duration: f64,
+        noise: f64,
+    ) -> Result<Self, SpatialError> {
+        let rate = 1000.0;
+        let dofs = |h: f64, angle: f64| SVector::from([0.0, 0.0, h, angle, angle, 0.0]) * noise;
+        Ok(Self {
+            model: on_deck(arm, Isometry3::translation(-5.0, 3.0, 2.0))?,
+            posture: SVector::from([0.0, 0.643, 1.96, -1.03, 1.5708, 0.0]),
+            deck_loop: DeckLoop {
+                timing: LoopOptions {
+                    sample_rate: rate,
+                    plant_step: 1e-3,
+                    duration,
+                },
+                mru: Mru {
+                    latency: 0.5 * latency,
+                    position_noise: dofs(0.002, 2e-4),
+                    rate_noise: dofs(0.002, 2e-4),
+                    acceleration_noise: dofs(0.01, 1e-3),
+                    bias_drift: dofs(1e-4, 1e-5),
+                    seed: 7,
+                },
+                actuators: Actuators {
+                    delay: (0.5 * latency * rate).round() as usize,
+                    ..Actuators::default()
+                },
+            },
+            compensation: CompensationOptions {
+                limits,
+                task: ToolTask::Pose,
+                ..CompensationOptions::default()
+            },
+            score_from: (0.5 * duration).min(20.0),
+        })
+    }
+
     /// The total latency (s): the MRU's and the actuators' delay.
     pub fn latency(&self) -> f64 {
         self.deck_loop.mru.latency
@@ -87,6 +140,7 @@ impl VesselCase {
     /// fields kept), or without it (`None`).
     pub fn with_prediction(mut self, options: Option<PredictorOptions>) -> Self {
         let latency = self.latency();
+        self.compensation.actuator_delay = self.deck_loop.actuators.delay;
         self.compensation.prediction = options.map(|o| PredictorOptions {
             horizon: latency,
             sample_time: 1.0 / self.deck_loop.timing.sample_rate,
