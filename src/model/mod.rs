@@ -18,6 +18,7 @@ mod appendix;
 mod error;
 mod limits;
 mod mass;
+mod mount;
 mod paper;
 mod planar;
 pub mod spatial;
@@ -30,10 +31,13 @@ pub use appendix::{AppendixA, PostureTrig};
 pub use error::{DynamicsError, ModelError};
 pub use limits::JointLimits;
 pub use mass::{MassBlocks, MassFactor};
+pub use mount::MountLoad;
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
 pub use spring::BaseOrigin;
-pub use support::{SupportMotion, SupportState};
+pub use support::{
+    AtRest, Mounting, SupportMotion, SupportState, rigid_forward_dynamics, rigid_inverse_dynamics,
+};
 pub use tip::{TipFrame, TipFrameKinematics, twist};
 
 use crate::linalg::ldlt;

@@ -17,8 +17,9 @@ use super::mru::{Mru, MruReader};
 use super::{LoopOptions, SimulationError};
 use crate::control::{Controller, Measurement};
 use crate::integrate::{IntegrationError, OdeState, Rk4, System};
-use crate::linalg::ldlt;
-use crate::model::{BaseManipulator, State, SupportMotion, SupportState, TipFrameKinematics};
+use crate::model::{
+    BaseManipulator, State, SupportMotion, SupportState, TipFrameKinematics, rigid_forward_dynamics,
+};
 use crate::reference::Reference;
 use nalgebra::{Isometry3, SVector};
 
@@ -69,22 +70,6 @@ struct RigidDeck<'a, M: ?Sized, S: ?Sized, const N: usize> {
     plant: &'a M,
     support: &'a S,
     tau: SVector<f64, N>,
-}
-
-// TEMPORARY until branch `deck` merges: its `model::rigid_forward_dynamics` computes this
-// (the same terms, the same solve); the loop will call it then.
-fn rigid_forward_dynamics<M, const N: usize, const P: usize>(
-    model: &M,
-    state: &State<N, P>,
-    deck_acceleration: &SVector<f64, P>,
-    tau: &SVector<f64, N>,
-) -> SVector<f64, N>
-where
-    M: BaseManipulator<N, P> + ?Sized,
-{
-    let t = model.terms(state);
-    let rhs = tau - t.arm - t.mass.m_rb * deck_acceleration;
-    ldlt(&t.mass.m_r).map_or(SVector::repeat(f64::NAN), |f| f.solve(&rhs))
 }
 
 impl<M, S, const N: usize, const P: usize> System<State<N, P>> for RigidDeck<'_, M, S, N>

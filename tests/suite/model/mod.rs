@@ -3,7 +3,8 @@ mod appendix;
 mod dynamics;
 mod energy;
 mod input;
-mod spatial;
+pub(crate) mod spatial;
+mod support;
 mod tip;
 #[cfg(feature = "urdf")]
 mod urdf;
