@@ -134,6 +134,25 @@ impl Spectrum {
     }
 }
 
+/// The random-phase synthesis of a validated `spectrum` by `components` sinusoids:
+/// `(ω, amplitude, phase)`, one per equal frequency bin of [`Spectrum::band`] at a uniformly
+/// random frequency within it, amplitude `√(2 S(ω) Δω)`, uniformly random phase.
+pub(crate) fn random_phase(
+    spectrum: &Spectrum,
+    components: usize,
+    seed: u64,
+) -> impl Iterator<Item = (f64, f64, f64)> {
+    let spectrum = *spectrum;
+    let (lo, hi) = spectrum.band();
+    let dw = (hi - lo) / components as f64;
+    let mut rng = Gaussian::new(seed);
+    (0..components).map(move |i| {
+        let omega = lo + (i as f64 + rng.uniform()) * dw;
+        let a = (2.0 * spectrum.density(omega) * dw).sqrt();
+        (omega, a, TAU * rng.uniform())
+    })
+}
+
 fn pierson_moskowitz(hs: f64, wp: f64, omega: f64) -> f64 {
     if omega <= 0.0 {
         return 0.0;
@@ -229,18 +248,11 @@ impl<const P: usize> Excitation<P> {
                 expected: "between 1 and 4096",
             });
         }
-        let (lo, hi) = spectrum.band();
-        let dw = (hi - lo) / components as f64;
-        let mut rng = Gaussian::new(seed);
-        let sines = (0..components)
-            .map(|i| {
-                let omega = lo + (i as f64 + rng.uniform()) * dw;
-                let a = (2.0 * spectrum.density(omega) * dw).sqrt();
-                Sine {
-                    amplitude: gain * a,
-                    omega,
-                    phase: TAU * rng.uniform(),
-                }
+        let sines = random_phase(spectrum, components, seed)
+            .map(|(omega, a, phase)| Sine {
+                amplitude: gain * a,
+                omega,
+                phase,
             })
             .collect();
         Ok(Self::Sines(sines))

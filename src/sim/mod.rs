@@ -20,9 +20,11 @@ pub(crate) mod noise;
 pub mod observe;
 mod plant;
 mod sample;
+pub mod seakeeping;
 mod sensor;
 mod state;
 mod stepper;
+mod synthesis;
 mod testbed;
 
 pub use actuator::{Actuators, MAX_DELAY};
@@ -34,4 +36,5 @@ pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use sample::Sample;
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
+pub use synthesis::{SineComponent, SineSynthesis};
 pub use testbed::{LoopOptions, RunEnd, Testbed, simulate, simulate_with};

@@ -9,6 +9,7 @@ use super::observe::{Flow, Observer, Record};
 use super::sample::Sample;
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
+use super::synthesis::SineSynthesis;
 use crate::control::Controller;
 use crate::error::{ParameterError, check};
 use crate::integrate::{IntegrationError, MAX_STEPS, OdeState};
@@ -213,9 +214,15 @@ where
         testbed,
     };
     // Without excitation the stepper integrates the zero force, which the compiler folds
-    // away (evaluating the enum at every RK4 stage costs 12% of an ideal run).
+    // away (evaluating the enum at every RK4 stage costs 12% of an ideal run). A sum of
+    // sines is streamed (one synthesis per run, allocated here), at a cost per stage that
+    // does not grow with its number of sines.
     match &testbed.excitation {
         Excitation::None => run(parts, stepper, x0, observer, |_t| SVector::zeros()),
+        Excitation::Sines(sines) => {
+            let synthesis = SineSynthesis::from_sines(sines);
+            run(parts, stepper, x0, observer, |t| synthesis.at(t)[0])
+        }
         excitation => run(parts, stepper, x0, observer, |t| excitation.force(t)),
     }
 }

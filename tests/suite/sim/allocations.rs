@@ -159,5 +159,6 @@ fn a_test_bed_loop_step_allocates_nothing() {
     };
     let (short, long) = (count(0.1), count(2.0));
     assert_eq!(short, long, "{short} allocations in 0.1 s, {long} in 2 s");
-    assert!(short <= 3, "{short} allocations per run");
+    // At most 3 for the loop itself, and 1 for the sea's synthesis.
+    assert!(short <= 4, "{short} allocations per run");
 }

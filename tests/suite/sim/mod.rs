@@ -1,3 +1,5 @@
 mod allocations;
 mod observe;
+mod seakeeping;
+mod synthesis;
 mod testbed;

@@ -1,0 +1,334 @@
+//! A sum of sinusoids streamed along a run at a cost per evaluation that does not depend on
+//! the number of sinusoids: the synthesis behind sea-state excitations and deck motions.
+//!
+//! # Design
+//!
+//! A sea state is a sum of up to [`MAX_COMPONENTS`](super::MAX_COMPONENTS) sinusoids, read
+//! at every RK4 stage of the plant (four times per plant step). Evaluating each with `sin`
+//! costs `K` transcendental functions per stage. The sum is band-limited, and the plant step
+//! oversamples it by orders of magnitude, so [`SineSynthesis`] computes it exactly only on a
+//! *coarse grid* and interpolates between:
+//!
+//! - **Coarse grid.** Times `t_j = j Δ` with `Δ = 0.15/ω_max` (`ω_max` the highest angular
+//!   frequency; at most 1 s). The sum at `t_j` is advanced from `t_{j−1}` by rotating each
+//!   component's phasor `(cos θ, sin θ)` by `ω Δ` (one complex multiplication, no `sin`),
+//!   and the phasors are set again from the exact `sin_cos(ω t_j + φ)` every 256 coarse
+//!   steps, so rounding cannot accumulate beyond 256 rotations (≈ 10⁻¹⁴ of each
+//!   amplitude). The newest 64 coarse values are kept in a ring allocated once: a run of any
+//!   length streams through it.
+//! - **Interpolation.** Between `t_j` and `t_{j+1}`, the polynomial of degree 11 through the
+//!   12 coarse values `t_{j−5} … t_{j+6}` (centred on the interval), in monomial form of
+//!   `σ = t/Δ − j − ½`, its coefficients computed once per interval from exact
+//!   Lagrange-basis coefficients; an evaluation is then one Horner pass per channel. For a
+//!   sinusoid of amplitude `a` the interpolation error is at most
+//!   `a (ωΔ)¹² max|∏(σ − σ_i)|/12! ≤ a · 0.15¹² · 5.5·10⁻⁵ ≈ 7·10⁻¹⁵ a`, so the streamed
+//!   sum equals the direct one to about 10⁻¹⁴ of `Σ|a_k|`, at any time (not only on the
+//!   plant's grid: the loop's samples, a stepper with another step, any `t`).
+//! - **Access pattern.** Times that move forward (as a run's stages do) advance the stream;
+//!   a jump far ahead sets the phasors at the new place; a time behind the kept window is
+//!   answered by the direct sum ([`SineSynthesis::direct`], which the tests also compare
+//!   with). Nothing is allocated after construction.
+//!
+//! The cost per run is `K` phasor rotations per coarse step (`duration/Δ` of them) plus a
+//! fixed cost per evaluation, so it no longer scales as `K` times the number of stages.
+//!
+//! Each channel carries `D` orders: the value and its first `D − 1` time derivatives, each an
+//! exact sum of its own (a deck motion's position, velocity and acceleration), not the
+//! derivative of the interpolant.
+
+use super::excitation::Sine;
+use nalgebra::SVector;
+use std::cell::RefCell;
+
+/// Coarse values the interpolating polynomial passes through.
+const NODES: usize = 12;
+/// The coarse step times the highest angular frequency (rad): the interpolation error
+/// bound of the module docs at 12 nodes.
+const RHO: f64 = 0.15;
+/// The longest coarse step (s), for slow or constant sums.
+const MAX_STEP: f64 = 1.0;
+/// Coarse steps between exact settings of the phasors.
+const RESEED: usize = 256;
+/// Coarse values kept behind the newest one.
+const RING: usize = 64;
+
+/// One sinusoid of a [`SineSynthesis`]: `s sin(ω t + φ) + c cos(ω t + φ)` on each channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineComponent<const P: usize> {
+    /// Angular frequency ω (rad/s).
+    pub omega: f64,
+    /// Phase φ (rad).
+    pub phase: f64,
+    /// The coefficient of `sin(ω t + φ)` on each channel.
+    pub sin: SVector<f64, P>,
+    /// The coefficient of `cos(ω t + φ)` on each channel.
+    pub cos: SVector<f64, P>,
+}
+
+impl<const P: usize> From<&Sine<P>> for SineComponent<P> {
+    fn from(s: &Sine<P>) -> Self {
+        Self {
+            omega: s.omega,
+            phase: s.phase,
+            sin: s.amplitude,
+            cos: SVector::zeros(),
+        }
+    }
+}
+
+/// A sum of sinusoids on `P` channels with its first `D − 1` time derivatives, streamed at
+/// a cost per evaluation independent of the number of sinusoids (module docs).
+///
+/// Reads through `&self` (the stream advances behind a `RefCell`), so that it can serve an
+/// ODE's right-hand side; one per run (it is `Send`, not `Sync`). Cloning copies the stream.
+/// One allocation, at construction.
+#[derive(Debug, Clone)]
+pub struct SineSynthesis<const P: usize, const D: usize> {
+    step: f64,
+    /// The Lagrange basis of the 12 nodes in monomials of σ: `basis[m][i]`.
+    basis: [[f64; NODES]; NODES],
+    stream: RefCell<Stream<P, D>>,
+}
+
+/// One sinusoid: its data, and its phasor where the stream stands.
+#[derive(Debug, Clone, Copy)]
+struct Lane<const P: usize, const D: usize> {
+    omega: f64,
+    phase: f64,
+    /// `(cos ωΔ, sin ωΔ)`.
+    rotation: (f64, f64),
+    /// Per order, the coefficients of `sin θ` and `cos θ`.
+    coef: [(SVector<f64, P>, SVector<f64, P>); D],
+    /// `(cos θ, sin θ)` at the coarse index `next`.
+    phasor: (f64, f64),
+}
+
+#[derive(Debug, Clone)]
+struct Stream<const P: usize, const D: usize> {
+    lanes: Vec<Lane<P, D>>,
+    /// Whether the phasors have been set at all.
+    started: bool,
+    /// The coarse index whose value is computed next.
+    next: i64,
+    /// Rotations since the phasors were last set exactly.
+    since_set: usize,
+    /// Coarse values: index `i` at `ring[i mod RING]`, for the `kept` indices below `next`.
+    ring: [[SVector<f64, P>; D]; RING],
+    kept: usize,
+    /// The interval of the last evaluation and its polynomial's coefficients per order.
+    poly: Option<(i64, [[SVector<f64, P>; NODES]; D])>,
+}
+
+impl<const P: usize> SineSynthesis<P, 1> {
+    /// The synthesis of an excitation's sinusoids (their values only).
+    pub fn from_sines(sines: &[Sine<P>]) -> Self {
+        Self::new(sines.iter().map(SineComponent::from))
+    }
+}
+
+impl<const P: usize, const D: usize> SineSynthesis<P, D> {
+    /// The synthesis of `components` (their frequencies finite and non-negative, as the
+    /// excitations and deck motions that build it check).
+    pub fn new(components: impl IntoIterator<Item = SineComponent<P>>) -> Self {
+        let mut lanes: Vec<Lane<P, D>> = components
+            .into_iter()
+            .map(|c| Lane {
+                omega: c.omega,
+                phase: c.phase,
+                rotation: (1.0, 0.0),
+                coef: derivatives::<P, D>(&c),
+                phasor: (1.0, 0.0),
+            })
+            .collect();
+        let w_max = lanes.iter().map(|l| l.omega).fold(0.0, f64::max);
+        let step = if w_max * MAX_STEP > RHO {
+            RHO / w_max
+        } else {
+            MAX_STEP
+        };
+        for l in &mut lanes {
+            let (s, c) = (l.omega * step).sin_cos();
+            l.rotation = (c, s);
+        }
+        let stream = Stream {
+            lanes,
+            started: false,
+            next: 0,
+            since_set: 0,
+            ring: [[SVector::zeros(); D]; RING],
+            kept: 0,
+            poly: None,
+        };
+        Self {
+            step,
+            basis: lagrange_monomials(),
+            stream: RefCell::new(stream),
+        }
+    }
+
+    /// The number of sinusoids.
+    pub fn len(&self) -> usize {
+        self.stream.borrow().lanes.len()
+    }
+
+    /// Whether it holds no sinusoid (the sum is zero).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The coarse step Δ (s) on which the sum is computed exactly.
+    pub fn coarse_step(&self) -> f64 {
+        self.step
+    }
+
+    /// The sum and its derivatives at `t` (s) by direct evaluation: a `sin_cos` per
+    /// sinusoid. The reference the streamed values are tested against.
+    pub fn direct(&self, t: f64) -> [SVector<f64, P>; D] {
+        let mut out = [SVector::zeros(); D];
+        for lane in &self.stream.borrow().lanes {
+            let (s, c) = (lane.omega * t + lane.phase).sin_cos();
+            for (o, (a, b)) in out.iter_mut().zip(&lane.coef) {
+                *o += a * s + b * c;
+            }
+        }
+        out
+    }
+
+    /// The sum and its derivatives at `t` (s), streamed (module docs). Allocates nothing.
+    pub fn at(&self, t: f64) -> [SVector<f64, P>; D] {
+        let u = t / self.step;
+        // Beyond ±2⁵² steps the interval index is not exact: answered directly.
+        if !(u.abs() < 4.0e15) {
+            return self.direct(t);
+        }
+        let j = u.floor() as i64;
+        let sigma = u - j as f64 - 0.5;
+        let mut s = self.stream.borrow_mut();
+        if !matches!(s.poly, Some((i, _)) if i == j) {
+            let first = j - (NODES as i64 / 2 - 1);
+            if !s.reach(first, self.step) {
+                drop(s);
+                return self.direct(t);
+            }
+            let coefficients = s.interpolant(&self.basis, first);
+            s.poly = Some((j, coefficients));
+        }
+        let Some((_, c)) = &s.poly else {
+            unreachable!("set above")
+        };
+        std::array::from_fn(|d| {
+            c[d][..NODES - 1]
+                .iter()
+                .rev()
+                .fold(c[d][NODES - 1], |acc, cm| acc * sigma + cm)
+        })
+    }
+}
+
+impl<const P: usize, const D: usize> Stream<P, D> {
+    /// Bring the coarse values `first … first + NODES − 1` into the ring; false when
+    /// `first` lies behind the kept window.
+    fn reach(&mut self, first: i64, step: f64) -> bool {
+        let last = first + NODES as i64 - 1;
+        if !self.started || last >= self.next + RING as i64 {
+            self.set_phasors(first, step);
+            self.started = true;
+            self.kept = 0;
+        } else if first < self.next - self.kept as i64 {
+            return false;
+        }
+        while self.next <= last {
+            self.advance(step);
+        }
+        true
+    }
+
+    /// Set the phasors exactly at coarse index `index`.
+    fn set_phasors(&mut self, index: i64, step: f64) {
+        let t = index as f64 * step;
+        for lane in &mut self.lanes {
+            let (s, c) = (lane.omega * t + lane.phase).sin_cos();
+            lane.phasor = (c, s);
+        }
+        self.next = index;
+        self.since_set = 0;
+    }
+
+    /// The value at coarse index `next` into the ring, and the phasors one step on.
+    fn advance(&mut self, step: f64) {
+        let mut v = [SVector::<f64, P>::zeros(); D];
+        for lane in &mut self.lanes {
+            let (c, s) = lane.phasor;
+            for (o, (a, b)) in v.iter_mut().zip(&lane.coef) {
+                *o += a * s + b * c;
+            }
+            let (cr, sr) = lane.rotation;
+            lane.phasor = (c * cr - s * sr, s * cr + c * sr);
+        }
+        self.ring[self.next.rem_euclid(RING as i64) as usize] = v;
+        self.next += 1;
+        self.kept = (self.kept + 1).min(RING);
+        self.since_set += 1;
+        if self.since_set == RESEED {
+            self.set_phasors(self.next, step);
+        }
+    }
+
+    /// The monomial coefficients (in σ) of the polynomial through the coarse values
+    /// `first … first + NODES − 1`, per order.
+    fn interpolant(
+        &self,
+        basis: &[[f64; NODES]; NODES],
+        first: i64,
+    ) -> [[SVector<f64, P>; NODES]; D] {
+        let y = |i: usize| &self.ring[(first + i as i64).rem_euclid(RING as i64) as usize];
+        std::array::from_fn(|d| {
+            std::array::from_fn(|m| {
+                (0..NODES).fold(SVector::zeros(), |acc, i| acc + y(i)[d] * basis[m][i])
+            })
+        })
+    }
+}
+
+/// The coefficients of `sin θ` and `cos θ` of a component and of its first `D − 1` time
+/// derivatives: `d/dt (a sin θ + b cos θ) = ω (a cos θ − b sin θ)`.
+fn derivatives<const P: usize, const D: usize>(
+    c: &SineComponent<P>,
+) -> [(SVector<f64, P>, SVector<f64, P>); D] {
+    let mut out = [(SVector::zeros(), SVector::zeros()); D];
+    let (mut a, mut b) = (c.sin, c.cos);
+    for o in &mut out {
+        *o = (a, b);
+        (a, b) = (-b * c.omega, a * c.omega);
+    }
+    out
+}
+
+/// The Lagrange basis polynomials of the nodes `σ_i = i − 5.5` (`i = 0 … 11`) as monomial
+/// coefficients in σ: `basis[m][i]` is the coefficient of `σ^m` in `L_i`. Computed in the
+/// variable `x = 2σ`, whose nodes are the odd integers `−11 … 11`: the numerators' coefficients
+/// are integers below 2⁵³ (exact), and each entry is rounded once, by its division.
+fn lagrange_monomials() -> [[f64; NODES]; NODES] {
+    let node = |i: usize| 2.0 * i as f64 - (NODES - 1) as f64;
+    let mut basis = [[0.0; NODES]; NODES];
+    for i in 0..NODES {
+        // ∏_{j≠i} (x − x_j), lowest power first.
+        let mut num = [0.0; NODES];
+        num[0] = 1.0;
+        let mut degree = 0;
+        let mut den = 1.0;
+        for j in (0..NODES).filter(|&j| j != i) {
+            for m in (0..=degree).rev() {
+                num[m + 1] += num[m];
+                num[m] *= -node(j);
+            }
+            degree += 1;
+            den *= node(i) - node(j);
+        }
+        for m in 0..NODES {
+            // x^m = 2^m σ^m.
+            basis[m][i] = num[m] * 2f64.powi(m as i32) / den;
+        }
+    }
+    basis
+}
