@@ -22,10 +22,12 @@ pub(crate) mod noise;
 pub mod observe;
 mod plant;
 mod sample;
+pub mod seakeeping;
 mod sensor;
 mod state;
 mod stepper;
 mod support;
+mod synthesis;
 mod testbed;
 
 pub use actuator::{Actuators, MAX_DELAY};
@@ -40,4 +42,5 @@ pub use sample::Sample;
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
 pub use support::{MountLog, SupportStepper};
+pub use synthesis::{SineComponent, SineSynthesis};
 pub use testbed::{LoopOptions, RunEnd, Testbed, simulate, simulate_with};

@@ -1,4 +1,6 @@
 mod allocations;
 mod observe;
 mod support;
+mod seakeeping;
+mod synthesis;
 mod testbed;
