@@ -8,7 +8,7 @@
 //! built-in UR5-class URDF of the examples stands in, and the bench says so.
 
 use basedamp::control::PredictorOptions;
-use basedamp::experiments::vessel::{ProvisionalSeaDeck, VesselCase};
+use basedamp::experiments::vessel::{SeaDeck, VesselCase, supply_vessel_rao};
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -33,7 +33,7 @@ fn case() -> VesselCase {
 
 fn vessel(c: &mut Criterion) {
     let case = case();
-    let sea = ProvisionalSeaDeck::new(1.5, 9.0, std::f64::consts::PI, 200, 3).expect("a sea");
+    let sea = SeaDeck::jonswap(&supply_vessel_rao(), (1.5, 9.0, 180.0), 200, 3).expect("a sea");
     let mut g = c.benchmark_group("vessel_arm");
     g.sample_size(10);
     g.bench_function("ur5_10s_1kHz_prediction", |b| {

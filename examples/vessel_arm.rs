@@ -15,10 +15,11 @@ mod common;
 
 use basedamp::control::PredictorOptions;
 use basedamp::experiments::output::{Panel, Series, svg};
-use basedamp::experiments::vessel::{ProvisionalSeaDeck, ToolScore, VesselCase};
+use basedamp::experiments::vessel::{SeaDeck, ToolScore, VesselCase, supply_vessel_rao};
 use basedamp::model::JointLimits;
 use basedamp::model::spatial::SpatialArm;
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
+use basedamp::model::{Accelerations, rigid_forward_dynamics};
 use clap::Parser;
 use std::error::Error;
 use std::fmt::Write as _;
@@ -122,7 +123,12 @@ fn arm(
 fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>> {
     let (arm, limits, source) = arm(urdf)?;
     let latency = cli.latency * 1e-3;
-    let sea = ProvisionalSeaDeck::new(cli.hs, cli.tp, cli.heading.to_radians(), 200, cli.seed)?;
+    let sea = SeaDeck::jonswap(
+        &supply_vessel_rao(),
+        (cli.hs, cli.tp, cli.heading),
+        200,
+        cli.seed,
+    )?;
     let plain = VesselCase::ur5(arm, limits, latency, cli.duration, cli.mru_noise)?;
     let predicted = plain
         .clone()
@@ -143,10 +149,28 @@ fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>
         ]);
     })?;
     let mut k = 0;
+    // The mount wrench (in the mount frame) of the run with prediction: peak and rms.
+    let (mut f_peak, mut t_peak, mut f_sq, mut t_sq) = (0.0f64, 0.0f64, 0.0, 0.0);
     let with = predicted.run(&sea, |s, _| {
         rows[k][3] = (s.tool.translation.vector - predicted.target().translation.vector).norm();
         k += 1;
+        let model = &predicted.model;
+        let acc = Accelerations {
+            qdd: rigid_forward_dynamics(model, &s.state, &s.deck_acceleration, &s.tau),
+            xbdd: s.deck_acceleration,
+        };
+        let w = model.mount_wrench(&s.state, &acc);
+        let (f, t) = (w.force.norm(), w.torque.norm());
+        (f_peak, t_peak) = (f_peak.max(f), t_peak.max(t));
+        (f_sq, t_sq) = (f_sq + f * f, t_sq + t * t);
     })?;
+    let n = rows.len().max(1) as f64;
+    println!(
+        "mount wrench (mount frame), with prediction: |force| peak {f_peak:.1} N, rms {:.1} N; \
+         |torque| peak {t_peak:.1} N m, rms {:.1} N m",
+        (f_sq / n).sqrt(),
+        (t_sq / n).sqrt()
+    );
     let elapsed = started.elapsed();
     report(cli, source, &plain, &without, &with);
     write_outputs(out, &rows)?;

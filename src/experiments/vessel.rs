@@ -14,7 +14,9 @@ use crate::control::{
 };
 use crate::model::JointLimits;
 use crate::model::spatial::{RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError};
-use crate::model::{State, SupportMotion, TipFrameKinematics};
+use crate::model::{State, SupportMotion, SupportState, TipFrameKinematics};
+use crate::sim::Spectrum;
+use crate::sim::seakeeping::{DeckMotion, Dof, ParametricRao, Resonance, SeaError, SeaState};
 use crate::sim::{
     Actuators, DeckLoop, DeckSample, LoopOptions, Mru, SimulationError, simulate_on_deck,
 };
@@ -262,87 +264,57 @@ impl Accumulator {
     }
 }
 
-/// One wave component's motion on the six deck DOF.
-#[derive(Debug, Clone, Copy)]
-struct DeckComponent {
-    omega: f64,
-    phase: [f64; 6],
-    amplitude: [f64; 6],
-}
-
-/// PROVISIONAL (until the seakeeping synthesis of the `sea` branch merges; it will replace
-/// this): a deck motion of a JONSWAP sea (`γ = 3.3`) at heading `heading` (rad, π = head
-/// seas) through parametric RAOs — heave a second-order resonance of period 6 s and damping
-/// 0.4 (gain 1 at low frequency), roll and pitch the wave slope `k a = ω² a / g` times
-/// resonances of periods 10 s and 5 s, damping 0.15 and 0.6 — summed directly over
-/// `components` random-phase sinusoids.
-#[doc(hidden)]
-#[derive(Debug, Clone)]
-pub struct ProvisionalSeaDeck {
-    components: Vec<DeckComponent>,
-}
-
-impl ProvisionalSeaDeck {
-    /// The deck of a sea state `(hs, tp)` (m, s) at `heading`, seeded.
-    pub fn new(
-        hs: f64,
-        tp: f64,
-        heading: f64,
-        components: usize,
-        seed: u64,
-    ) -> Result<Self, crate::error::ParameterError> {
-        let spectrum = crate::sim::Spectrum::Jonswap { hs, tp, gamma: 3.3 };
-        spectrum.validate()?;
-        crate::error::check::finite("ProvisionalSeaDeck heading (rad)", heading)?;
-        let (lo, hi) = spectrum.band();
-        let dw = (hi - lo) / components.max(1) as f64;
-        let mut rng = crate::sim::noise::Gaussian::new(seed);
-        let resonance = |omega: f64, period: f64, zeta: f64| {
-            let r = omega * period / std::f64::consts::TAU;
-            let (re, im) = (1.0 - r * r, 2.0 * zeta * r);
-            let d = re * re + im * im;
-            ((1.0 / d.sqrt()), (-im).atan2(re))
-        };
-        let comps = (0..components.max(1))
-            .map(|i| {
-                let omega = lo + (i as f64 + rng.uniform()) * dw;
-                let a = (2.0 * spectrum.density(omega) * dw).sqrt();
-                let phi = std::f64::consts::TAU * rng.uniform();
-                let slope = omega * omega / 9.81 * a;
-                let (gh, ph) = resonance(omega, 6.0, 0.4);
-                let (gr, pr) = resonance(omega, 10.0, 0.15);
-                let (gp, pp) = resonance(omega, 5.0, 0.6);
-                DeckComponent {
-                    omega,
-                    phase: [0.0, 0.0, phi + ph, phi + pr, phi + pp, 0.0],
-                    amplitude: [
-                        0.0,
-                        0.0,
-                        a * gh,
-                        slope * gr * heading.sin(),
-                        -slope * gp * heading.cos(),
-                        0.0,
-                    ],
-                }
-            })
-            .collect();
-        Ok(Self { components: comps })
+/// The supply vessel's parametric RAO of the `vessel_arm` case: heave a resonance of period
+/// 6 s and damping ratio 0.4, roll 10 s and 0.15, pitch 5 s and 0.6.
+pub fn supply_vessel_rao() -> ParametricRao {
+    let r = |natural_period, damping_ratio| Resonance {
+        natural_period,
+        damping_ratio,
+    };
+    ParametricRao {
+        heave: r(6.0, 0.4),
+        roll: r(10.0, 0.15),
+        pitch: r(5.0, 0.6),
     }
 }
 
-impl SupportMotion<6> for ProvisionalSeaDeck {
-    fn at(&self, t: f64) -> crate::model::SupportState<6> {
-        let mut s = crate::model::SupportState::at_rest();
-        for c in &self.components {
-            let w = c.omega;
-            for k in 2..5 {
-                let (sin, cos) = (w * t + c.phase[k]).sin_cos();
-                let a = c.amplitude[k];
-                s.position[k] += a * cos;
-                s.velocity[k] -= a * w * sin;
-                s.acceleration[k] -= a * w * w * cos;
-            }
+/// A deck's heave, roll and pitch from a sea state ([`DeckMotion`]) as the motion of the
+/// six deck DOF of [`on_deck`] (surge, sway and yaw at rest).
+#[derive(Debug, Clone)]
+pub struct SeaDeck(pub DeckMotion<3>);
+
+impl SeaDeck {
+    /// The deck of a JONSWAP sea (`γ = 3.3`) of `hs` (m) and `tp` (s) from `heading`
+    /// (degrees, 180 = head seas) through `rao`, synthesized from `components` random-phase
+    /// sinusoids seeded by `seed`.
+    pub fn jonswap(
+        rao: &ParametricRao,
+        (hs, tp, heading): (f64, f64, f64),
+        components: usize,
+        seed: u64,
+    ) -> Result<Self, SeaError> {
+        let sea = SeaState {
+            spectrum: Spectrum::Jonswap { hs, tp, gamma: 3.3 },
+            heading,
+            components,
+            seed,
+        };
+        Ok(Self(DeckMotion::new(
+            rao,
+            [Dof::Heave, Dof::Roll, Dof::Pitch],
+            &sea,
+        )?))
+    }
+}
+
+impl SupportMotion<6> for SeaDeck {
+    fn at(&self, t: f64) -> SupportState<6> {
+        let s = self.0.at(t);
+        let spread = |v: &SVector<f64, 3>| SVector::from([0.0, 0.0, v[0], v[1], v[2], 0.0]);
+        SupportState {
+            position: spread(&s.position),
+            velocity: spread(&s.velocity),
+            acceleration: spread(&s.acceleration),
         }
-        s
     }
 }

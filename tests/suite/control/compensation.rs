@@ -8,7 +8,7 @@ use crate::common::counting::allocations_in;
 use basedamp::control::{
     Controller, DampedLeastSquares, DeckPredictor, Measurement, PredictorOptions,
 };
-use basedamp::experiments::vessel::{ProvisionalSeaDeck, ToolScore, VesselCase};
+use basedamp::experiments::vessel::{SeaDeck, ToolScore, VesselCase, supply_vessel_rao};
 use basedamp::model::spatial::SpatialArm;
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
 use basedamp::model::{JointLimits, State, SupportMotion, SupportState};
@@ -25,8 +25,8 @@ fn ur5() -> (SpatialArm<6>, [JointLimits; 6]) {
 /// The largest sea state of the range the UR5 holds within its reach on this deck
 /// is below it: Hs 0.5 m, Tp 9 s, head seas (at Hs ≥ 1 m the heave alone exceeds the
 /// arm's vertical reach; the example shows that case).
-fn sea() -> ProvisionalSeaDeck {
-    ProvisionalSeaDeck::new(0.5, 9.0, std::f64::consts::PI, 200, 3).unwrap()
+fn sea() -> SeaDeck {
+    SeaDeck::jonswap(&supply_vessel_rao(), (0.5, 9.0, 180.0), 200, 3).unwrap()
 }
 
 fn score(latency: f64, prediction: bool, duration: f64) -> ToolScore {

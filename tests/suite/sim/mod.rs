@@ -1,6 +1,6 @@
 mod allocations;
 mod observe;
-mod support;
 mod seakeeping;
+mod support;
 mod synthesis;
 mod testbed;
