@@ -141,6 +141,7 @@
 //! | sections 5–6, Table 1, Figs. 8–12: the experiments | [`experiments::PaperExperiment`], [`reference::StepPulse`], [`reference::JointSweep`], [`sim::simulate`], [`experiments::metrics`] |
 //! | the "add-on" use: the stabilizer on an existing tracking controller | [`control::AddOnController`] |
 //! | base-state estimation | [`control::SteadyStateKalman`], [`control::FilteredDifference`], [`control::Estimated`] |
+//! | an arm on a vessel: world-frame motion compensation, deck-motion prediction, the MRU | [`model::TipFrameKinematics`], [`control::MotionCompensation`], [`control::DeckPredictor`], [`sim::Mru`], [`sim::simulate_on_deck`], [`experiments::vessel`] |
 //! | peers: input shaping, full-state LQR, world-frame tip tracking | [`reference::Shaper`], [`reference::ShapedTrajectory`], [`control::FullStateLqr`], [`control::WorldTipTracking`] |
 //!
 //! # Conventions

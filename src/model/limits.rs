@@ -40,10 +40,10 @@ impl JointLimits {
                 expected: "positive: lower < upper",
             });
         }
-        if !(self.velocity > 0.0) {
+        if self.velocity.is_nan() || self.velocity <= 0.0 {
             return Err(fail("JointLimits::velocity (rad/s or m/s)", self.velocity));
         }
-        if !(self.effort > 0.0) {
+        if self.effort.is_nan() || self.effort <= 0.0 {
             return Err(fail("JointLimits::effort (N m or N)", self.effort));
         }
         Ok(())

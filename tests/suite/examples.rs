@@ -12,6 +12,20 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("sensitivity", &[]),
     ("deck_arm", &["--out"]),
     ("ship_arm", &["--urdf", "--out"]),
+    (
+        "vessel_arm",
+        &[
+            "--urdf",
+            "--hs",
+            "--tp",
+            "--heading",
+            "--latency",
+            "--duration",
+            "--mru-noise",
+            "--seed",
+            "--out",
+        ],
+    ),
     ("fis_eval", &["<FILE.fis>", "[X]..."]),
     (
         "train_fuzzy",
