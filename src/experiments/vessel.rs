@@ -103,7 +103,7 @@ impl VesselCase {
         let dofs = |h: f64, angle: f64| SVector::from([0.0, 0.0, h, angle, angle, 0.0]) * noise;
         Ok(Self {
             model: on_deck(arm, Isometry3::translation(-5.0, 3.0, 2.0))?,
-            posture: SVector::from([0.0, 0.643, 1.96, -1.03, 1.5708, 0.0]),
+            posture: SVector::from([0.0, 0.643, 1.96, -1.03, std::f64::consts::FRAC_PI_2, 0.0]),
             deck_loop: DeckLoop {
                 timing: LoopOptions {
                     sample_rate: rate,
