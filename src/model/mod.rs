@@ -16,6 +16,7 @@
 
 mod appendix;
 mod error;
+mod limits;
 mod mass;
 mod mount;
 mod paper;
@@ -23,10 +24,12 @@ mod planar;
 pub mod spatial;
 mod spring;
 pub mod support;
+mod tip;
 mod validate;
 
 pub use appendix::{AppendixA, PostureTrig};
 pub use error::{DynamicsError, ModelError};
+pub use limits::JointLimits;
 pub use mass::{MassBlocks, MassFactor};
 pub use mount::MountLoad;
 pub use paper::SeedPaper;
@@ -35,6 +38,7 @@ pub use spring::BaseOrigin;
 pub use support::{
     AtRest, Mounting, SupportMotion, SupportState, rigid_forward_dynamics, rigid_inverse_dynamics,
 };
+pub use tip::{TipFrame, TipFrameKinematics, twist};
 
 use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};

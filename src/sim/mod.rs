@@ -14,26 +14,33 @@
 
 mod actuator;
 mod carried;
+mod deck;
 mod error;
 mod excitation;
+mod mru;
 pub(crate) mod noise;
 pub mod observe;
 mod plant;
 mod sample;
+pub mod seakeeping;
 mod sensor;
 mod state;
 mod stepper;
 mod support;
+mod synthesis;
 mod testbed;
 
 pub use actuator::{Actuators, MAX_DELAY};
 pub use carried::{CarriedTrigRk4, REANCHOR};
+pub use deck::{DeckLoop, DeckSample, simulate_on_deck};
 pub use error::SimulationError;
 pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
+pub use mru::{MAX_MRU_LATENCY, Mru, MruReader};
 pub use observe::{Flow, Observer, Record};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use sample::{Sample, Seen};
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
 pub use support::{MountLog, SupportStepper};
+pub use synthesis::{SineComponent, SineSynthesis};
 pub use testbed::{LoopOptions, RunEnd, Testbed, simulate, simulate_with};

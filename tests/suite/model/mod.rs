@@ -5,6 +5,7 @@ mod energy;
 mod input;
 pub(crate) mod spatial;
 mod support;
+mod tip;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]

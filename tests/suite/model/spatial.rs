@@ -245,8 +245,11 @@ pub(super) fn planar_pair<const N: usize, const P: usize>(
             },
         }
     });
+    // The tip at the last link's end, as the planar model puts it.
+    let mut spatial_arm = SpatialArm::new(spatial_links);
+    spatial_arm.tip = at(links[N - 1].length, 0.0);
     let spatial = SpatialArmOnBase::new(
-        SpatialArm::new(spatial_links),
+        spatial_arm,
         SpatialBase {
             joints: base_joints,
             body: RigidBody {

@@ -1,4 +1,6 @@
 mod allocations;
 mod observe;
+mod seakeeping;
 mod support;
+mod synthesis;
 mod testbed;
