@@ -68,8 +68,8 @@ fn step_runs(c: &mut Criterion) {
     g.finish();
 }
 
-/// A 10 s run's evaluations (RK4 stages at h = 1e-4: t, t + h/2 twice, t + h), the
-/// synthesis built inside (it is part of a run's cost).
+/// A 10 s run's evaluations (RK4 stages at h = 1e-4: t, t + h/2 twice, t + h, read on the
+/// stage grid as the loop reads them), the synthesis built inside (part of a run's cost).
 fn sweep<M, F: Fn() -> M>(build: F, eval: impl Fn(&M, f64) -> f64) -> f64 {
     let m = build();
     let h = 1e-4;
@@ -114,7 +114,12 @@ fn components(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("deck_motion", k), &sea, |b, sea| {
             b.iter(|| {
                 sweep(
-                    || DeckMotion::new(&vessel, [Dof::Heave, Dof::Roll, Dof::Pitch], sea).unwrap(),
+                    || {
+                        DeckMotion::new(&vessel, [Dof::Heave, Dof::Roll, Dof::Pitch], sea)
+                            .unwrap()
+                            .with_stage_grid(5e-5)
+                            .unwrap()
+                    },
                     |m, t| m.at(t).acceleration[1],
                 )
             })
@@ -129,7 +134,16 @@ fn components(c: &mut Criterion) {
             unreachable!("a random excitation is a sum of sines")
         };
         g.bench_with_input(BenchmarkId::new("sea_force", k), sines, |b, sines| {
-            b.iter(|| sweep(|| SineSynthesis::from_sines(sines), |m, t| m.at(t)[0][0]))
+            b.iter(|| {
+                sweep(
+                    || {
+                        SineSynthesis::from_sines(sines)
+                            .with_stage_grid(5e-5)
+                            .unwrap()
+                    },
+                    |m, t| m.at(t)[0][0],
+                )
+            })
         });
     }
     g.finish();

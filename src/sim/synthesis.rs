@@ -37,6 +37,7 @@
 //! derivative of the interpolant.
 
 use super::excitation::Sine;
+use crate::error::{ParameterError, check};
 use nalgebra::SVector;
 use std::cell::RefCell;
 
@@ -51,6 +52,12 @@ const MAX_STEP: f64 = 1.0;
 const RESEED: usize = 256;
 /// Coarse values kept behind the newest one.
 const RING: usize = 64;
+/// Stage-grid points per precomputed chunk.
+const CHUNK: usize = 64;
+/// How far from a stage-grid point (in grid spacings) a time may lie and be read from the
+/// chunk, corrected to first order: the correction errs by `(δt)² |f''|/2`, below 10⁻¹⁷ of
+/// the amplitude at the plant steps the loop allows.
+const SNAP: f64 = 1e-6;
 
 /// One sinusoid of a [`SineSynthesis`]: `s sin(ω t + φ) + c cos(ω t + φ)` on each channel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,6 +92,9 @@ impl<const P: usize> From<&Sine<P>> for SineComponent<P> {
 #[derive(Debug, Clone)]
 pub struct SineSynthesis<const P: usize, const D: usize> {
     step: f64,
+    inv_step: f64,
+    /// The stage grid's spacing and its inverse, when one is set.
+    grid: Option<(f64, f64)>,
     /// The Lagrange basis of the 12 nodes in monomials of σ: `basis[m][i]`.
     basis: [[f64; NODES]; NODES],
     stream: RefCell<Stream<P, D>>,
@@ -117,6 +127,10 @@ struct Stream<const P: usize, const D: usize> {
     kept: usize,
     /// The interval of the last evaluation and its polynomial's coefficients per order.
     poly: Option<(i64, [[SVector<f64, P>; NODES]; D])>,
+    /// Values and time derivatives on the stage grid's points `first … first + len − 1`.
+    chunk_first: i64,
+    chunk_len: usize,
+    chunk: [([SVector<f64, P>; D], [SVector<f64, P>; D]); CHUNK],
 }
 
 impl<const P: usize> SineSynthesis<P, 1> {
@@ -158,9 +172,14 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
             ring: [[SVector::zeros(); D]; RING],
             kept: 0,
             poly: None,
+            chunk_first: 0,
+            chunk_len: 0,
+            chunk: [([SVector::zeros(); D], [SVector::zeros(); D]); CHUNK],
         };
         Self {
             step,
+            inv_step: 1.0 / step,
+            grid: None,
             basis: lagrange_monomials(),
             stream: RefCell::new(stream),
         }
@@ -194,34 +213,97 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
         out
     }
 
+    /// The same synthesis, read from precomputed chunks at the times of a grid of spacing
+    /// `spacing` (s): the RK4 stage grid `h/2` of a plant step `h` (module docs).
+    ///
+    /// Errors: a spacing that is not positive and finite.
+    pub fn with_stage_grid(mut self, spacing: f64) -> Result<Self, ParameterError> {
+        check::positive("SineSynthesis stage grid spacing (s)", spacing)?;
+        self.grid = Some((spacing, 1.0 / spacing));
+        Ok(self)
+    }
+
     /// The sum and its derivatives at `t` (s), streamed (module docs). Allocates nothing.
     pub fn at(&self, t: f64) -> [SVector<f64, P>; D] {
-        let u = t / self.step;
-        // Beyond ±2⁵² steps the interval index is not exact: answered directly.
+        if let Some((spacing, inv)) = self.grid {
+            let v = t * inv;
+            let m = v.round();
+            let off = v - m;
+            if off.abs() <= SNAP && m.abs() < 4.0e15 {
+                let m = m as i64;
+                let mut s = self.stream.borrow_mut();
+                let mut i = m - s.chunk_first;
+                if !(0..s.chunk_len as i64).contains(&i) {
+                    if !self.fill(&mut s, m, spacing) {
+                        drop(s);
+                        return self.direct(t);
+                    }
+                    i = 0;
+                }
+                let (value, rate) = &s.chunk[i as usize];
+                let dt = off * spacing;
+                return std::array::from_fn(|d| value[d] + rate[d] * dt);
+            }
+        }
+        let mut s = self.stream.borrow_mut();
+        match self.interpolate(&mut s, t) {
+            Some((value, _)) => value,
+            None => {
+                drop(s);
+                self.direct(t)
+            }
+        }
+    }
+
+    /// The chunk of grid points from `m` on; false when `m` lies behind the kept window.
+    fn fill(&self, s: &mut Stream<P, D>, m: i64, spacing: f64) -> bool {
+        for n in 0..CHUNK {
+            let Some(point) = self.interpolate(s, (m + n as i64) as f64 * spacing) else {
+                return false;
+            };
+            s.chunk[n] = point;
+        }
+        s.chunk_first = m;
+        s.chunk_len = CHUNK;
+        true
+    }
+
+    /// The interpolant's value and time derivative at `t` (`None` when `t` lies behind the
+    /// kept window, or too far from 0 for the interval's index to be exact).
+    #[allow(clippy::type_complexity)]
+    fn interpolate(
+        &self,
+        s: &mut Stream<P, D>,
+        t: f64,
+    ) -> Option<([SVector<f64, P>; D], [SVector<f64, P>; D])> {
+        let u = t * self.inv_step;
         if !(u.abs() < 4.0e15) {
-            return self.direct(t);
+            return None;
         }
         let j = u.floor() as i64;
         let sigma = u - j as f64 - 0.5;
-        let mut s = self.stream.borrow_mut();
         if !matches!(s.poly, Some((i, _)) if i == j) {
             let first = j - (NODES as i64 / 2 - 1);
             if !s.reach(first, self.step) {
-                drop(s);
-                return self.direct(t);
+                return None;
             }
             let coefficients = s.interpolant(&self.basis, first);
             s.poly = Some((j, coefficients));
         }
-        let Some((_, c)) = &s.poly else {
-            unreachable!("set above")
-        };
-        std::array::from_fn(|d| {
-            c[d][..NODES - 1]
-                .iter()
-                .rev()
-                .fold(c[d][NODES - 1], |acc, cm| acc * sigma + cm)
-        })
+        let (_, c) = s.poly.as_ref()?;
+        let mut value = [SVector::zeros(); D];
+        let mut rate = [SVector::zeros(); D];
+        for d in 0..D {
+            // Horner for the polynomial and its derivative in σ.
+            let (mut p, mut dp) = (c[d][NODES - 1], SVector::zeros());
+            for cm in c[d][..NODES - 1].iter().rev() {
+                dp = dp * sigma + p;
+                p = p * sigma + cm;
+            }
+            value[d] = p;
+            rate[d] = dp * self.inv_step;
+        }
+        Some((value, rate))
     }
 }
 

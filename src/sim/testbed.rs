@@ -215,12 +215,13 @@ where
     };
     // Without excitation the stepper integrates the zero force, which the compiler folds
     // away (evaluating the enum at every RK4 stage costs 12% of an ideal run). A sum of
-    // sines is streamed (one synthesis per run, allocated here), at a cost per stage that
-    // does not grow with its number of sines.
+    // sines is streamed on the RK4 stage grid (one synthesis per run, allocated here), at a
+    // cost per stage that does not grow with its number of sines.
     match &testbed.excitation {
         Excitation::None => run(parts, stepper, x0, observer, |_t| SVector::zeros()),
         Excitation::Sines(sines) => {
-            let synthesis = SineSynthesis::from_sines(sines);
+            let (_, _, h) = testbed.timing.plan()?;
+            let synthesis = SineSynthesis::from_sines(sines).with_stage_grid(0.5 * h)?;
             run(parts, stepper, x0, observer, |t| synthesis.at(t)[0])
         }
         excitation => run(parts, stepper, x0, observer, |t| excitation.force(t)),

@@ -96,6 +96,17 @@ impl<const P: usize> DeckMotion<P> {
         })
     }
 
+    /// The same motion, read from precomputed chunks at the times of a grid of spacing
+    /// `spacing` (s): `h/2` for an RK4 plant step `h` ([`SineSynthesis::with_stage_grid`]).
+    ///
+    /// Errors: a spacing that is not positive and finite.
+    pub fn with_stage_grid(self, spacing: f64) -> Result<Self, SeaError> {
+        Ok(Self {
+            synthesis: self.synthesis.with_stage_grid(spacing)?,
+            ..self
+        })
+    }
+
     /// The vessel DOF each base DOF follows.
     pub fn dofs(&self) -> [Dof; P] {
         self.dofs

@@ -116,7 +116,11 @@ fn deck_motion_variance_is_the_rao_squared_times_the_spectrum_per_dof() {
 
 #[test]
 fn deck_rates_are_derivatives_of_the_position_and_streamed_equals_direct() {
-    let deck = DeckMotion::new(&vessel(), DOFS, &sea(150.0)).unwrap();
+    // Read on a stage grid of 1 ms: the times below fall on it and off it.
+    let deck = DeckMotion::new(&vessel(), DOFS, &sea(150.0))
+        .unwrap()
+        .with_stage_grid(1e-3)
+        .unwrap();
     let e = 1e-3;
     let times: Vec<f64> = (0..400).map(|k| 0.731 * k as f64).collect();
     // Each DOF's largest rates over the times: the scale of the differences' errors.

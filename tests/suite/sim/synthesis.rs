@@ -30,11 +30,15 @@ fn scale(e: &Excitation<1>) -> f64 {
 #[test]
 fn streamed_sea_equals_the_direct_sum_along_a_long_run() {
     let e = sea();
-    let fast = SineSynthesis::from_sines(sines(&e));
+    let (h, period) = (1e-4, 1e-3);
+    // Read on the stage grid (as the loop does), and interpolated at each time.
+    let fast = SineSynthesis::from_sines(sines(&e))
+        .with_stage_grid(0.5 * h)
+        .unwrap();
+    let plain = SineSynthesis::from_sines(sines(&e));
     let a = scale(&e);
     // 100 s of RK4 stages at h = 1e-4 (times formed as the loop forms them); every 37th
     // stage against the direct sum (a sin per sine), every one streamed.
-    let (h, period) = (1e-4, 1e-3);
     let mut worst: f64 = 0.0;
     let mut compared = 0;
     let mut count = 0usize;
@@ -46,7 +50,9 @@ fn streamed_sea_equals_the_direct_sum_along_a_long_run() {
                 let v = fast.at(t)[0][0];
                 count += 1;
                 if count % 37 == 0 {
-                    worst = worst.max((v - e.force(t)[0]).abs() / a);
+                    let d = e.force(t)[0];
+                    worst = worst.max((v - d).abs() / a);
+                    worst = worst.max((plain.at(t)[0][0] - d).abs() / a);
                     compared += 1;
                 }
             }
@@ -62,9 +68,12 @@ fn streamed_sea_equals_the_direct_sum_along_a_long_run() {
 #[test]
 fn streamed_values_hold_at_the_coarse_and_reset_boundaries_and_off_the_grid() {
     let e = sea();
-    let fast = SineSynthesis::from_sines(sines(&e));
+    let plain = SineSynthesis::from_sines(sines(&e));
+    let grid = SineSynthesis::from_sines(sines(&e))
+        .with_stage_grid(5e-5)
+        .unwrap();
     let a = scale(&e);
-    let dt = fast.coarse_step();
+    let dt = plain.coarse_step();
     // Coarse grid points, their neighbours one ulp and 1e-9 Δ either side, around the
     // phasors' exact resetting every 256 coarse steps (the 4th reset is at 1024 Δ).
     let mut times = Vec::new();
@@ -81,13 +90,15 @@ fn streamed_values_hold_at_the_coarse_and_reset_boundaries_and_off_the_grid() {
             times.push(x);
         }
     }
-    for &t in &times {
-        let (v, d) = (fast.at(t)[0][0], e.force(t)[0]);
-        assert!((v - d).abs() < 1e-12 * a, "t = {t}: {v} vs {d}");
+    for fast in [&plain, &grid] {
+        for &t in &times {
+            let (v, d) = (fast.at(t)[0][0], e.force(t)[0]);
+            assert!((v - d).abs() < 1e-12 * a, "t = {t}: {v} vs {d}");
+        }
     }
     // Backwards, behind the kept window (answered directly, so exactly), then a jump far
     // ahead, and irregular times.
-    for t in [
+    let irregular = [
         0.3,
         0.0,
         -2.5,
@@ -95,10 +106,24 @@ fn streamed_values_hold_at_the_coarse_and_reset_boundaries_and_off_the_grid() {
         1e4 + 0.123,
         0.7,
         3.0 * std::f64::consts::PI,
-    ] {
-        let (v, d) = (fast.at(t)[0][0], e.force(t)[0]);
+    ];
+    for fast in [&plain, &grid] {
+        for t in irregular {
+            let (v, d) = (fast.at(t)[0][0], e.force(t)[0]);
+            assert!((v - d).abs() < 1e-12 * a, "t = {t}: {v} vs {d}");
+        }
+    }
+    // On the grid: its points, times within its snapping distance, and between points.
+    for k in 0..5000 {
+        let t = 20.0 + k as f64 * 5e-5 * [1.0, 1.0 + 1e-9, 1.0 - 3e-7, 1.37][k % 4];
+        let (v, d) = (grid.at(t)[0][0], e.force(t)[0]);
         assert!((v - d).abs() < 1e-12 * a, "t = {t}: {v} vs {d}");
     }
+    assert!(
+        SineSynthesis::from_sines(sines(&e))
+            .with_stage_grid(0.0)
+            .is_err()
+    );
 }
 
 #[test]
