@@ -110,7 +110,7 @@
 //! | 7 | [`reference`](mod@reference) | desired trajectories: references, the paper's step pulse and sweep, input shaping |
 //! | 8 | [`control`] | eqs. (19)–(28): tracking laws, stabilizer, composite, add-on, estimators, peers |
 //! | 9 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |
-//! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation, actuators, sensors, the loop |
+//! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation (sea states streamed), deck motion (RAOs, MRU), actuators, sensors, the loop |
 //! | 11 | [`experiments`] | the paper's experiments, the redundant-arm hold, metrics, CSV and SVG output |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller

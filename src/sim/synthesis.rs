@@ -24,6 +24,10 @@
 //!   `a (ωΔ)¹² max|∏(σ − σ_i)|/12! ≤ a · 0.15¹² · 5.5·10⁻⁵ ≈ 7·10⁻¹⁵ a`, so the streamed
 //!   sum equals the direct one to about 10⁻¹⁴ of `Σ|a_k|`, at any time (not only on the
 //!   plant's grid: the loop's samples, a stepper with another step, any `t`).
+//! - **Stage grid** ([`SineSynthesis::with_stage_grid`]). The loop declares its RK4 stage
+//!   grid (`h/2`); the values and rates at its points are filled 64 at a time from the
+//!   polynomial, and a stage reads its point, corrected to first order for the rounding of
+//!   its time (a lookup and one multiply-add per channel instead of a Horner chain).
 //! - **Access pattern.** Times that move forward (as a run's stages do) advance the stream;
 //!   a jump far ahead sets the phasors at the new place; a time behind the kept window is
 //!   answered by the direct sum ([`SineSynthesis::direct`], which the tests also compare
@@ -113,6 +117,9 @@ struct Lane<const P: usize, const D: usize> {
     phasor: (f64, f64),
 }
 
+/// The values and time derivatives of every order at one time.
+type Point<const P: usize, const D: usize> = ([SVector<f64, P>; D], [SVector<f64, P>; D]);
+
 #[derive(Debug, Clone)]
 struct Stream<const P: usize, const D: usize> {
     lanes: Vec<Lane<P, D>>,
@@ -130,7 +137,7 @@ struct Stream<const P: usize, const D: usize> {
     /// Values and time derivatives on the stage grid's points `first … first + len − 1`.
     chunk_first: i64,
     chunk_len: usize,
-    chunk: [([SVector<f64, P>; D], [SVector<f64, P>; D]); CHUNK],
+    chunk: [Point<P, D>; CHUNK],
 }
 
 impl<const P: usize> SineSynthesis<P, 1> {
@@ -227,10 +234,15 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
     pub fn at(&self, t: f64) -> [SVector<f64, P>; D] {
         if let Some((spacing, inv)) = self.grid {
             let v = t * inv;
-            let m = v.round();
-            let off = v - m;
-            if off.abs() <= SNAP && m.abs() < 4.0e15 {
-                let m = m as i64;
+            // Rounded by conversion (one instruction; `round` is a library call on the
+            // baseline x86-64 target).
+            let m = if v >= 0.0 {
+                (v + 0.5) as i64
+            } else {
+                -((0.5 - v) as i64)
+            };
+            let off = v - m as f64;
+            if off.abs() <= SNAP && v.abs() < 4.0e15 {
                 let mut s = self.stream.borrow_mut();
                 let mut i = m - s.chunk_first;
                 if !(0..s.chunk_len as i64).contains(&i) {
@@ -270,14 +282,10 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
 
     /// The interpolant's value and time derivative at `t` (`None` when `t` lies behind the
     /// kept window, or too far from 0 for the interval's index to be exact).
-    #[allow(clippy::type_complexity)]
-    fn interpolate(
-        &self,
-        s: &mut Stream<P, D>,
-        t: f64,
-    ) -> Option<([SVector<f64, P>; D], [SVector<f64, P>; D])> {
+    fn interpolate(&self, s: &mut Stream<P, D>, t: f64) -> Option<Point<P, D>> {
         let u = t * self.inv_step;
-        if !(u.abs() < 4.0e15) {
+        // Also false for NaN.
+        if u.abs() >= 4.0e15 || u.is_nan() {
             return None;
         }
         let j = u.floor() as i64;
@@ -397,14 +405,12 @@ fn lagrange_monomials() -> [[f64; NODES]; NODES] {
         // ∏_{j≠i} (x − x_j), lowest power first.
         let mut num = [0.0; NODES];
         num[0] = 1.0;
-        let mut degree = 0;
         let mut den = 1.0;
-        for j in (0..NODES).filter(|&j| j != i) {
+        for (degree, j) in (0..NODES).filter(|&j| j != i).enumerate() {
             for m in (0..=degree).rev() {
                 num[m + 1] += num[m];
                 num[m] *= -node(j);
             }
-            degree += 1;
             den *= node(i) - node(j);
         }
         for m in 0..NODES {

@@ -166,7 +166,7 @@ impl RaoTable {
         let (amp_col, rotation) = unit("amplitude", &[("rad/m", 1.0), ("deg/m", deg)])?;
         let (phase_col, to_rad) = unit("phase", &[("rad", 1.0), ("deg", deg)])?;
         // Rows per (DOF, heading as written), in file order.
-        let mut blocks: Vec<(Dof, f64, Vec<(usize, f64, Complex<f64>)>)> = Vec::new();
+        let mut blocks: Vec<Block> = Vec::new();
         for row in &t.rows {
             let name = t.text(row, dof_col)?;
             let dof = Dof::from_name(name)
@@ -240,6 +240,7 @@ impl RaoTable {
     }
 }
 
+/// One DOF and heading's rows: (line, frequency, RAO), in file order.
 type Block = (Dof, f64, Vec<(usize, f64, Complex<f64>)>);
 
 /// Block `b` lists exactly the frequencies of the DOF's first heading `first`; else the

@@ -49,7 +49,7 @@ fn streamed_sea_equals_the_direct_sum_along_a_long_run() {
             for t in [ts, ts + 0.5 * h, ts + 0.5 * h, ts + h] {
                 let v = fast.at(t)[0][0];
                 count += 1;
-                if count % 37 == 0 {
+                if count.is_multiple_of(37) {
                     let d = e.force(t)[0];
                     worst = worst.max((v - d).abs() / a);
                     worst = worst.max((plain.at(t)[0][0] - d).abs() / a);
