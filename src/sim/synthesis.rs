@@ -24,6 +24,10 @@
 //!   `a (ωΔ)¹² max|∏(σ − σ_i)|/12! ≤ a · 0.15¹² · 5.5·10⁻⁵ ≈ 7·10⁻¹⁵ a`, so the streamed
 //!   sum equals the direct one to about 10⁻¹⁴ of `Σ|a_k|`, at any time (not only on the
 //!   plant's grid: the loop's samples, a stepper with another step, any `t`).
+//! - **Stage grid** ([`SineSynthesis::with_stage_grid`]). The loop declares its RK4 stage
+//!   grid (`h/2`); the values and rates at its points are filled 64 at a time from the
+//!   polynomial, and a stage reads its point, corrected to first order for the rounding of
+//!   its time (a lookup and one multiply-add per channel instead of a Horner chain).
 //! - **Access pattern.** Times that move forward (as a run's stages do) advance the stream;
 //!   a jump far ahead sets the phasors at the new place; a time behind the kept window is
 //!   answered by the direct sum ([`SineSynthesis::direct`], which the tests also compare
@@ -37,6 +41,7 @@
 //! derivative of the interpolant.
 
 use super::excitation::Sine;
+use crate::error::{ParameterError, check};
 use nalgebra::SVector;
 use std::cell::RefCell;
 
@@ -51,6 +56,12 @@ const MAX_STEP: f64 = 1.0;
 const RESEED: usize = 256;
 /// Coarse values kept behind the newest one.
 const RING: usize = 64;
+/// Stage-grid points per precomputed chunk.
+const CHUNK: usize = 64;
+/// How far from a stage-grid point (in grid spacings) a time may lie and be read from the
+/// chunk, corrected to first order: the correction errs by `(δt)² |f''|/2`, below 10⁻¹⁷ of
+/// the amplitude at the plant steps the loop allows.
+const SNAP: f64 = 1e-6;
 
 /// One sinusoid of a [`SineSynthesis`]: `s sin(ω t + φ) + c cos(ω t + φ)` on each channel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,6 +96,9 @@ impl<const P: usize> From<&Sine<P>> for SineComponent<P> {
 #[derive(Debug, Clone)]
 pub struct SineSynthesis<const P: usize, const D: usize> {
     step: f64,
+    inv_step: f64,
+    /// The stage grid's spacing and its inverse, when one is set.
+    grid: Option<(f64, f64)>,
     /// The Lagrange basis of the 12 nodes in monomials of σ: `basis[m][i]`.
     basis: [[f64; NODES]; NODES],
     stream: RefCell<Stream<P, D>>,
@@ -103,6 +117,9 @@ struct Lane<const P: usize, const D: usize> {
     phasor: (f64, f64),
 }
 
+/// The values and time derivatives of every order at one time.
+type Point<const P: usize, const D: usize> = ([SVector<f64, P>; D], [SVector<f64, P>; D]);
+
 #[derive(Debug, Clone)]
 struct Stream<const P: usize, const D: usize> {
     lanes: Vec<Lane<P, D>>,
@@ -117,6 +134,10 @@ struct Stream<const P: usize, const D: usize> {
     kept: usize,
     /// The interval of the last evaluation and its polynomial's coefficients per order.
     poly: Option<(i64, [[SVector<f64, P>; NODES]; D])>,
+    /// Values and time derivatives on the stage grid's points `first … first + len − 1`.
+    chunk_first: i64,
+    chunk_len: usize,
+    chunk: [Point<P, D>; CHUNK],
 }
 
 impl<const P: usize> SineSynthesis<P, 1> {
@@ -158,9 +179,14 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
             ring: [[SVector::zeros(); D]; RING],
             kept: 0,
             poly: None,
+            chunk_first: 0,
+            chunk_len: 0,
+            chunk: [([SVector::zeros(); D], [SVector::zeros(); D]); CHUNK],
         };
         Self {
             step,
+            inv_step: 1.0 / step,
+            grid: None,
             basis: lagrange_monomials(),
             stream: RefCell::new(stream),
         }
@@ -194,34 +220,98 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
         out
     }
 
+    /// The same synthesis, read from precomputed chunks at the times of a grid of spacing
+    /// `spacing` (s): the RK4 stage grid `h/2` of a plant step `h` (module docs).
+    ///
+    /// Errors: a spacing that is not positive and finite.
+    pub fn with_stage_grid(mut self, spacing: f64) -> Result<Self, ParameterError> {
+        check::positive("SineSynthesis stage grid spacing (s)", spacing)?;
+        self.grid = Some((spacing, 1.0 / spacing));
+        Ok(self)
+    }
+
     /// The sum and its derivatives at `t` (s), streamed (module docs). Allocates nothing.
     pub fn at(&self, t: f64) -> [SVector<f64, P>; D] {
-        let u = t / self.step;
-        // Beyond ±2⁵² steps the interval index is not exact: answered directly.
-        if !(u.abs() < 4.0e15) {
-            return self.direct(t);
+        if let Some((spacing, inv)) = self.grid {
+            let v = t * inv;
+            // Rounded by conversion (one instruction; `round` is a library call on the
+            // baseline x86-64 target).
+            let m = if v >= 0.0 {
+                (v + 0.5) as i64
+            } else {
+                -((0.5 - v) as i64)
+            };
+            let off = v - m as f64;
+            if off.abs() <= SNAP && v.abs() < 4.0e15 {
+                let mut s = self.stream.borrow_mut();
+                let mut i = m - s.chunk_first;
+                if !(0..s.chunk_len as i64).contains(&i) {
+                    if !self.fill(&mut s, m, spacing) {
+                        drop(s);
+                        return self.direct(t);
+                    }
+                    i = 0;
+                }
+                let (value, rate) = &s.chunk[i as usize];
+                let dt = off * spacing;
+                return std::array::from_fn(|d| value[d] + rate[d] * dt);
+            }
+        }
+        let mut s = self.stream.borrow_mut();
+        match self.interpolate(&mut s, t) {
+            Some((value, _)) => value,
+            None => {
+                drop(s);
+                self.direct(t)
+            }
+        }
+    }
+
+    /// The chunk of grid points from `m` on; false when `m` lies behind the kept window.
+    fn fill(&self, s: &mut Stream<P, D>, m: i64, spacing: f64) -> bool {
+        for n in 0..CHUNK {
+            let Some(point) = self.interpolate(s, (m + n as i64) as f64 * spacing) else {
+                return false;
+            };
+            s.chunk[n] = point;
+        }
+        s.chunk_first = m;
+        s.chunk_len = CHUNK;
+        true
+    }
+
+    /// The interpolant's value and time derivative at `t` (`None` when `t` lies behind the
+    /// kept window, or too far from 0 for the interval's index to be exact).
+    fn interpolate(&self, s: &mut Stream<P, D>, t: f64) -> Option<Point<P, D>> {
+        let u = t * self.inv_step;
+        // Also false for NaN.
+        if u.abs() >= 4.0e15 || u.is_nan() {
+            return None;
         }
         let j = u.floor() as i64;
         let sigma = u - j as f64 - 0.5;
-        let mut s = self.stream.borrow_mut();
         if !matches!(s.poly, Some((i, _)) if i == j) {
             let first = j - (NODES as i64 / 2 - 1);
             if !s.reach(first, self.step) {
-                drop(s);
-                return self.direct(t);
+                return None;
             }
             let coefficients = s.interpolant(&self.basis, first);
             s.poly = Some((j, coefficients));
         }
-        let Some((_, c)) = &s.poly else {
-            unreachable!("set above")
-        };
-        std::array::from_fn(|d| {
-            c[d][..NODES - 1]
-                .iter()
-                .rev()
-                .fold(c[d][NODES - 1], |acc, cm| acc * sigma + cm)
-        })
+        let (_, c) = s.poly.as_ref()?;
+        let mut value = [SVector::zeros(); D];
+        let mut rate = [SVector::zeros(); D];
+        for d in 0..D {
+            // Horner for the polynomial and its derivative in σ.
+            let (mut p, mut dp) = (c[d][NODES - 1], SVector::zeros());
+            for cm in c[d][..NODES - 1].iter().rev() {
+                dp = dp * sigma + p;
+                p = p * sigma + cm;
+            }
+            value[d] = p;
+            rate[d] = dp * self.inv_step;
+        }
+        Some((value, rate))
     }
 }
 
@@ -315,14 +405,12 @@ fn lagrange_monomials() -> [[f64; NODES]; NODES] {
         // ∏_{j≠i} (x − x_j), lowest power first.
         let mut num = [0.0; NODES];
         num[0] = 1.0;
-        let mut degree = 0;
         let mut den = 1.0;
-        for j in (0..NODES).filter(|&j| j != i) {
+        for (degree, j) in (0..NODES).filter(|&j| j != i).enumerate() {
             for m in (0..=degree).rev() {
                 num[m + 1] += num[m];
                 num[m] *= -node(j);
             }
-            degree += 1;
             den *= node(i) - node(j);
         }
         for m in 0..NODES {
