@@ -112,6 +112,7 @@
 //! | 9 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |
 //! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation, actuators, sensors, the loop |
 //! | 11 | [`experiments`] | the paper's experiments, the redundant-arm hold, metrics, CSV and SVG output |
+//! | 12 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller
 //! carries its own model and sees measurements; the loop owns the truth plant.
@@ -163,6 +164,8 @@ pub mod model;
 pub mod perturbation;
 pub mod reference;
 pub mod sim;
+#[cfg(feature = "study")]
+pub mod study;
 
 // The README's quick start is a doc-test too.
 #[cfg(doctest)]

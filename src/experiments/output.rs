@@ -131,7 +131,7 @@ pub fn svg(panels: &[Panel]) -> String {
 
 /// At most about six round ticks in `[lo, hi]`, counted by index so that a span near the
 /// floating-point resolution of its ends cannot loop (the caller widens such spans).
-fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+pub(crate) fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
     if !(span > 0.0 && span.is_finite()) {
         return Vec::new();
@@ -153,7 +153,7 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
 
 /// `(lo, hi)` widened to a span the axis can show: at least 1e-9 of the ends' magnitude
 /// (and of 1), centred where it was.
-fn usable_range(lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn usable_range(lo: f64, hi: f64) -> (f64, f64) {
     let min_span = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
     if hi - lo >= min_span {
         (lo, hi)
@@ -295,7 +295,7 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
     s.push_str(&legend);
 }
 
-fn fmt_tick(t: f64) -> String {
+pub(crate) fn fmt_tick(t: f64) -> String {
     let a = t.abs();
     if a != 0.0 && !(1e-3..1e4).contains(&a) {
         format!("{t:.1e}")

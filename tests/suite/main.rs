@@ -27,3 +27,5 @@ mod model;
 mod perturbation;
 mod robustness;
 mod sim;
+#[cfg(feature = "study")]
+mod study;
