@@ -338,3 +338,51 @@ where
     let tau = h11.clone().try_inverse().unwrap() * (&h11 * c_arm + &h12 * c_base + u);
     SVector::from_column_slice(tau.as_slice())
 }
+
+/// Table 1's plant about the posture (0.4, 0.6), as a study's plant.
+pub fn table1_plant() -> basedamp::study::PlanarPlant<2, 1> {
+    let p = basedamp::model::SeedPaper::default()
+        .build()
+        .expect("Table 1 is valid");
+    basedamp::study::PlanarPlant {
+        links: *p.links(),
+        base: *p.base(),
+        gravity: p.gravity(),
+        posture: Vector2::new(0.4, 0.6),
+    }
+}
+
+/// The step experiment on Table 1's test bed (10 ms lag, a sample's delay, a 0.1 mm base
+/// sensor and its filtered difference) under a JONSWAP sea (Hs 0.05 m, Tp 1 s, 200 N per
+/// metre, 64 components), `duration` long, metrics from 0.1 s, with the undamped, the
+/// stabilized (ζ 0.3, relative rate) and the LQR controllers: the study of the tests and
+/// the study benchmark.
+pub fn table1_step_study(
+    duration: f64,
+) -> basedamp::study::StepStudy<basedamp::study::PlanarPlant<2, 1>, 2, 1> {
+    use basedamp::study::{BaseRateSource, ControllerFamily, ControllerSpec, SeaState, StepStudy};
+    let mut s = StepStudy::new(table1_plant()).expect("Table 1 is valid");
+    s.testbed.timing.duration = duration;
+    s.testbed.actuators.lag = SVector::repeat(0.01);
+    s.testbed.actuators.delay = 1;
+    s.testbed.sensors.base_noise = 1e-4;
+    s.testbed.sensors.base_rate = None;
+    s.base_rate = BaseRateSource::FilteredDifference(60.0);
+    s.settle = 0.1;
+    s.sea = Some(SeaState {
+        hs: 0.05,
+        tp: 1.0,
+        gamma: 3.3,
+        force_per_metre: SVector::<f64, 1>::new(200.0),
+        components: 64,
+        directions: vec![],
+    });
+    s.controllers.push(ControllerSpec {
+        name: "lqr".into(),
+        family: ControllerFamily::Lqr {
+            base: 1e4,
+            base_rate: 1e2,
+        },
+    });
+    s
+}

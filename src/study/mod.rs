@@ -35,7 +35,7 @@ pub use runner::{Limits, Results, StudyOptions, run_study};
 pub use space::{Axis, Levels, Scenario, ScenarioSpace, Shard};
 pub use stats::{Statistics, student_t_quantile};
 pub use step::{
-    AXES, BaseRateSource, ControllerFamily, ControllerSpec, Mismatch, PlanarPlant,
-    PlantFamily, SeaState, SpatialPlant, StepMetrics, StepStudy,
+    AXES, BaseRateSource, ControllerFamily, ControllerSpec, Mismatch, PlanarPlant, PlantFamily,
+    SeaState, SpatialPlant, StepMetrics, StepStudy,
 };
 pub use table::{RunTable, SummaryRow, merge_csv, summarize, summary_csv};

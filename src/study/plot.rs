@@ -36,18 +36,29 @@ fn header(s: &mut String, height: f64, title: &str) {
 /// 75th percentile with the median across it, whiskers to the 5th and 95th percentiles,
 /// the extremes as dots, the mean as a diamond; the label carries the group's runs and
 /// divergences. Groups without statistics (every run diverged) get their label alone.
-pub fn box_plot(title: &str, y_label: &str, groups: &[(String, Option<Statistics>, usize)]) -> String {
+pub fn box_plot(
+    title: &str,
+    y_label: &str,
+    groups: &[(String, Option<Statistics>, usize)],
+) -> String {
     let mut s = String::new();
     header(&mut s, H, title);
     let stats: Vec<&Statistics> = groups.iter().filter_map(|g| g.1.as_ref()).collect();
     let lo = stats.iter().map(|st| st.min).fold(f64::INFINITY, f64::min);
-    let hi = stats.iter().map(|st| st.max).fold(f64::NEG_INFINITY, f64::max);
+    let hi = stats
+        .iter()
+        .map(|st| st.max)
+        .fold(f64::NEG_INFINITY, f64::max);
     let (pw, ph) = (W - ML - MR, H - MT - MB);
     let _ = writeln!(
         s,
         r##"<rect x="{ML}" y="{MT}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
     );
-    let (y0, y1) = if lo.is_finite() { usable_range(lo, hi) } else { (0.0, 1.0) };
+    let (y0, y1) = if lo.is_finite() {
+        usable_range(lo, hi)
+    } else {
+        (0.0, 1.0)
+    };
     let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
     let sy = |y: f64| MT + (1.0 - (y - y0) / (y1 - y0)) * ph;
@@ -90,7 +101,11 @@ pub fn box_plot(title: &str, y_label: &str, groups: &[(String, Option<Statistics
                 cx + half
             );
             for v in [st.min, st.max] {
-                let _ = writeln!(s, r##"<circle cx="{cx}" cy="{}" r="2" fill="#333"/>"##, sy(v));
+                let _ = writeln!(
+                    s,
+                    r##"<circle cx="{cx}" cy="{}" r="2" fill="#333"/>"##,
+                    sy(v)
+                );
             }
             let m = sy(st.mean);
             let _ = writeln!(
@@ -115,13 +130,24 @@ pub fn box_plot(title: &str, y_label: &str, groups: &[(String, Option<Statistics
 /// A colour on a blue–yellow scale for `u` in `[0, 1]`.
 fn colour(u: f64) -> String {
     let u = u.clamp(0.0, 1.0);
-    let stops = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let stops = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
     let x = u * (stops.len() - 1) as f64;
     let i = (x.floor() as usize).min(stops.len() - 2);
     let f = x - i as f64;
     let mix = |a: f64, b: f64| (a + f * (b - a)).round() as u8;
     let (a, b) = (stops[i], stops[i + 1]);
-    format!("#{:02x}{:02x}{:02x}", mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
 }
 
 /// A heat map of one value (a metric's mean) over two parameters: `x` levels across,
@@ -135,8 +161,15 @@ pub fn heat_map(
 ) -> String {
     let mut s = String::new();
     header(&mut s, H, title);
-    let finite = values.iter().flatten().flatten().copied().filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let finite = values
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
     let (pw, ph) = (W - ML - MR - 80.0, H - MT - MB);
     let (nx, ny) = (x_levels.len().max(1), y_levels.len().max(1));
     let (cw, chh) = (pw / nx as f64, ph / ny as f64);

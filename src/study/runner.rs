@@ -115,10 +115,12 @@ pub fn run_study<'a, E: Experiment + ?Sized>(
         range
             .into_par_iter()
             .map(|run| {
-                let outcome = experiment.run(&space.scenario(run)).map_err(|e| StudyError::Run {
-                    run,
-                    source: Box::new(e),
-                });
+                let outcome = experiment
+                    .run(&space.scenario(run))
+                    .map_err(|e| StudyError::Run {
+                        run,
+                        source: Box::new(e),
+                    });
                 progress();
                 Ok(Record {
                     run,
@@ -149,6 +151,11 @@ impl Results<'_> {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.records.is_empty()
+    }
+
+    /// The runs, `(run index, outcome)`, in run order.
+    pub fn outcomes(&self) -> impl Iterator<Item = (usize, &Outcome)> {
+        self.records.iter().map(|r| (r.run, &r.outcome))
     }
 
     /// The runs that diverged.

@@ -130,8 +130,7 @@ impl ScenarioSpace {
         let mut points = 1usize;
         for (i, a) in axes.iter().enumerate() {
             a.validate()?;
-            if axes[..i].iter().any(|b| b.name == a.name) || RESERVED.contains(&a.name.as_str())
-            {
+            if axes[..i].iter().any(|b| b.name == a.name) || RESERVED.contains(&a.name.as_str()) {
                 return Err(StudyError::Axis {
                     axis: a.name.clone(),
                     reason: "the name is repeated or reserved".into(),
@@ -292,9 +291,26 @@ impl Shard {
         Self::new(k, n).map_err(|_| fail())
     }
 
+    /// `K`, 1-based.
+    pub fn number(&self) -> usize {
+        self.index + 1
+    }
+
+    /// `N`, the shards in all.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
     /// The runs of this shard among `runs`: `[⌊runs·k/N⌋, ⌊runs·(k+1)/N⌋)`.
     pub fn range(&self, runs: usize) -> std::ops::Range<usize> {
         let at = |k: usize| ((runs as u128 * k as u128) / self.count as u128) as usize;
         at(self.index)..at(self.index + 1)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    /// `K/N`, 1-based.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index + 1, self.count)
     }
 }

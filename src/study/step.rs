@@ -3,11 +3,11 @@
 //! each run's metrics streamed by an observer (no samples kept).
 
 use super::{Experiment, Levels, Outcome, Scenario, ScenarioSpace, StudyError};
+use crate::control::Acceleration;
 use crate::control::{
     AddOnController, CompositeController, Controller, Erased, Estimated, FilteredDifference,
     FullStateLqr, FullStateWeights, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
 };
-use crate::control::Acceleration;
 use crate::error::{ParameterError, check};
 use crate::integrate::IntegrationError;
 use crate::model::spatial::{SpatialArm, SpatialArmOnBase, SpatialBase};
@@ -216,20 +216,56 @@ pub struct ControllerSpec {
 
 /// The axes a [`StepStudy`] knows: name, unit, what it sets.
 pub const AXES: &[(&str, &str, &str)] = &[
-    ("controller", "label", "the controller, by ControllerSpec::name"),
+    (
+        "controller",
+        "label",
+        "the controller, by ControllerSpec::name",
+    ),
     ("hs", "m", "the sea state's significant wave height"),
     ("tp", "s", "the sea state's peak period"),
-    ("sea_direction", "label", "the sea's direction over the base DOF, by SeaState::directions"),
-    ("payload", "fraction", "the model's last-link mass error, Mismatch::payload"),
-    ("base_mass", "fraction", "the model's base mass error, Mismatch::base_mass"),
-    ("base_stiffness", "fraction", "the model's base stiffness error, Mismatch::base_stiffness"),
+    (
+        "sea_direction",
+        "label",
+        "the sea's direction over the base DOF, by SeaState::directions",
+    ),
+    (
+        "payload",
+        "fraction",
+        "the model's last-link mass error, Mismatch::payload",
+    ),
+    (
+        "base_mass",
+        "fraction",
+        "the model's base mass error, Mismatch::base_mass",
+    ),
+    (
+        "base_stiffness",
+        "fraction",
+        "the model's base stiffness error, Mismatch::base_stiffness",
+    ),
     ("lag", "s", "the actuators' first-order lag on every joint"),
     ("delay", "samples", "the actuators' transport delay"),
-    ("torque_limit", "N m", "the torque saturation on every joint"),
-    ("rate_limit", "N m/s", "the torque rate limit on every joint"),
-    ("base_noise", "m or rad", "the base displacement sensor's noise"),
+    (
+        "torque_limit",
+        "N m",
+        "the torque saturation on every joint",
+    ),
+    (
+        "rate_limit",
+        "N m/s",
+        "the torque rate limit on every joint",
+    ),
+    (
+        "base_noise",
+        "m or rad",
+        "the base displacement sensor's noise",
+    ),
     ("encoder_noise", "rad", "the joint-angle noise"),
-    ("zeta", "1", "the stabilizer families' requested damping ratio"),
+    (
+        "zeta",
+        "1",
+        "the stabilizer families' requested damping ratio",
+    ),
     ("lqr_base", "1/m²", "the LQR family's base weight"),
 ];
 
@@ -519,6 +555,14 @@ where
         check::positive("StepStudy::tracking_omega (rad/s)", self.tracking_omega)?;
         check::positive("StepStudy::half_period (s)", self.half_period)?;
         check::non_negative("StepStudy::settle (s)", self.settle)?;
+        if self.settle >= self.testbed.timing.duration {
+            return Err(ParameterError {
+                name: "StepStudy::settle (s)",
+                value: self.settle,
+                expected: "below the run's duration (the metrics are taken after it)",
+            }
+            .into());
+        }
         check::all_finite("StepStudy::amplitude (rad)", self.amplitude.iter())?;
         // Every grid point's loop, sea and model, checked before any run (the seed does not
         // change what is valid).

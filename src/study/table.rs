@@ -49,7 +49,10 @@ impl RunTable {
                 ));
             }
             if fields[0].parse::<usize>().is_err() {
-                return Err(csv_error(k + 2, format!("run '{}' is not a whole number", fields[0])));
+                return Err(csv_error(
+                    k + 2,
+                    format!("run '{}' is not a whole number", fields[0]),
+                ));
             }
             rows.push(fields);
         }
@@ -215,9 +218,7 @@ pub fn merge_csv(shards: &[&str]) -> Result<String, StudyError> {
                 .split(',')
                 .next()
                 .and_then(|f| f.parse::<usize>().ok())
-                .ok_or_else(|| {
-                    csv_error(i + 2, format!("shard file {}: no run index", k + 1))
-                })?;
+                .ok_or_else(|| csv_error(i + 2, format!("shard file {}: no run index", k + 1)))?;
             rows.push((run, line));
         }
     }
@@ -285,9 +286,7 @@ pub fn summary_csv(group_by: &[&str], rows: &[SummaryRow]) -> String {
     for g in group_by {
         let _ = write!(s, "{g},");
     }
-    s.push_str(
-        "metric,runs,diverged,n,mean,std,min,p5,p25,p50,p75,p95,max,ci95_low,ci95_high\n",
-    );
+    s.push_str("metric,runs,diverged,n,mean,std,min,p5,p25,p50,p75,p95,max,ci95_low,ci95_high\n");
     for r in rows {
         for g in &r.group {
             let _ = write!(s, "{g},");

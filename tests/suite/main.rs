@@ -8,6 +8,8 @@
 #[path = "../../examples/common/mod.rs"]
 mod cli;
 mod common;
+#[cfg(feature = "config")]
+mod config;
 #[path = "../../examples/fis_eval.rs"]
 mod fis_eval;
 #[path = "../../benches/support/mod.rs"]

@@ -7,7 +7,9 @@ use crate::common::counting::{allocations_in, peak_bytes_in};
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::{base_rms, rms, window};
 use basedamp::model::State;
-use basedamp::sim::{Excitation, LoopOptions, Record, Rk4Stepper, Spectrum, Testbed, simulate_with};
+use basedamp::sim::{
+    Excitation, LoopOptions, Record, Rk4Stepper, Spectrum, Testbed, simulate_with,
+};
 use basedamp::study::{Experiment, PlantFamily, StepMetrics};
 use nalgebra::{SVector, Vector1};
 

@@ -1,59 +1,13 @@
 //! A study's per-run CSV is the same bytes on 1 thread, on 2 threads, and from 4 shards
 //! merged; what is refused is refused before any run, naming the input.
 
-use basedamp::model::SeedPaper;
-use basedamp::sim::LoopOptions;
 use basedamp::study::{
-    Axis, BaseRateSource, ControllerFamily, ControllerSpec, Experiment, Limits, Outcome,
-    PlanarPlant, RunTable, Scenario, ScenarioSpace, SeaState, Shard, StepStudy, StudyError,
+    Axis, Experiment, Limits, Outcome, RunTable, Scenario, ScenarioSpace, Shard, StudyError,
     StudyOptions, merge_csv, run_study,
 };
-use nalgebra::{SVector, Vector1, Vector2};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Table 1's plant about the posture (0.4, 0.6).
-pub fn table1() -> PlanarPlant<2, 1> {
-    let p = SeedPaper::default().build().unwrap();
-    PlanarPlant {
-        links: *p.links(),
-        base: *p.base(),
-        gravity: p.gravity(),
-        posture: Vector2::new(0.4, 0.6),
-    }
-}
-
-/// The step experiment on Table 1's test bed (10 ms lag, a sample's delay, a noisy base
-/// sensor and the filtered difference) under a sea state, `duration` long, with the
-/// undamped, stabilized and LQR controllers.
-pub fn step_study(duration: f64) -> StepStudy<PlanarPlant<2, 1>, 2, 1> {
-    let mut s = StepStudy::new(table1()).unwrap();
-    s.testbed.timing = LoopOptions {
-        duration,
-        ..LoopOptions::default()
-    };
-    s.testbed.actuators.lag = SVector::repeat(0.01);
-    s.testbed.actuators.delay = 1;
-    s.testbed.sensors.base_noise = 1e-4;
-    s.testbed.sensors.base_rate = None;
-    s.base_rate = BaseRateSource::FilteredDifference(60.0);
-    s.settle = 0.1;
-    s.sea = Some(SeaState {
-        hs: 0.05,
-        tp: 1.0,
-        gamma: 3.3,
-        force_per_metre: Vector1::new(200.0),
-        components: 64,
-        directions: vec![],
-    });
-    s.controllers.push(ControllerSpec {
-        name: "lqr".into(),
-        family: ControllerFamily::Lqr {
-            base: 1e4,
-            base_rate: 1e2,
-        },
-    });
-    s
-}
+pub use crate::support::{table1_plant as table1, table1_step_study as step_study};
 
 pub fn space(seeds: usize) -> ScenarioSpace {
     ScenarioSpace::new(
@@ -192,17 +146,27 @@ fn unknown_axes_and_values_out_of_range_are_refused_naming_them() {
     let study = step_study(0.1);
     let wind = ScenarioSpace::new(vec![Axis::numbers("wind", &[1.0]).unwrap()], 1, 1).unwrap();
     let err = refusal(&study, &wind, Limits::default());
-    assert!(matches!(err, StudyError::Axis { ref axis, .. } if axis == "wind"), "{err}");
+    assert!(
+        matches!(err, StudyError::Axis { ref axis, .. } if axis == "wind"),
+        "{err}"
+    );
     let lag = ScenarioSpace::new(vec![Axis::numbers("lag", &[0.0, -0.01]).unwrap()], 2, 1).unwrap();
     let err = refusal(&study, &lag, Limits::default());
     let text = basedamp_causes(&err);
-    assert!(text.contains("run 2") && text.contains("Actuators::lag"), "{text}");
+    assert!(
+        text.contains("run 2") && text.contains("Actuators::lag"),
+        "{text}"
+    );
     let ghost =
         ScenarioSpace::new(vec![Axis::labels("controller", &["pid"]).unwrap()], 1, 1).unwrap();
     let err = refusal(&study, &ghost, Limits::default());
     assert!(err.to_string().contains("'pid'"), "{err}");
     let delay = ScenarioSpace::new(vec![Axis::numbers("delay", &[1.5]).unwrap()], 1, 1).unwrap();
-    assert!(refusal(&study, &delay, Limits::default()).to_string().contains("whole number"));
+    assert!(
+        refusal(&study, &delay, Limits::default())
+            .to_string()
+            .contains("whole number")
+    );
     // Malformed axes and spaces.
     assert!(Axis::numbers("hs", &[]).is_err());
     assert!(Axis::numbers("hs", &[f64::NAN]).is_err());
@@ -218,7 +182,10 @@ fn unknown_axes_and_values_out_of_range_are_refused_naming_them() {
         .into_iter()
         .chain((0..4).map(|i| Axis::numbers(&format!("a{i}"), &[1.0; 1 << 16]).unwrap()))
         .collect();
-    assert!(matches!(ScenarioSpace::new(huge, 1, 1), Err(StudyError::TooManyRuns)));
+    assert!(matches!(
+        ScenarioSpace::new(huge, 1, 1),
+        Err(StudyError::TooManyRuns)
+    ));
 }
 
 fn basedamp_causes(e: &dyn std::error::Error) -> String {

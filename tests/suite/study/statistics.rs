@@ -9,7 +9,9 @@ fn sample(n: usize, seed: u64) -> Vec<f64> {
     let mut x = seed;
     (0..n)
         .map(|_| {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let u = ((x >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
             (3.0 * u).exp() - 0.5
         })
@@ -27,9 +29,16 @@ fn mean_and_deviation_match_welfords_one_pass() {
             m2 += d * (x - mean);
         }
         let st = Statistics::of(&v).unwrap();
-        assert!((st.mean - mean).abs() < 1e-12 * mean.abs().max(1.0), "n {n}");
+        assert!(
+            (st.mean - mean).abs() < 1e-12 * mean.abs().max(1.0),
+            "n {n}"
+        );
         let std = (m2 / (n - 1) as f64).sqrt();
-        assert!((st.std - std).abs() < 1e-12 * std, "n {n}: {} vs {std}", st.std);
+        assert!(
+            (st.std - std).abs() < 1e-12 * std,
+            "n {n}: {} vs {std}",
+            st.std
+        );
         assert_eq!(st.n, n);
     }
     let one = Statistics::of(&[2.5]).unwrap();
@@ -102,7 +111,9 @@ fn student_t_quantiles_match_the_tables() {
 fn the_confidence_interval_covers_the_mean_as_often_as_it_says() {
     let mut x = 12345u64;
     let mut uniform = || {
-        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((x >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     };
     let trials = 20_000;
@@ -138,7 +149,10 @@ fn the_summary_groups_runs_and_counts_divergences() {
     assert_eq!((b.runs, b.diverged, b.statistics.unwrap().n), (2, 1, 1));
     let text = summary_csv(&["controller"], &rows);
     let fields = text.lines().next().unwrap().split(',').count();
-    assert!(text.lines().all(|l| l.split(',').count() == fields), "{text}");
+    assert!(
+        text.lines().all(|l| l.split(',').count() == fields),
+        "{text}"
+    );
     // A paired ratio: b's runs over a's of the same seed.
     let rel = table.relative_to("m (1)", "controller", "a").unwrap();
     let col = rel.column("m (1) / a").unwrap();
