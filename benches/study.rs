@@ -91,7 +91,8 @@ fn main() {
 
     // Peak memory of a 10⁴-run study (runs of two samples: the results are what grows).
     let before = peak_rss_kb();
-    let study = support::table1_step_study(0.002);
+    let mut study = support::table1_step_study(0.002);
+    study.settle = 0.0;
     let big = self::space(1000);
     let options = StudyOptions {
         threads: 2,

@@ -69,7 +69,7 @@ fn run(file: &Path, out: &Path, threads: usize) -> Result<(), Box<dyn Error>> {
     let started = std::time::Instant::now();
     let results = study_output::run_with_progress(&design.space, design.experiment(), &options)?;
     println!(
-        "{} runs ({} diverged) in {:.1} s",
+        "{} runs ({} diverged), took {:.1} s",
         results.len(),
         results.diverged(),
         started.elapsed().as_secs_f64()

@@ -178,9 +178,17 @@ fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     common::write_atomically(path, bytes)
 }
 
-fn run(a: &RunArgs) -> Result<(), Box<dyn Error>> {
+/// The study the options describe, checked whole before any run (a refusal exits 2).
+type Prepared = (StepStudy<PlanarPlant<2, 1>, 2, 1>, ScenarioSpace);
+
+fn prepare(a: &RunArgs) -> Result<Prepared, Box<dyn Error>> {
     let experiment = experiment(a)?;
     let space = space(a)?;
+    basedamp::study::Experiment::check_space(&experiment, &space)?;
+    Ok((experiment, space))
+}
+
+fn run(a: &RunArgs, (experiment, space): Prepared) -> Result<(), Box<dyn Error>> {
     let options = StudyOptions {
         threads: a.threads,
         shard: a.shard.unwrap_or_default(),
@@ -198,7 +206,7 @@ fn run(a: &RunArgs) -> Result<(), Box<dyn Error>> {
     let seconds = started.elapsed().as_secs_f64();
     let csv = results.csv();
     println!(
-        "{} runs ({} diverged) in {seconds:.1} s",
+        "{} runs ({} diverged), took {seconds:.1} s",
         results.len(),
         results.diverged()
     );
@@ -256,7 +264,13 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let done = match &cli.command {
-        Command::Run(a) => run(a),
+        Command::Run(a) => match prepare(a) {
+            Ok(prepared) => run(a, prepared),
+            Err(e) => {
+                eprintln!("study: {}", common::causes(&*e));
+                return ExitCode::from(2);
+            }
+        },
         Command::Merge { out, files } => merge(out, files),
     };
     match done {

@@ -354,7 +354,7 @@ pub fn table1_plant() -> basedamp::study::PlanarPlant<2, 1> {
 
 /// The step experiment on Table 1's test bed (10 ms lag, a sample's delay, a 0.1 mm base
 /// sensor and its filtered difference) under a JONSWAP sea (Hs 0.05 m, Tp 1 s, 200 N per
-/// metre, 64 components), `duration` long, metrics from 0.1 s, with the undamped, the
+/// metre, 64 components), `duration` long, metrics from 0.1 s (or half the run), with the undamped, the
 /// stabilized (ζ 0.3, relative rate) and the LQR controllers: the study of the tests and
 /// the study benchmark.
 pub fn table1_step_study(
@@ -368,7 +368,7 @@ pub fn table1_step_study(
     s.testbed.sensors.base_noise = 1e-4;
     s.testbed.sensors.base_rate = None;
     s.base_rate = BaseRateSource::FilteredDifference(60.0);
-    s.settle = 0.1;
+    s.settle = (0.5 * duration).min(0.1);
     s.sea = Some(SeaState {
         hs: 0.05,
         tp: 1.0,

@@ -92,7 +92,13 @@ pub fn write_outputs(
         let groups: Vec<_> = table
             .groups(&ranking, &["controller"])?
             .into_iter()
-            .map(|(g, v, _, d)| (g[0].clone(), basedamp::study::Statistics::of(&v), d))
+            .map(|g| {
+                (
+                    g.levels[0].clone(),
+                    basedamp::study::Statistics::of(&g.values),
+                    g.diverged,
+                )
+            })
             .collect();
         put(
             "boxplot.svg",
@@ -119,8 +125,8 @@ pub fn write_outputs(
                         xs.iter()
                             .map(|xl| {
                                 mean.iter()
-                                    .find(|(g, ..)| g[0] == c && &g[1] == xl && &g[2] == yl)
-                                    .and_then(|(_, v, ..)| basedamp::study::Statistics::of(v))
+                                    .find(|g| g.levels == [c.as_str(), xl, yl])
+                                    .and_then(|g| basedamp::study::Statistics::of(&g.values))
                                     .map(|s| s.mean)
                             })
                             .collect()
@@ -154,15 +160,16 @@ pub fn comparison(w: &Written) -> Result<(String, Option<(String, f64)>), StudyE
         .find(|m| m.starts_with("joint_error_rms") && !m.contains('/'))
         .cloned();
     let mut best: Option<(f64, String)> = None;
-    for (g, v, runs, diverged) in w.table.groups(&w.ranking, &["controller"])? {
-        let st = basedamp::study::Statistics::of(&v);
+    for group in w.table.groups(&w.ranking, &["controller"])? {
+        let (g, runs, diverged) = (&group.levels, group.runs, group.diverged);
+        let st = basedamp::study::Statistics::of(&group.values);
         let j = match &joint {
             Some(j) => w
                 .table
                 .groups(j, &["controller"])?
                 .into_iter()
-                .find(|x| x.0 == g)
-                .and_then(|x| basedamp::study::Statistics::of(&x.1))
+                .find(|x| &x.levels == g)
+                .and_then(|x| basedamp::study::Statistics::of(&x.values))
                 .map(|s| s.percentiles[4]),
             None => None,
         };

@@ -119,9 +119,15 @@ pub(super) fn design(text: &str, dir: &Path) -> Result<Design, ConfigError> {
     let dof = file.base.dof.get_ref().len();
     let space = space(&file, &l)?;
     let plant = match (kind, links, dof) {
-        ("planar", 2, 1) => Plant::TwoLinksOneDof(study(&file, &l, planar::<2, 1>(&file, &l)?)?),
-        ("planar", 3, 2) => Plant::ThreeLinksTwoDof(study(&file, &l, planar::<3, 2>(&file, &l)?)?),
-        ("urdf", 6, 6) => Plant::SixJointsSixDof(study(&file, &l, spatial(&file, &l, dir)?)?),
+        ("planar", 2, 1) => {
+            Plant::TwoLinksOneDof(Box::new(study(&file, &l, planar::<2, 1>(&file, &l)?)?))
+        }
+        ("planar", 3, 2) => {
+            Plant::ThreeLinksTwoDof(Box::new(study(&file, &l, planar::<3, 2>(&file, &l)?)?))
+        }
+        ("urdf", 6, 6) => {
+            Plant::SixJointsSixDof(Box::new(study(&file, &l, spatial(&file, &l, dir)?)?))
+        }
         _ => {
             debug_assert!(!SUPPORTED.contains(&(kind, links, dof)));
             return Err(ConfigError::Unsupported {

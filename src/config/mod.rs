@@ -119,11 +119,11 @@ impl std::error::Error for ConfigError {
 /// The study a file describes, at its compile-time sizes.
 pub enum Plant {
     /// Two planar links on one base DOF (Table 1's shape).
-    TwoLinksOneDof(StepStudy<PlanarPlant<2, 1>, 2, 1>),
+    TwoLinksOneDof(Box<StepStudy<PlanarPlant<2, 1>, 2, 1>>),
     /// Three planar links on two base DOF (heave and roll).
-    ThreeLinksTwoDof(StepStudy<PlanarPlant<3, 2>, 3, 2>),
+    ThreeLinksTwoDof(Box<StepStudy<PlanarPlant<3, 2>, 3, 2>>),
     /// A six-joint URDF arm on a 6-DOF deck.
-    SixJointsSixDof(StepStudy<SpatialPlant<6, 6>, 6, 6>),
+    SixJointsSixDof(Box<StepStudy<SpatialPlant<6, 6>, 6, 6>>),
 }
 
 /// A file's plant and study, checked whole.
@@ -153,9 +153,9 @@ impl Design {
     /// The experiment, whatever its sizes.
     pub fn experiment(&self) -> &dyn Experiment {
         match &self.plant {
-            Plant::TwoLinksOneDof(s) => s,
-            Plant::ThreeLinksTwoDof(s) => s,
-            Plant::SixJointsSixDof(s) => s,
+            Plant::TwoLinksOneDof(s) => s.as_ref(),
+            Plant::ThreeLinksTwoDof(s) => s.as_ref(),
+            Plant::SixJointsSixDof(s) => s.as_ref(),
         }
     }
 

@@ -38,4 +38,4 @@ pub use step::{
     AXES, BaseRateSource, ControllerFamily, ControllerSpec, Mismatch, PlanarPlant, PlantFamily,
     SeaState, SpatialPlant, StepMetrics, StepStudy,
 };
-pub use table::{RunTable, SummaryRow, merge_csv, summarize, summary_csv};
+pub use table::{Group, RunTable, SummaryRow, merge_csv, summarize, summary_csv};

@@ -24,6 +24,18 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// Check both limits: positive, not NaN (`+∞` for none).
+    pub fn validate(&self) -> Result<(), crate::error::ParameterError> {
+        crate::error::check::positive_or_infinite("Limits::memory_bytes", self.memory_bytes)?;
+        crate::error::check::positive_or_infinite(
+            "Limits::plant_steps_per_run",
+            self.plant_steps_per_run,
+        )?;
+        Ok(())
+    }
+}
+
 /// How a study is run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StudyOptions {
@@ -83,7 +95,8 @@ pub fn run_study<'a, E: Experiment + ?Sized>(
     let range = options.shard.range(space.runs());
     let limits = &options.limits;
     let bytes = range.len() as f64 * bytes_per_run(space, metrics.len());
-    if !(bytes <= limits.memory_bytes) {
+    limits.validate()?;
+    if bytes > limits.memory_bytes {
         return Err(StudyError::TooLarge {
             runs: range.len(),
             bytes,
@@ -99,7 +112,7 @@ pub fn run_study<'a, E: Experiment + ?Sized>(
         }
         last_point = Some(s.point);
         let steps = experiment.plant_steps(&s)?;
-        if !(steps <= limits.plant_steps_per_run) {
+        if steps.is_nan() || steps > limits.plant_steps_per_run {
             return Err(StudyError::RunTooLong {
                 run,
                 steps,

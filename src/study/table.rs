@@ -110,30 +110,31 @@ impl RunTable {
     }
 
     /// The values of `metric` grouped by the levels of the columns `group_by`, groups in
-    /// order of first appearance: `(levels, values of the completed runs, runs, diverged)`.
-    pub fn groups(
-        &self,
-        metric: &str,
-        group_by: &[&str],
-    ) -> Result<Vec<(Vec<String>, Vec<f64>, usize, usize)>, StudyError> {
+    /// order of first appearance.
+    pub fn groups(&self, metric: &str, group_by: &[&str]) -> Result<Vec<Group>, StudyError> {
         let m = self.column(metric)?;
         let keys = group_by
             .iter()
             .map(|g| self.column(g))
             .collect::<Result<Vec<_>, _>>()?;
         let status = self.column(RESERVED[2])?;
-        let mut order: Vec<(Vec<String>, Vec<f64>, usize, usize)> = Vec::new();
+        let mut order: Vec<Group> = Vec::new();
         let mut index: HashMap<Vec<String>, usize> = HashMap::new();
         for (k, r) in self.rows.iter().enumerate() {
             let key: Vec<String> = keys.iter().map(|&c| r[c].clone()).collect();
             let i = *index.entry(key.clone()).or_insert_with(|| {
-                order.push((key, Vec::new(), 0, 0));
+                order.push(Group {
+                    levels: key,
+                    values: Vec::new(),
+                    runs: 0,
+                    diverged: 0,
+                });
                 order.len() - 1
             });
             let g = &mut order[i];
-            g.2 += 1;
+            g.runs += 1;
             if r[status] != "completed" {
-                g.3 += 1;
+                g.diverged += 1;
                 continue;
             }
             if r[m].is_empty() {
@@ -142,7 +143,7 @@ impl RunTable {
             let v: f64 = r[m]
                 .parse()
                 .map_err(|_| csv_error(k + 2, format!("'{}' is not a number", r[m])))?;
-            g.1.push(v);
+            g.values.push(v);
         }
         Ok(order)
     }
@@ -244,6 +245,20 @@ pub fn merge_csv(shards: &[&str]) -> Result<String, StudyError> {
     Ok(out)
 }
 
+/// The runs of one group: their levels on the grouping columns, the values of a metric in
+/// the completed runs (where defined), the runs and the diverged ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Group {
+    /// The levels on the grouping columns.
+    pub levels: Vec<String>,
+    /// The metric's values in the completed runs.
+    pub values: Vec<f64>,
+    /// The group's runs.
+    pub runs: usize,
+    /// Of them, those that diverged.
+    pub diverged: usize,
+}
+
 /// One metric's summary over a group of runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SummaryRow {
@@ -265,13 +280,13 @@ pub struct SummaryRow {
 pub fn summarize(table: &RunTable, group_by: &[&str]) -> Result<Vec<SummaryRow>, StudyError> {
     let mut out = Vec::new();
     for metric in table.metrics() {
-        for (group, values, runs, diverged) in table.groups(metric, group_by)? {
+        for g in table.groups(metric, group_by)? {
             out.push(SummaryRow {
-                group,
+                statistics: Statistics::of(&g.values),
+                group: g.levels,
                 metric: metric.clone(),
-                runs,
-                diverged,
-                statistics: Statistics::of(&values),
+                runs: g.runs,
+                diverged: g.diverged,
             });
         }
     }

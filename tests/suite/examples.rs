@@ -13,6 +13,8 @@ const EXAMPLES: &[(&str, &[&str])] = &[
     ("deck_arm", &["--out"]),
     ("ship_arm", &["--urdf", "--out"]),
     ("fis_eval", &["<FILE.fis>", "[X]..."]),
+    ("study", &["run", "merge"]),
+    ("design", &["<PLANT.toml>", "--out", "--threads"]),
     (
         "train_fuzzy",
         &[
@@ -142,6 +144,15 @@ fn bad_values_exit_2_naming_the_option_before_any_work() {
         ),
         ("train_fuzzy", &["data.csv", "--out", ""], "--out"),
         ("fis_eval", &["a.fis", "--bogus"], "--bogus"),
+        ("study", &["run", "--shard", "5/4"], "5/4"),
+        ("study", &["run", "--controllers", "undamped,pid"], "'pid'"),
+        ("study", &["run", "--hs", "0.1,-1"], "hs"),
+        ("study", &["run", "--duration", "3e5"], "plant steps"),
+        (
+            "design",
+            &["/nonexistent-basedamp.toml"],
+            "/nonexistent-basedamp.toml",
+        ),
     ];
     for (example, args, needle) in cases {
         let Some((code, stdout, stderr)) = run(example, args) else {

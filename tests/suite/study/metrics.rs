@@ -57,11 +57,11 @@ fn streamed_metrics_equal_the_recorded_runs() {
     .unwrap();
     let (record, streamed) = both;
     let s = record.samples();
-    let window = (settle, 1.5);
+    let span = (settle, 1.5);
     let want = [
-        base_rms(s, 0, window),
-        rms(window_iter(s, window).map(|x| x.error().norm())),
-        rms(window_iter(s, window).map(|x| (x.tip - x.tip_d).norm())),
+        base_rms(s, 0, span),
+        rms(window(s, span.0, span.1).map(|x| x.error().norm())),
+        rms(window(s, span.0, span.1).map(|x| (x.tip - x.tip_d).norm())),
         s.iter()
             .flat_map(|x| x.tau.iter().map(|t| t.abs()))
             .fold(0.0, f64::max),
@@ -71,13 +71,6 @@ fn streamed_metrics_equal_the_recorded_runs() {
         assert!((g - w).abs() <= 1e-12 * w.abs(), "metric {k}: {g} vs {w}");
         assert!(w > 0.0);
     }
-}
-
-fn window_iter<'a, D>(
-    s: &'a [basedamp::sim::Sample<2, 1, D>],
-    (t0, t1): (f64, f64),
-) -> impl Iterator<Item = &'a basedamp::sim::Sample<2, 1, D>> {
-    window(s, t0, t1)
 }
 
 #[test]
