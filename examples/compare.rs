@@ -265,9 +265,11 @@ fn run(cli: Cli) -> Res<()> {
     let cpu = Instant::now();
     let model = setting.e.build_model()?;
     let pd = || Pd::from_poles(8.0, 1.0);
+    // The paper's law with the relative rate, as configured before the safe default
+    // (issue 23): the committed comparison keeps its numbers.
     let stab = |z: f64| Stabilizer {
         relative_rate: true,
-        ..Stabilizer::damping(z)
+        ..Stabilizer::paper_damping(z)
     };
     let dt = 1.0 / setting.e.timing.sample_rate;
     let mut rows: Vec<Row> = Vec::new();
@@ -303,13 +305,7 @@ fn run(cli: Cli) -> Res<()> {
         ("composite, stabilizer ζ 0.3", composite(stab(0.3)), &step),
         (
             "add-on, stabilizer ζ 0.3",
-            Box::new(move || {
-                Ok(Box::new(Erased(AddOnController {
-                    model: m,
-                    tracking: pd(),
-                    stabilizer: stab(0.3),
-                })))
-            }),
+            Box::new(move || Ok(Box::new(Erased(AddOnController::new(m, pd(), stab(0.3)))))),
             &step,
         ),
         ("ZVD shaper alone", composite(Stabilizer::off()), &zvd_traj),

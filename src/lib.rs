@@ -106,7 +106,7 @@
 //! | 3 | [`model`] | eq. (4): `BaseManipulator`; the planar chain, Appendix A, the spatial chain, URDF |
 //! | 4 | [`inverse`] | eqs. (5)–(12): inverse blocks, feedback linearization |
 //! | 5 | [`perturbation`] | eqs. (15)–(26): time scales, slow manifold, fast subsystem |
-//! | 6 | [`analysis`] | linearization `(A, B)`, base modes |
+//! | 6 | [`analysis`] | linearization `(A, B)`, base modes, the damping the arm can add (achievability) |
 //! | 7 | [`reference`](mod@reference) | desired trajectories: references, the paper's step pulse and sweep, input shaping |
 //! | 8 | [`control`] | eqs. (19)–(28): tracking laws, stabilizer, composite, add-on, estimators, peers |
 //! | 9 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |

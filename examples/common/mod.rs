@@ -1,7 +1,7 @@
 //! Command-line options shared by the experiment examples.
 #![allow(dead_code)]
 
-use basedamp::control::Stabilizer;
+use basedamp::control::{FastGain, Stabilizer};
 use basedamp::experiments::{
     BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
 };
@@ -393,10 +393,14 @@ impl ExperimentArgs {
         };
         let zeta = a.zeta.unwrap_or(ZETA);
         let gain = match a.stabilizer {
-            StabilizerKind::Damping => Stabilizer::damping(zeta),
+            // The paper's law (the experiments' configuration; the relative rate below).
+            StabilizerKind::Damping => Stabilizer::paper_damping(zeta),
             StabilizerKind::Pole => {
                 let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
-                Stabilizer::pole_placement(a.omega.unwrap_or(base_omega), zeta)
+                Stabilizer::paper(FastGain::PolePlacement {
+                    omega: a.omega.unwrap_or(base_omega),
+                    zeta,
+                })
             }
             StabilizerKind::Off => Stabilizer::off(),
         };

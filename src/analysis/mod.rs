@@ -6,6 +6,16 @@
 //! State order is `[q, x_b, q̇, ẋ_b]` (`n = 2(N+P)` states), inputs `τ` (`N`) and `f_d`
 //! (`P`). These functions allocate (they return `DMatrix`); they are for design time, not
 //! for a controller's step.
+//!
+//! [`achievability`] answers what damping the arm can add to each base mode at a posture
+//! within its torque, rate and joint-motion limits, and [`scan`] where it can add the most.
+
+mod achievable;
+
+pub use achievable::{
+    Achievability, AchievabilityError, Binding, JointLimits, ModeAuthority, achievability,
+    best_posture, scan,
+};
 
 use crate::linalg::ldlt;
 use crate::model::DynamicsError;

@@ -3,9 +3,13 @@
 //! boundary-layer stabilizer's torque added on top.
 
 use super::composite::two_time_scale_parts;
-use super::{Command, ControlOutput, Controller, Measurement, Stabilizer, TrackingController};
+use super::report::DampingMonitor;
+use super::{
+    Command, ControlOutput, Controller, DampingReport, Measurement, Stabilizer, TrackingController,
+};
 use crate::control::ControlError;
 use crate::model::{BaseManipulator, State};
+use crate::perturbation::SlowFast;
 use crate::reference::Reference;
 
 /// `τ = M_r(q) ū + V(q, q̇) + G(q) + F(q̇)` from the tracking law alone (the base treated as
@@ -19,6 +23,8 @@ pub struct AddOnController<M, T, const N: usize, const P: usize> {
     pub tracking: T,
     /// The stabilizer added on top.
     pub stabilizer: Stabilizer<N, P>,
+    /// What the run taught about the damping achieved.
+    monitor: DampingMonitor<N, P>,
 }
 
 impl<M, T, const N: usize, const P: usize> AddOnController<M, T, N, P>
@@ -26,6 +32,16 @@ where
     M: BaseManipulator<N, P>,
     T: TrackingController<N>,
 {
+    /// A controller from its parts.
+    pub fn new(model: M, tracking: T, stabilizer: Stabilizer<N, P>) -> Self {
+        Self {
+            model,
+            tracking,
+            stabilizer,
+            monitor: DampingMonitor::default(),
+        }
+    }
+
     /// One step at a (measured or estimated) state. Errors as
     /// [`CompositeController::step`](super::CompositeController::step). Allocates nothing.
     pub fn step(
@@ -33,6 +49,15 @@ where
         state: &State<N, P>,
         reference: &Reference<N>,
     ) -> Result<ControlOutput<N, P>, ControlError> {
+        self.step_parts(state, reference).map(|(out, _)| out)
+    }
+
+    /// The step's output and what the damping monitor takes of it.
+    fn step_parts(
+        &self,
+        state: &State<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<(ControlOutput<N, P>, (SlowFast<N, P>, f64, f64)), ControlError> {
         let p = two_time_scale_parts(
             &self.model,
             &self.tracking,
@@ -54,7 +79,10 @@ where
             self.model.terms(&rigid).arm
         };
         let tau_track = p.terms.mass.m_r * p.u_bar + arm;
-        Ok(p.output(tau_track + p.linearization.schur_mul(&p.u_f)))
+        Ok((
+            p.output(tau_track + p.linearization.schur_mul(&p.u_f)),
+            (p.slow_fast, p.authority, p.share),
+        ))
     }
 }
 
@@ -72,10 +100,21 @@ where
         reference: &Reference<N>,
     ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         // `step` checks the state.
-        let out = self.step(&measurement.assembled()?, reference)?;
+        let (out, (sf, authority, share)) =
+            self.step_parts(&measurement.assembled()?, reference)?;
+        self.monitor.observe(&sf, authority, share);
         Ok(Command {
             tau: out.tau,
             diagnostics: out,
         })
+    }
+
+    fn reset(&mut self) {
+        self.monitor.reset();
+    }
+
+    /// The stabilizer's achieved damping where its authority was least during the run.
+    fn damping_report(&self) -> Option<DampingReport> {
+        self.monitor.report(&self.stabilizer)
     }
 }

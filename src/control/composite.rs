@@ -1,7 +1,8 @@
 //! The composite controller `u = ū + u_f` (eq. 19) realised by the torque of eq. (9).
 
+use super::report::DampingMonitor;
 use super::{
-    Command, Controller, Diagnostics, JointAcceleration, Measurement, Stabilizer,
+    Command, Controller, DampingReport, Diagnostics, JointAcceleration, Measurement, Stabilizer,
     TrackingController,
 };
 use crate::control::ControlError;
@@ -54,6 +55,8 @@ pub struct CompositeController<M, T, const N: usize, const P: usize> {
     pub tracking: T,
     /// The boundary-layer stabilizer.
     pub stabilizer: Stabilizer<N, P>,
+    /// What the run taught about the damping achieved.
+    monitor: DampingMonitor<N, P>,
 }
 
 impl<M, T, const N: usize, const P: usize> CompositeController<M, T, N, P>
@@ -67,7 +70,25 @@ where
             model,
             tracking,
             stabilizer,
+            monitor: DampingMonitor::default(),
         }
+    }
+
+    /// [`step`](Self::step), keeping what the damping report needs. Allocates nothing.
+    pub(crate) fn step_monitored(
+        &mut self,
+        state: &State<N, P>,
+        reference: &Reference<N>,
+    ) -> Result<ControlOutput<N, P>, ControlError> {
+        let p = two_time_scale_parts(
+            &self.model,
+            &self.tracking,
+            &self.stabilizer,
+            state,
+            reference,
+        )?;
+        self.monitor.observe(&p.slow_fast, p.authority, p.share);
+        Ok(p.output(p.linearization.torque(&(p.u_bar + p.u_f))))
     }
 
     /// One step at a (measured or estimated) state: `ū` from the joint error, the slow
@@ -104,6 +125,10 @@ pub(crate) struct TwoTimeScaleParts<const N: usize, const P: usize> {
     pub eta: SVector<f64, P>,
     /// The fast control `u_f`.
     pub u_f: SVector<f64, N>,
+    /// The authority the stabilizer's pseudo-inverse kept ([`super::FastCommand`]).
+    pub authority: f64,
+    /// The share of the stabilizer's command its bounds let through.
+    pub share: f64,
 }
 
 impl<const N: usize, const P: usize> TwoTimeScaleParts<N, P> {
@@ -155,7 +180,8 @@ where
         Some(rate) => state.xbd - manifold_rate(model, state, &u_bar, &rate, &slow_fast),
         None => state.xbd,
     };
-    let u_f = stabilizer.command(&slow_fast, &eta, &eta_dot);
+    let fast = stabilizer.command_with_share(&slow_fast, &eta, &eta_dot);
+    let u_f = fast.command;
     DynamicsError::check_finite("slow control ū", u_bar.iter())?;
     DynamicsError::check_finite("fast control u_f", u_f.iter())?;
     Ok(TwoTimeScaleParts {
@@ -165,6 +191,8 @@ where
         u_bar,
         eta,
         u_f,
+        authority: fast.authority,
+        share: fast.share,
     })
 }
 
@@ -182,11 +210,20 @@ where
         reference: &Reference<N>,
     ) -> Result<Command<N, ControlOutput<N, P>>, ControlError> {
         // `step` checks the state.
-        let out = self.step(&measurement.assembled()?, reference)?;
+        let out = self.step_monitored(&measurement.assembled()?, reference)?;
         Ok(Command {
             tau: out.tau,
             diagnostics: out,
         })
+    }
+
+    fn reset(&mut self) {
+        self.monitor.reset();
+    }
+
+    /// The stabilizer's achieved damping where its authority was least during the run.
+    fn damping_report(&self) -> Option<DampingReport> {
+        self.monitor.report(&self.stabilizer)
     }
 }
 

@@ -150,6 +150,10 @@ where
         self.estimator.reset();
         self.qdd_command = SVector::zeros();
     }
+
+    fn damping_report(&self) -> Option<super::DampingReport> {
+        self.controller.damping_report()
+    }
 }
 
 /// Why a base-state estimator could not be designed.

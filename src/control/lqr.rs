@@ -24,7 +24,8 @@
 //! with the same `Q`, `R` (a sum over samples of the continuous integrand, so that the
 //! discrete gain tends to the continuous one as `T → 0`).
 
-use super::{Command, ControlOutput, Controller, Measurement};
+use super::stabilizer::{DEFAULT_MOTION_BUDGET, motion_bound};
+use super::{Command, ControlOutput, Controller, DampingReport, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
@@ -111,6 +112,12 @@ pub struct FullStateLqr<M, const N: usize, const P: usize> {
     /// Gains designed beforehand, by posture.
     schedule: Vec<(SVector<f64, N>, FullStateGain<N, P>)>,
     scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
+    /// The joint-motion budget on the base feedback `u_f` (rad), as
+    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget).
+    motion_budget: f64,
+    /// The sum of the base feedback's shares let through, and the samples.
+    share_sum: f64,
+    samples: usize,
 }
 
 impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N, P> {
@@ -123,7 +130,52 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
             sample_time: None,
             schedule: Vec::new(),
             scheduled: None,
+            motion_budget: DEFAULT_MOTION_BUDGET,
+            share_sum: 0.0,
+            samples: 0,
         })
+    }
+
+    /// The same controller with joint-motion budget `budget` (rad) on its base feedback
+    /// `v_η = −(K_η η + K_η̇ η̇)`, scaled down as a whole to at most `ω₁² · budget` (why: see
+    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget)); the default is
+    /// [`DEFAULT_MOTION_BUDGET`](super::DEFAULT_MOTION_BUDGET), `+∞` gives the plain LQR.
+    /// Errors name a budget that is not positive.
+    pub fn with_motion_budget(mut self, budget: f64) -> Result<Self, ParameterError> {
+        check::positive_or_infinite("FullStateLqr motion_budget (rad)", budget)?;
+        self.motion_budget = budget;
+        Ok(self)
+    }
+
+    /// The least damping ratio of the closed-loop poles of the linear model about `q_d`
+    /// under the gain there: the damping the law achieves on the base modes (the joints'
+    /// poles are the tracking law's, better damped). Errors as [`gain_at`](Self::gain_at).
+    pub fn achieved_damping(&self, q_d: &SVector<f64, N>) -> Result<f64, ControlError> {
+        let (mut a, b) = self.linear_model(q_d)?;
+        let g = self.gain_at(q_d)?;
+        let n = 2 * (N + P);
+        let k = DMatrix::from_fn(N, n, |i, j| {
+            if j < N {
+                g.k_q[(i, j)]
+            } else if j < 2 * N {
+                g.k_qd[(i, j - N)]
+            } else if j < 2 * N + P {
+                g.k_eta[(i, j - 2 * N)]
+            } else {
+                g.k_etad[(i, j - 2 * N - P)]
+            }
+        });
+        a -= &b * k;
+        Ok(crate::linalg::eigenvalues(&a)
+            .iter()
+            .map(|l| {
+                if l.norm() > 0.0 {
+                    -l.re / l.norm()
+                } else {
+                    0.0
+                }
+            })
+            .fold(f64::INFINITY, f64::min))
     }
 
     /// Design the gains at `postures` now (the distinct postures of a step reference, say),
@@ -295,9 +347,16 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         let eta = state.xb - manifold;
         let u_bar =
             reference.qdd - g.k_q * (state.q - reference.q) - g.k_qd * (state.qd - reference.qd);
-        let u_f = -(g.k_eta * eta) - g.k_etad * state.xbd;
+        let u_lin = -(g.k_eta * eta) - g.k_etad * state.xbd;
         let terms = self.model.terms(&state);
         let fl = FeedbackLinearization::from_terms(&terms)?;
+        // The joint-motion budget on the base feedback, at the base's stiffness here.
+        let k_cl = fl.ldl_bb.solve(self.model.base_stiffness());
+        let (bound, peak) = (motion_bound(&k_cl, self.motion_budget), u_lin.amax());
+        let share = if peak > bound { bound / peak } else { 1.0 };
+        let u_f = u_lin * share;
+        self.share_sum += share;
+        self.samples += 1;
         let tau = fl.torque(&(u_bar + u_f));
         DynamicsError::check_finite("full-state LQR torque", tau.iter())?;
         let out = ControlOutput {
@@ -310,6 +369,24 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> Controller<N, P>
         Ok(Command {
             tau: out.tau,
             diagnostics: out,
+        })
+    }
+
+    fn reset(&mut self) {
+        self.share_sum = 0.0;
+        self.samples = 0;
+    }
+
+    /// The achieved damping of the linear design at the posture in use
+    /// ([`achieved_damping`](FullStateLqr::achieved_damping)); nothing is asked (the weights
+    /// say what is), so the report warns only when the budget cut the base feedback.
+    fn damping_report(&self) -> Option<DampingReport> {
+        let (q, _) = self.scheduled.as_ref()?;
+        let achieved = self.achieved_damping(q).ok()?;
+        Some(DampingReport {
+            requested: None,
+            achieved,
+            share: self.share_sum / self.samples.max(1) as f64,
         })
     }
 }

@@ -8,6 +8,7 @@ mod error;
 mod estimate;
 mod lqr;
 mod pd;
+mod report;
 mod rns;
 mod stabilizer;
 mod world;
@@ -20,8 +21,11 @@ pub use estimate::{
 };
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
+pub use report::{DampingReport, DampingWarning};
 pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, RnsOutput};
-pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
+pub use stabilizer::{
+    DEFAULT_AUTHORITY_FLOOR, DEFAULT_MOTION_BUDGET, FastCommand, FastGain, LqrWeights, Stabilizer,
+};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::model::State;
@@ -156,6 +160,14 @@ pub trait Controller<const N: usize, const P: usize> {
     fn designed_sample_time(&self) -> Option<f64> {
         None
     }
+
+    /// The damping a base-damping controller achieved since its last reset, against what
+    /// was asked, with its warnings ([`DampingReport::warnings`]); `None` (the default) for a
+    /// controller that does not damp the base. Called once a run, at its end (it may
+    /// allocate).
+    fn damping_report(&self) -> Option<DampingReport> {
+        None
+    }
 }
 
 impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N, P> for &mut C {
@@ -176,6 +188,10 @@ impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N,
 
     fn designed_sample_time(&self) -> Option<f64> {
         (**self).designed_sample_time()
+    }
+
+    fn damping_report(&self) -> Option<DampingReport> {
+        (**self).damping_report()
     }
 }
 
@@ -231,6 +247,10 @@ where
 
     fn designed_sample_time(&self) -> Option<f64> {
         self.0.designed_sample_time()
+    }
+
+    fn damping_report(&self) -> Option<DampingReport> {
+        self.0.damping_report()
     }
 }
 

@@ -38,7 +38,7 @@
 //! null space holds the reference posture (the usual redundancy resolution).
 
 use super::world::{DampedLeastSquares, tip_jacobian};
-use super::{Command, Controller, Diagnostics, JointAcceleration, Measurement};
+use super::{Command, Controller, DampingReport, Diagnostics, JointAcceleration, Measurement};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
 use crate::inverse::FeedbackLinearization;
@@ -179,6 +179,9 @@ pub struct ReactionNullSpace<M, const N: usize> {
     /// `σ = ∫(h − h_d) dt` and the time of the last sample.
     sigma: f64,
     last_t: Option<f64>,
+    /// The least share of the base-damping push the coupling floor let through in the run,
+    /// `|M_rbᵀ P M_rb| / (|M_rbᵀ P M_rb| + ε²)` (1 before any sample).
+    least_coupling: f64,
 }
 
 /// The central difference over the state's own motion of the tip velocity at fixed rates:
@@ -235,7 +238,47 @@ where
             gains,
             sigma: 0.0,
             last_t: None,
+            least_coupling: 1.0,
         })
+    }
+
+    /// The least damping ratio of the base-and-return poles when the coupling floor lets
+    /// through the share `rho` of the push: the roots of
+    /// `(s² + c s + κ)(s² + k₄ s + k₃) − ρ s²(k₁ + k₂ s)/M_bb` (module docs; `ρ = 1` gives
+    /// the design's poles).
+    pub fn achieved_damping(&self, rho: f64) -> f64 {
+        let m = self
+            .model
+            .mass_blocks(&SVector::zeros(), &SVector::zeros())
+            .m_bb[(0, 0)];
+        let (c, kappa, mu) = (
+            self.model.base_damping()[(0, 0)] / m,
+            self.model.base_stiffness()[(0, 0)] / m,
+            rho / m,
+        );
+        let [k1, k2, k3, k4] = self.gains;
+        // Monic quartic s⁴ + a₃s³ + a₂s² + a₁s + a₀, its companion matrix's eigenvalues.
+        let a3 = c + k4 - mu * k2;
+        let a2 = kappa + c * k4 + k3 - mu * k1;
+        let a1 = c * k3 + kappa * k4;
+        let a0 = kappa * k3;
+        let companion = nalgebra::DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                0.0, 0.0, 0.0, -a0, 1.0, 0.0, 0.0, -a1, 0.0, 1.0, 0.0, -a2, 0.0, 0.0, 1.0, -a3,
+            ],
+        );
+        crate::linalg::eigenvalues(&companion)
+            .iter()
+            .map(|l| {
+                if l.norm() > 0.0 {
+                    -l.re / l.norm()
+                } else {
+                    0.0
+                }
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The options.
@@ -396,6 +439,7 @@ where
                 let coupling = (m_rb.transpose() * pm)[0];
                 let floor = self.options.coupling_floor;
                 let scale = 1.0 / (coupling + floor * floor);
+                self.least_coupling = self.least_coupling.min(coupling * scale);
                 // The posture holds the null directions that do not push on the base.
                 let push_free =
                     proj * posture - pm * ((m_rb.transpose() * proj * posture)[0] * scale);
@@ -421,5 +465,19 @@ where
     fn reset(&mut self) {
         self.sigma = 0.0;
         self.last_t = None;
+        self.least_coupling = 1.0;
+    }
+
+    /// The base pair's damping asked, and the least achieved where the coupling floor cut
+    /// the push most during the run (`None` when the null space only holds the posture).
+    fn damping_report(&self) -> Option<DampingReport> {
+        let NullSpaceLaw::Damping(d) = &self.options.null_space else {
+            return None;
+        };
+        Some(DampingReport {
+            requested: Some(d.base_zeta),
+            achieved: self.achieved_damping(self.least_coupling),
+            share: 1.0,
+        })
     }
 }

@@ -13,6 +13,12 @@ use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 /// The default [`Stabilizer::regularization`].
 const DEFAULT_REGULARIZATION: f64 = 0.05;
 
+/// The default [`Stabilizer::motion_budget`] (rad).
+pub const DEFAULT_MOTION_BUDGET: f64 = 0.05;
+
+/// The default [`Stabilizer::authority_floor`].
+pub const DEFAULT_AUTHORITY_FLOOR: f64 = 0.5;
+
 /// How the fast gain `K` is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FastGain<const N: usize, const P: usize> {
@@ -79,6 +85,31 @@ pub struct Stabilizer<const N: usize, const P: usize> {
     /// [`TrackingController::slow_control_with_rate`](super::TrackingController::slow_control_with_rate)
     /// gives), costing one more evaluation of the model's terms per step.
     pub relative_rate: bool,
+    /// Joint-motion budget (rad): the command is scaled down (every joint by the same
+    /// factor, so that its direction is kept) to at most `ω₁² · motion_budget`, `ω₁` the
+    /// base's lowest fast frequency (`ω₁²` bounded below by `1/‖K̄^cl⁻¹‖`): the joint
+    /// motion of amplitude `|u_f|/ω²` the damping may cause at the base's frequencies.
+    ///
+    /// Why: a damping law asks for joint motion in proportion to the base's motion, which an
+    /// excitation can make as large as it likes; past a few hundredths of a radian the arm's
+    /// own nonlinear dynamics and the slow tracking law are driven by the damping command
+    /// rather than the other way round, and large sea states then diverge or raise the base
+    /// motion (issue 23). With the budget the damping degrades gracefully to what the budget
+    /// allows (reported as the command's share in [`DampingReport`](super::DampingReport)).
+    /// The law is linear, and exact, below it. `+∞` for none (the paper's law).
+    pub motion_budget: f64,
+    /// Authority-aware gain scheduling: where the regularized pseudo-inverse keeps less than
+    /// this share of the law on the arm's weakest direction (`σ²/(σ² + λ²)`,
+    /// [`FastCommand::authority`]), the command fades linearly, to zero at half of it.
+    ///
+    /// Why: there the arm cannot give the damping asked, and the bounded command mostly
+    /// moves the joints; for `P > 1` the regularized realization `G v` (`G = HHᵀ(HHᵀ+λ²I)⁻¹`)
+    /// of the virtual damping `v = −2ζ√K̄^cl η̇` is moreover not passive (`M̄_bb G √K̄^cl` need
+    /// not be positive definite), and on a 200 kg platform under a 6 kg arm it raised the
+    /// roll it could not damp (issue 23). Such a request is reported
+    /// ([`DampingWarning::Unachievable`](super::DampingWarning)), not clamped silently. `0`
+    /// for none (the paper's law).
+    pub authority_floor: f64,
 }
 
 impl<const N: usize, const P: usize> Stabilizer<N, P> {
@@ -87,25 +118,50 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         Self::with_gain(FastGain::Off)
     }
 
-    /// Active damping with ratio `zeta` at the base's own frequencies.
+    /// Active damping with ratio `zeta` at the base's own frequencies, in the safe variant
+    /// ([`with_gain`](Self::with_gain)).
     pub fn damping(zeta: f64) -> Self {
         Self::with_gain(FastGain::Damping { zeta })
     }
 
-    /// Pole placement at `omega` (rad/s) with damping ratio `zeta`.
+    /// Pole placement at `omega` (rad/s) with damping ratio `zeta`, in the safe variant.
     pub fn pole_placement(omega: f64, zeta: f64) -> Self {
         Self::with_gain(FastGain::PolePlacement { omega, zeta })
     }
 
-    /// A gain with the default regularization (0.05, see
-    /// [`regularization`](Self::regularization)), no command bound and the paper's rate.
+    /// A gain in the safe variant that does no harm when the base moves more than the arm
+    /// can counter (issue 23): the rate relative to the slow manifold
+    /// ([`relative_rate`](Self::relative_rate)), the joint-motion budget
+    /// [`DEFAULT_MOTION_BUDGET`] ([`motion_budget`](Self::motion_budget)), the default
+    /// regularization (0.05, see [`regularization`](Self::regularization)) and no other
+    /// command bound. [`paper`](Self::paper) gives the paper's exact law.
     pub fn with_gain(gain: FastGain<N, P>) -> Self {
+        Self {
+            relative_rate: true,
+            motion_budget: DEFAULT_MOTION_BUDGET,
+            authority_floor: DEFAULT_AUTHORITY_FLOOR,
+            ..Self::paper(gain)
+        }
+    }
+
+    /// The paper's law exactly (eq. 28): the paper's rate `ζ₂ = ε ξ̇`, no joint-motion
+    /// budget, no command bound, the default regularization. It can raise the base's motion
+    /// and diverge under large excitations (issue 23); [`with_gain`](Self::with_gain) is the
+    /// safe variant.
+    pub fn paper(gain: FastGain<N, P>) -> Self {
         Self {
             gain,
             regularization: DEFAULT_REGULARIZATION,
             max_command: f64::INFINITY,
             relative_rate: false,
+            motion_budget: f64::INFINITY,
+            authority_floor: 0.0,
         }
+    }
+
+    /// [`paper`](Self::paper) with active damping of ratio `zeta`.
+    pub fn paper_damping(zeta: f64) -> Self {
+        Self::paper(FastGain::Damping { zeta })
     }
 
     /// [`damping`](Self::damping), validated ([`validate`](Self::validate)).
@@ -148,6 +204,14 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         }
         check::non_negative("Stabilizer::regularization", self.regularization)?;
         check::positive_or_infinite("Stabilizer::max_command", self.max_command)?;
+        check::positive_or_infinite("Stabilizer::motion_budget (rad)", self.motion_budget)?;
+        if !(0.0..=1.0).contains(&self.authority_floor) {
+            return Err(ParameterError {
+                name: "Stabilizer::authority_floor",
+                value: self.authority_floor,
+                expected: "between 0 and 1",
+            });
+        }
         Ok(())
     }
 
@@ -192,24 +256,57 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         eta: &SVector<f64, P>,
         eta_dot: &SVector<f64, P>,
     ) -> SVector<f64, N> {
-        let u = self.linear_command(sf, eta, eta_dot);
+        self.command_with_share(sf, eta, eta_dot).command
+    }
+
+    /// [`command`](Self::command) with what it delivers of the law: the authority the
+    /// regularized pseudo-inverse keeps at this posture and the share the bounds let
+    /// through. Allocates nothing.
+    #[must_use]
+    pub fn command_with_share(
+        &self,
+        sf: &SlowFast<N, P>,
+        eta: &SVector<f64, P>,
+        eta_dot: &SVector<f64, P>,
+    ) -> FastCommand<N> {
+        let (u, authority) = self.linear_command(sf, eta, eta_dot);
+        let bound = self.max_command.min(self.motion_bound(sf));
         let peak = u.amax();
-        if peak > self.max_command {
-            u * (self.max_command / peak)
-        } else {
-            u
+        let share = if peak > bound { bound / peak } else { 1.0 };
+        FastCommand {
+            command: u * (share * self.fade(authority)),
+            authority,
+            share,
         }
     }
 
-    /// The command before the bound `max_command`: linear in `(η, η̇)`.
+    /// The gain schedule on the authority kept ([`authority_floor`](Self::authority_floor)):
+    /// 1 above the floor, 0 below half of it, linear between.
+    #[must_use]
+    pub fn fade(&self, authority: f64) -> f64 {
+        let floor = self.authority_floor;
+        if floor == 0.0 {
+            1.0
+        } else {
+            ((authority - 0.5 * floor) / (0.5 * floor)).clamp(0.0, 1.0)
+        }
+    }
+
+    /// The largest `‖u_f‖∞` the joint-motion budget allows at `sf` ([`motion_bound`]).
+    fn motion_bound(&self, sf: &SlowFast<N, P>) -> f64 {
+        motion_bound(&sf.k_cl, self.motion_budget)
+    }
+
+    /// The command before the bounds, linear in `(η, η̇)`, and the authority the
+    /// pseudo-inverse keeps (`σ²/(σ² + λ²)`, 1 for the fixed gains).
     fn linear_command(
         &self,
         sf: &SlowFast<N, P>,
         eta: &SVector<f64, P>,
         eta_dot: &SVector<f64, P>,
-    ) -> SVector<f64, N> {
+    ) -> (SVector<f64, N>, f64) {
         match self.gain {
-            FastGain::Off => SVector::zeros(),
+            FastGain::Off => (SVector::zeros(), 1.0),
             FastGain::PolePlacement { omega, zeta } => {
                 let v = sf.k_cl * eta - eta * (omega * omega) - eta_dot * (2.0 * zeta * omega);
                 self.pseudo_inverse_apply(sf, &v)
@@ -218,7 +315,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
                 let v = -(sqrtm_positive(&sf.k_cl) * eta_dot) * (2.0 * zeta);
                 self.pseudo_inverse_apply(sf, &v)
             }
-            FastGain::Fixed { kp, kd } => -(kp * eta + kd * eta_dot),
+            FastGain::Fixed { kp, kd } => (-(kp * eta + kd * eta_dot), 1.0),
         }
     }
 
@@ -227,29 +324,37 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     #[must_use]
     pub fn damping_factor(&self, sf: &SlowFast<N, P>) -> f64 {
         let hht = sf.h_a * sf.h_a.transpose();
-        self.damping_factor_squared(sf, &hht).sqrt()
+        self.damping_factor_squared(sf, &hht).0.sqrt()
     }
 
-    /// `λ²` from `H Hᵀ`: `λ_max²` up to `σ = λ_max`, `σ (2λ_max − σ)` up to `2λ_max`, then 0.
-    fn damping_factor_squared(&self, sf: &SlowFast<N, P>, hht: &SMatrix<f64, P, P>) -> f64 {
+    /// `λ²` from `H Hᵀ`: `λ_max²` up to `σ = λ_max`, `σ (2λ_max − σ)` up to `2λ_max`, then 0;
+    /// and the authority kept on the weakest direction, `σ²/(σ² + λ²)` (1 where `λ = 0`).
+    fn damping_factor_squared(&self, sf: &SlowFast<N, P>, hht: &SMatrix<f64, P, P>) -> (f64, f64) {
         let lambda_max = self.regularization * sf.authority_scale;
         if lambda_max == 0.0 {
-            return 0.0;
+            return (0.0, 1.0);
         }
         // σ_min ≥ 2λ_max exactly when H Hᵀ − 4λ_max² I is positive definite, which one LDLᵀ
         // decides (Sylvester); only near a singular posture is σ_min itself needed.
         let threshold = 4.0 * lambda_max * lambda_max;
         if ldlt(&(hht - SMatrix::<f64, P, P>::identity() * threshold)).is_some() {
-            return 0.0;
+            return (0.0, 1.0);
         }
         // σ_min² = λ_min(H Hᵀ), clamped at 0 against rounding. Past the LDLᵀ test σ_min is
         // below 2λ_max but for rounding, which the ramp's clamp at 0 absorbs.
-        let sigma = symmetric_eigenvalues(hht)[0].max(0.0).sqrt();
-        if sigma <= lambda_max {
+        let sigma2 = symmetric_eigenvalues(hht)[0].max(0.0);
+        let sigma = sigma2.sqrt();
+        let lambda2 = if sigma <= lambda_max {
             lambda_max * lambda_max
         } else {
             (sigma * (2.0 * lambda_max - sigma)).max(0.0)
-        }
+        };
+        let kept = if sigma2 + lambda2 > 0.0 {
+            sigma2 / (sigma2 + lambda2)
+        } else {
+            1.0
+        };
+        (lambda2, kept)
     }
 
     /// The closed-loop poles of the fast subsystem `d/dt [η; η̇] = A [η; η̇] + B u_f` of
@@ -262,7 +367,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         for j in 0..2 * P {
             let eta = SVector::<f64, P>::from_fn(|i, _| if i == j { 1.0 } else { 0.0 });
             let eta_dot = SVector::<f64, P>::from_fn(|i, _| if i + P == j { 1.0 } else { 0.0 });
-            let u = self.linear_command(sf, &eta, &eta_dot);
+            let (u, _) = self.linear_command(sf, &eta, &eta_dot);
             let bu = &b * DMatrix::from_column_slice(N, 1, u.as_slice());
             for i in 0..2 * P {
                 acl[(i, j)] += bu[(i, 0)];
@@ -288,18 +393,56 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         z
     }
 
-    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v` with the posture-dependent `λ`.
-    fn pseudo_inverse_apply(&self, sf: &SlowFast<N, P>, v: &SVector<f64, P>) -> SVector<f64, N> {
+    /// `Hᵀ (H Hᵀ + λ² I)⁻¹ v` with the posture-dependent `λ`, and the authority it keeps.
+    fn pseudo_inverse_apply(
+        &self,
+        sf: &SlowFast<N, P>,
+        v: &SVector<f64, P>,
+    ) -> (SVector<f64, N>, f64) {
         let h = &sf.h_a;
         let hht = h * h.transpose();
-        let lambda2 = self.damping_factor_squared(sf, &hht);
+        let (lambda2, kept) = self.damping_factor_squared(sf, &hht);
         let g = hht + SMatrix::<f64, P, P>::identity() * lambda2;
         match ldlt(&g) {
-            Some(c) => h.transpose() * c.solve(v),
+            Some(c) => (h.transpose() * c.solve(v), kept),
             // Only when λ = 0 and H loses rank: no authority, no command.
-            None => SVector::zeros(),
+            None => (SVector::zeros(), 0.0),
         }
     }
+
+    /// The damping ratio the law asks for (`None` for a fixed gain or none).
+    pub fn requested_damping(&self) -> Option<f64> {
+        match self.gain {
+            FastGain::Damping { zeta } | FastGain::PolePlacement { zeta, .. } => Some(zeta),
+            FastGain::Off | FastGain::Fixed { .. } => None,
+        }
+    }
+}
+
+/// The largest joint acceleration `‖u‖∞` a joint-motion budget `budget` (rad) allows on a
+/// base of closed-loop stiffness `k_cl` (`K̄^cl`): `ω₁² · budget`, with
+/// `ω₁² ≥ 1/‖K̄^cl⁻¹‖_F` (the Frobenius norm bounds the spectral radius of the inverse), the
+/// acceleration amplitude of that joint motion at the base's lowest frequency. Allocates
+/// nothing.
+pub(crate) fn motion_bound<const P: usize>(k_cl: &SMatrix<f64, P, P>, budget: f64) -> f64 {
+    if budget == f64::INFINITY {
+        return f64::INFINITY;
+    }
+    let omega2 = k_cl.try_inverse().map_or(0.0, |inv| 1.0 / inv.norm());
+    omega2 * budget
+}
+
+/// The stabilizer's command at one sample and what it delivers of its law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastCommand<const N: usize> {
+    /// The fast control `u_f` (rad/s²).
+    pub command: SVector<f64, N>,
+    /// The authority the regularized pseudo-inverse keeps on the weakest direction at this
+    /// posture, `σ²/(σ² + λ²)` (1 where the poles are met exactly).
+    pub authority: f64,
+    /// The share of the linear command the bounds let through (1 when neither
+    /// [`Stabilizer::max_command`] nor [`Stabilizer::motion_budget`] acts).
+    pub share: f64,
 }
 
 /// LQR weights on the fast subsystem: `∫ [η; η̇]ᵀ Q [η; η̇] + u_fᵀ R u_f dt`.

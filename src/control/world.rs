@@ -242,7 +242,7 @@ where
             q_r: r.q,
             qd_r: r.qd,
         });
-        let out = self.inner.step(&state, &r)?;
+        let out = self.inner.step_monitored(&state, &r)?;
         Ok(Command {
             tau: out.tau,
             diagnostics: out,
@@ -251,5 +251,11 @@ where
 
     fn reset(&mut self) {
         self.previous = None;
+        self.inner.reset();
+    }
+
+    /// The inner stabilizer's achieved damping where its authority was least.
+    fn damping_report(&self) -> Option<super::DampingReport> {
+        self.inner.damping_report()
     }
 }

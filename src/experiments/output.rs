@@ -1,5 +1,6 @@
 //! Output without plotting dependencies: CSV time series and small SVG line charts.
 
+use crate::analysis::Achievability;
 use crate::control::Diagnostics;
 use crate::sim::Sample;
 use crate::sim::observe::{write_header, write_row};
@@ -102,6 +103,70 @@ impl Panel {
                 Series::of_run("without stabilizer", "#1f5fbf", "6 3", without, over_time),
                 Series::of_run("with stabilizer", "#c0392b", "", with, over_time),
             ],
+        }
+    }
+}
+
+/// The colours of successive base modes in the achievability plots.
+const MODE_COLORS: [&str; 6] = [
+    "#1f5fbf", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#7f8c8d",
+];
+
+impl Panel {
+    /// The frontier between base damping and joint motion at one posture: the damping
+    /// ratio each base mode reaches within the limits of `a` as the joint-motion budget
+    /// runs over `budgets` (rad) ([`Achievability::frontier`]).
+    pub fn damping_frontier<const N: usize, const P: usize>(
+        a: &Achievability<N, P>,
+        budgets: &[f64],
+    ) -> Self {
+        let frontier: Vec<Vec<f64>> = budgets.iter().map(|b| a.frontier(*b)).collect();
+        Self {
+            title: "achievable base damping against the joint-motion budget".into(),
+            x_label: "joint-motion budget (rad)".into(),
+            y_label: "damping ratio ζ".into(),
+            x_range: None,
+            equal_aspect: false,
+            series: (0..a.modes.len())
+                .map(|m| Series {
+                    label: format!("mode {} ({:.1} rad/s)", m + 1, a.modes[m].natural_frequency),
+                    color: MODE_COLORS[m % MODE_COLORS.len()],
+                    dash: "",
+                    points: budgets
+                        .iter()
+                        .zip(&frontier)
+                        .map(|(b, z)| (*b, z[m]))
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The damping each base mode reaches over a posture scan ([`crate::analysis::scan`]),
+    /// against the posture coordinate `coordinate` gives (labelled `x_label`).
+    pub fn damping_scan<const N: usize, const P: usize>(
+        scan: &[Achievability<N, P>],
+        x_label: &str,
+        coordinate: impl Fn(&nalgebra::SVector<f64, N>) -> f64,
+    ) -> Self {
+        let modes = scan.first().map_or(0, |a| a.modes.len());
+        Self {
+            title: "achievable base damping over the postures".into(),
+            x_label: x_label.into(),
+            y_label: "damping ratio ζ".into(),
+            x_range: None,
+            equal_aspect: false,
+            series: (0..modes)
+                .map(|m| Series {
+                    label: format!("mode {}", m + 1),
+                    color: MODE_COLORS[m % MODE_COLORS.len()],
+                    dash: "",
+                    points: scan
+                        .iter()
+                        .map(|a| (coordinate(&a.posture), a.damping()[m].0))
+                        .collect(),
+                })
+                .collect(),
         }
     }
 }

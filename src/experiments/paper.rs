@@ -144,9 +144,11 @@ impl Default for PaperExperiment {
             slow_omega: 8.0,
             slow_limit: 60.0,
             anfis_epochs: 50,
+            // The paper's law with the relative rate (not the safe variant's joint-motion
+            // budget): the paper's experiments as configured (issue 23).
             stabilizer: Stabilizer {
                 relative_rate: true,
-                ..Stabilizer::damping(0.3)
+                ..Stabilizer::paper_damping(0.3)
             },
             structure: Structure::Composite,
             timing: LoopOptions::default(),
@@ -443,11 +445,7 @@ impl PaperExperiment {
                 duration,
             ),
             Structure::AddOn => self.run_with(
-                AddOnController {
-                    model: &model,
-                    tracking,
-                    stabilizer,
-                },
+                AddOnController::new(&model, tracking, stabilizer),
                 trajectory,
                 x0,
                 duration,

@@ -9,7 +9,7 @@ use super::observe::{Flow, Observer, Record};
 use super::sample::Sample;
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
-use crate::control::Controller;
+use crate::control::{Controller, DampingReport};
 use crate::error::{ParameterError, check};
 use crate::integrate::{IntegrationError, MAX_STEPS, OdeState};
 use crate::model::{BaseManipulator, State, TipPosition};
@@ -130,6 +130,10 @@ pub struct RunEnd<const N: usize, const P: usize> {
     pub t: f64,
     /// The truth plant's state at the last sample.
     pub state: State<N, P>,
+    /// What a base-damping controller achieved, against what it was asked, with its
+    /// warnings ([`DampingReport::warnings`]); `None` for a controller that does not damp the
+    /// base.
+    pub damping: Option<DampingReport>,
 }
 
 /// Run `controller` (which models `PC ≤ PT` base DOF and sees the first `PC` base
@@ -315,6 +319,7 @@ where
                 stopped_early: k < n_samples,
                 t,
                 state: x,
+                damping: controller.damping_report(),
             });
         }
         let step = |x: &mut State<N, PT>, stepper: &mut S, t0: f64, tau: &SVector<f64, N>, n| {

@@ -15,6 +15,7 @@ mod support;
 #[path = "../../examples/train_fuzzy.rs"]
 mod train_fuzzy;
 
+mod analysis;
 mod control;
 mod examples;
 mod experiments;

@@ -1,4 +1,5 @@
 mod baseline;
+mod do_no_harm;
 mod peers;
 mod peers_rns;
 mod stabilizer;

@@ -54,11 +54,7 @@ fn hot_paths_allocate_nothing() {
     for st in stabilizers {
         let pd = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), st);
         let fz = CompositeController::new(&plant, &fuzzy, st);
-        let addon = AddOnController {
-            model: &plant,
-            tracking: &fuzzy,
-            stabilizer: st,
-        };
+        let addon = AddOnController::new(&plant, &fuzzy, st);
         let fz_closed = CompositeController::new(&closed, &fuzzy, st);
         // Warm up once (lazy statics in the standard library, if any), then count.
         let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.step(&s, &r));
