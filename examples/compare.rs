@@ -316,12 +316,20 @@ fn run(cli: Cli) -> Res<()> {
         ),
         (
             "full-state LQR (CARE)",
-            Box::new(move || Ok(Box::new(Erased(FullStateLqr::new(m, lqr_w)?)))),
+            Box::new(move || {
+                Ok(Box::new(Erased(
+                    FullStateLqr::new(m, lqr_w)?.with_motion_budget(f64::INFINITY)?,
+                )))
+            }),
             &step,
         ),
         (
             "full-state LQR (DARE, at the sample rate)",
-            Box::new(move || Ok(Box::new(Erased(FullStateLqr::discrete(m, lqr_w, dt)?)))),
+            Box::new(move || {
+                Ok(Box::new(Erased(
+                    FullStateLqr::discrete(m, lqr_w, dt)?.with_motion_budget(f64::INFINITY)?,
+                )))
+            }),
             &step,
         ),
     ];
@@ -639,9 +647,9 @@ fn run(cli: Cli) -> Res<()> {
     for (base, rate) in lqr_weights {
         let w = FullStateWeights::new(8.0, base, rate)?;
         let label = format!("LQR base {base:e}, rate {rate:e}");
-        let mut c = Erased(FullStateLqr::new(m, w)?);
+        let mut c = Erased(FullStateLqr::new(m, w)?.with_motion_budget(f64::INFINITY)?);
         lqr_pts.extend(sweep_point(format!("{label} (CARE)"), &mut c, &step));
-        let mut c = Erased(FullStateLqr::discrete(m, w, dt)?);
+        let mut c = Erased(FullStateLqr::discrete(m, w, dt)?.with_motion_budget(f64::INFINITY)?);
         dlqr_pts.extend(sweep_point(format!("{label} (DARE)"), &mut c, &step));
     }
     let mut shaper_pts = Vec::new();

@@ -164,6 +164,11 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         Self::paper(FastGain::Damping { zeta })
     }
 
+    /// [`paper`](Self::paper) with pole placement at `omega` (rad/s) and ratio `zeta`.
+    pub fn paper_pole_placement(omega: f64, zeta: f64) -> Self {
+        Self::paper(FastGain::PolePlacement { omega, zeta })
+    }
+
     /// [`damping`](Self::damping), validated ([`validate`](Self::validate)).
     pub fn try_damping(zeta: f64) -> Result<Self, ParameterError> {
         Self::try_with_gain(FastGain::Damping { zeta })

@@ -92,8 +92,11 @@ fn literal_steps_equal_the_fast_step_on_table1_with_a_moving_base() {
     let pd = Pd::from_poles(5.0, 1.0);
     let fuzzy = support::fuzzy_pair();
     for (name, st) in [
-        ("damping", Stabilizer::damping(0.7)),
-        ("pole placement", Stabilizer::pole_placement(40.0, 0.7)),
+        ("damping", Stabilizer::paper_damping(0.7)),
+        (
+            "pole placement",
+            Stabilizer::paper_pole_placement(40.0, 0.7),
+        ),
     ] {
         let (w, share) = compare(
             &plant,
@@ -132,7 +135,7 @@ fn blockwise_literal_step_equals_the_fast_step_on_chains() {
     fn check<const N: usize, const P: usize>() {
         let model = support::chain::<N, P>();
         let pd = Pd::from_poles(5.0, 1.0);
-        let st = Stabilizer::damping(0.7);
+        let st = Stabilizer::paper_damping(0.7);
         let (w, share) = compare(
             &model,
             &pd,

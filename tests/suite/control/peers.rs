@@ -22,7 +22,10 @@ fn controller_steps_allocate_nothing_after_the_first() {
     };
     let m = Measurement::exact(&s);
     let r = Reference::hold(Vector2::new(0.5, 0.5));
-    let mut lqr = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e8, 1e5).unwrap()).unwrap();
+    let mut lqr = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e8, 1e5).unwrap())
+        .unwrap()
+        .with_motion_budget(f64::INFINITY)
+        .unwrap();
     let mut world = WorldTipTracking::new(
         plant,
         Pd::from_poles(8.0, 1.0),
@@ -465,7 +468,10 @@ mod lqr {
     #[test]
     fn without_base_weight_it_is_the_pd_and_leaves_the_base_alone() {
         let plant = SeedPaper::default().closed_form().unwrap();
-        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 0.0, 0.0).unwrap()).unwrap();
+        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 0.0, 0.0).unwrap())
+            .unwrap()
+            .with_motion_budget(f64::INFINITY)
+            .unwrap();
         let g = c.gain_at(&Vector2::new(0.3, 0.4)).unwrap();
         for i in 0..2 {
             for j in 0..2 {
@@ -476,7 +482,10 @@ mod lqr {
         }
         assert!(g.k_eta.norm() < 1e-6 && g.k_etad.norm() < 1e-6);
         // With a base weight the base gains are not zero, and the closed loop is stable.
-        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e6, 0.0).unwrap()).unwrap();
+        let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e6, 0.0).unwrap())
+            .unwrap()
+            .with_motion_budget(f64::INFINITY)
+            .unwrap();
         let q = Vector2::new(0.3, 0.4);
         let g = c.gain_at(&q).unwrap();
         assert!(g.k_eta.norm() > 1.0);
@@ -497,7 +506,12 @@ mod lqr {
         let up = Vector2::new(std::f64::consts::FRAC_PI_2, 0.0);
         let w = FullStateWeights::new(8.0, 1e6, 10.0).unwrap();
         let damped = SeedPaper::default().closed_form().unwrap();
-        let g = FullStateLqr::new(&damped, w).unwrap().gain_at(&up).unwrap();
+        let g = FullStateLqr::new(&damped, w)
+            .unwrap()
+            .with_motion_budget(f64::INFINITY)
+            .unwrap()
+            .gain_at(&up)
+            .unwrap();
         assert!((g.k_q[(0, 0)] - 64.0).abs() < 1e-5);
         assert!(g.k_eta.norm() < 1e-6);
         let undamped = SeedPaper {
@@ -547,7 +561,7 @@ mod lqr {
             &step,
         );
         let stab = run(
-            CompositeController::new(&plant, pd(), Stabilizer::damping(0.3)),
+            CompositeController::new(&plant, pd(), Stabilizer::paper_damping(0.3)),
             &step,
         );
         let peak = base_peak(&off, 0);
@@ -570,7 +584,13 @@ mod lqr {
         let mut last = (0.0, 0.0);
         for (base, rate) in [(1e6, 0.0), (1e7, 1e4), (1e8, 1e5)] {
             let w = FullStateWeights::new(8.0, base, rate).unwrap();
-            let lqr = run(FullStateLqr::new(&plant, w).unwrap(), &step);
+            let lqr = run(
+                FullStateLqr::new(&plant, w)
+                    .unwrap()
+                    .with_motion_budget(f64::INFINITY)
+                    .unwrap(),
+                &step,
+            );
             let n = report(&format!("LQR base weight {base:e} rate {rate:e}"), &lqr);
             last = (n, link2(&lqr));
         }

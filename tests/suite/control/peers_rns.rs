@@ -29,10 +29,20 @@ mod discrete_lqr {
         let plant = SeedPaper::default().closed_form().unwrap();
         let w = FullStateWeights::new(8.0, 1e7, 1e4).unwrap();
         let q = Vector2::new(0.3, 0.4);
-        let kc = flat(&FullStateLqr::new(&plant, w).unwrap().gain_at(&q).unwrap());
+        let kc = flat(
+            &FullStateLqr::new(&plant, w)
+                .unwrap()
+                .with_motion_budget(f64::INFINITY)
+                .unwrap()
+                .gain_at(&q)
+                .unwrap(),
+        );
         let mut last = f64::INFINITY;
         for t in [1e-2, 1e-3, 1e-4] {
-            let c = FullStateLqr::discrete(&plant, w, t).unwrap();
+            let c = FullStateLqr::discrete(&plant, w, t)
+                .unwrap()
+                .with_motion_budget(f64::INFINITY)
+                .unwrap();
             assert_eq!(c.sample_time(), Some(t));
             let kd = flat(&c.gain_at(&q).unwrap());
             let rel = (&kd - &kc).norm() / kc.norm();
@@ -77,9 +87,19 @@ mod discrete_lqr {
         ));
         let peak = base_peak(&off, 0);
         let w = FullStateWeights::new(8.0, 1e8, 1e5).unwrap();
-        let cont = normalized_base_rms(&run(FullStateLqr::new(&plant, w).unwrap()), 0, peak);
+        let cont = normalized_base_rms(
+            &run(FullStateLqr::new(&plant, w)
+                .unwrap()
+                .with_motion_budget(f64::INFINITY)
+                .unwrap()),
+            0,
+            peak,
+        );
         let disc = normalized_base_rms(
-            &run(FullStateLqr::discrete(&plant, w, 1e-3).unwrap()),
+            &run(FullStateLqr::discrete(&plant, w, 1e-3)
+                .unwrap()
+                .with_motion_budget(f64::INFINITY)
+                .unwrap()),
             0,
             peak,
         );
@@ -106,7 +126,10 @@ fn controller_steps_allocate_nothing_after_the_first() {
     let m = Measurement::exact(&s);
     let r = Reference::hold(Vector2::new(0.5, 0.5));
     let w = FullStateWeights::new(8.0, 1e8, 1e5).unwrap();
-    let mut dlqr = FullStateLqr::discrete(&plant, w, 1e-3).unwrap();
+    let mut dlqr = FullStateLqr::discrete(&plant, w, 1e-3)
+        .unwrap()
+        .with_motion_budget(f64::INFINITY)
+        .unwrap();
     dlqr.control(0.0, &m, &r).unwrap();
     let n = allocations_in(|| {
         for k in 1..4 {

@@ -56,29 +56,29 @@ fn lqr_at_the_hanging_posture_is_an_error() {
 fn invalid_settings_are_named() {
     let name = |r: Result<(), basedamp::error::ParameterError>| r.unwrap_err().name;
     assert_eq!(
-        name(Stabilizer::<2, 1>::damping(f64::NAN).validate()),
+        name(Stabilizer::<2, 1>::paper_damping(f64::NAN).validate()),
         "FastGain::Damping::zeta"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::damping(-0.1).validate()),
+        name(Stabilizer::<2, 1>::paper_damping(-0.1).validate()),
         "FastGain::Damping::zeta"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::pole_placement(f64::NAN, 0.7).validate()),
+        name(Stabilizer::<2, 1>::paper_pole_placement(f64::NAN, 0.7).validate()),
         "FastGain::PolePlacement::omega"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::pole_placement(20.0, f64::INFINITY).validate()),
+        name(Stabilizer::<2, 1>::paper_pole_placement(20.0, f64::INFINITY).validate()),
         "FastGain::PolePlacement::zeta"
     );
     let st = Stabilizer::<2, 1> {
         max_command: -1.0,
-        ..Stabilizer::damping(0.3)
+        ..Stabilizer::paper_damping(0.3)
     };
     assert_eq!(name(st.validate()), "Stabilizer::max_command");
     let st = Stabilizer::<2, 1> {
         regularization: f64::NAN,
-        ..Stabilizer::damping(0.3)
+        ..Stabilizer::paper_damping(0.3)
     };
     assert_eq!(name(st.validate()), "Stabilizer::regularization");
     let mut kp = SMatrix::<f64, 2, 1>::zeros();
@@ -96,7 +96,7 @@ fn invalid_settings_are_named() {
     let st = Stabilizer::<2, 1> {
         max_command: 50.0,
         regularization: 0.0,
-        ..Stabilizer::pole_placement(20.0, 0.7)
+        ..Stabilizer::paper_pole_placement(20.0, 0.7)
     };
     assert!(st.validate().is_ok());
 }
@@ -104,7 +104,7 @@ fn invalid_settings_are_named() {
 #[test]
 fn requested_damping_is_met_at_ordinary_postures() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::damping(0.7);
+    let st = Stabilizer::<2, 1>::paper_damping(0.7);
     // The step's two postures, and others well away from the vertical.
     for q in [
         Vector2::new(0.0, 0.0),
@@ -137,7 +137,7 @@ fn requested_damping_is_met_at_ordinary_postures() {
         assert!(0.7 * s * s / (s * s + constant * constant) < 0.7 - 1e-3);
     }
     // Pole placement too: |λ| = ω, ζ as asked.
-    let st = Stabilizer::<2, 1>::pole_placement(30.0, 0.7);
+    let st = Stabilizer::<2, 1>::paper_pole_placement(30.0, 0.7);
     let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
     for l in st.fast_poles(&sf) {
         assert!(
@@ -151,7 +151,7 @@ fn requested_damping_is_met_at_ordinary_postures() {
 fn requested_damping_is_met_with_several_base_dof() {
     // (6, 3): P = 3 goes through the LDLᵀ test of σ_min ≥ 2λ_max or the Jacobi eigenvalues.
     let m = mixed_model::<6, 3>();
-    let st = Stabilizer::<6, 3>::damping(0.7);
+    let st = Stabilizer::<6, 3>::paper_damping(0.7);
     // At q = 0.4 the arm is close to losing authority (σ below λ_max): full damping factor,
     // which needs σ_min from the eigenvalues (the LDLᵀ test only says it is below 2λ_max).
     let sf = at_rest(&m, &SVector::<f64, 6>::repeat(0.4));
@@ -189,14 +189,14 @@ fn requested_damping_is_met_with_several_base_dof() {
     // N < P: no authority in some direction, so the full damping factor.
     let m = mixed_model::<1, 2>();
     let sf = at_rest(&m, &SVector::<f64, 1>::new(0.4));
-    let st = Stabilizer::<1, 2>::damping(0.7);
+    let st = Stabilizer::<1, 2>::paper_damping(0.7);
     assert!((st.damping_factor(&sf) - st.regularization * sf.authority_scale()).abs() < 1e-15);
 }
 
 #[test]
 fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::damping(0.7);
+    let st = Stabilizer::<2, 1>::paper_damping(0.7);
     let eta = Vector1::new(0.01);
     let eta_d = Vector1::new(0.2);
     let mut last: Option<(f64, f64)> = None;

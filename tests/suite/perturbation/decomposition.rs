@@ -165,7 +165,7 @@ fn pole_placement_puts_the_fast_poles_where_asked() {
     let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
     let st = Stabilizer::<2, 1> {
         regularization: 0.0,
-        ..Stabilizer::pole_placement(omega, zeta)
+        ..Stabilizer::paper_pole_placement(omega, zeta)
     };
     check_poles(&closed_loop_fast(&sf, &st), omega, zeta);
     let m = xy_model();
@@ -173,7 +173,7 @@ fn pole_placement_puts_the_fast_poles_where_asked() {
     let sf = at_rest(&m, &q);
     let st = Stabilizer::<3, 2> {
         regularization: 0.0,
-        ..Stabilizer::pole_placement(omega, zeta)
+        ..Stabilizer::paper_pole_placement(omega, zeta)
     };
     check_poles(&closed_loop_fast(&sf, &st), omega, zeta);
 }
@@ -188,7 +188,7 @@ fn check_poles(acl: &DMatrix<f64>, omega: f64, zeta: f64) {
 #[test]
 fn stabilizer_command_stays_bounded_where_authority_is_lost() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::pole_placement(15.0, 0.7);
+    let st = Stabilizer::<2, 1>::paper_pole_placement(15.0, 0.7);
     let eta = Vector1::new(0.01);
     let eta_d = Vector1::new(0.2);
     let mut worst: f64 = 0.0;
@@ -216,7 +216,11 @@ fn stabilizer_command_stays_bounded_where_authority_is_lost() {
 fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let plant = SeedPaper::default().build().unwrap();
     let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
-    let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
+    let st = Stabilizer::paper(
+        Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
+            .unwrap()
+            .gain,
+    );
     let acl = closed_loop_fast(&sf, &st);
     let z = damping_ratios(&acl);
     println!("P = 1 damping ratios {z:?}");
@@ -228,14 +232,22 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let m = xy_model();
     let q = SVector::<f64, 3>::new(0.2, -0.5, 1.0);
     let sf = at_rest(&m, &q);
-    let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
+    let st = Stabilizer::paper(
+        Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
+            .unwrap()
+            .gain,
+    );
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(3,2) damping ratios {z:?}");
     assert!(z.iter().all(|z| *z > 0.5 && *z < 0.9));
     let m = mixed_model::<6, 3>();
     let q = SVector::<f64, 6>::repeat(0.4);
     let sf = at_rest(&m, &q);
-    let st = Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7)).unwrap();
+    let st = Stabilizer::paper(
+        Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
+            .unwrap()
+            .gain,
+    );
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(6,3) damping ratios {z:?}");
     assert!(z.iter().all(|z| *z > 0.5 && *z < 0.9));
@@ -248,7 +260,7 @@ fn damping_gain_keeps_frequencies_and_sets_the_damping_ratio() {
     let sf = at_rest(&m, &q);
     let st = Stabilizer::<6, 3> {
         regularization: 0.0,
-        ..Stabilizer::damping(0.7)
+        ..Stabilizer::paper_damping(0.7)
     };
     let acl = closed_loop_fast(&sf, &st);
     let open = DMatrix::from_column_slice(3, 3, sf.k_cl.as_slice()).complex_eigenvalues();

@@ -150,7 +150,7 @@ fn check<T: TrackingController<2>>(tracking: &T, label: &str) {
     let plant = SeedPaper::default().build().unwrap();
     let st = Stabilizer {
         relative_rate: true,
-        ..Stabilizer::damping(0.7)
+        ..Stabilizer::paper_damping(0.7)
     };
     let relative = CompositeController::new(&plant, tracking, st);
     let paper = CompositeController::new(
@@ -228,7 +228,7 @@ fn relative_rate_has_exactly_its_predictions_first_order_error() {
     let pd = Pd::from_poles(5.0, 1.0);
     let st = Stabilizer {
         relative_rate: true,
-        ..Stabilizer::damping(0.7)
+        ..Stabilizer::paper_damping(0.7)
     };
     let ctrl = CompositeController::new(&plant, &pd, st);
     let ramp = ramp();

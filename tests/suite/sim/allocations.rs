@@ -103,7 +103,7 @@ fn hot_paths_allocate_nothing() {
 /// allocated once).
 #[test]
 fn a_test_bed_loop_step_allocates_nothing() {
-    use basedamp::control::{Estimated, FilteredDifference};
+    use basedamp::control::{Controller, Estimated, FilteredDifference};
     use basedamp::experiments::{PaperExperiment, Rocking};
     use basedamp::reference::StepPulse;
     use basedamp::sim::{Actuators, Excitation, LoopOptions, Sensors, Spectrum, Testbed, simulate};
@@ -148,12 +148,20 @@ fn a_test_bed_loop_step_allocates_nothing() {
         );
         let tb = testbed(duration);
         let mut stepper = basedamp::sim::Rk4Stepper;
-        allocations_in(|| {
+        let run = allocations_in(|| {
             let run = simulate(&truth, &mut stepper, &mut ctrl, &traj, x0, &tb).unwrap();
             assert_eq!(run.len(), (duration * 1000.0).round() as usize + 1);
-        })
+        });
+        // The damping report the loop asks for once, at the end (its eigenvalues).
+        let report = allocations_in(|| {
+            std::hint::black_box(ctrl.damping_report());
+        });
+        (run, report)
     };
-    let (short, long) = (count(0.1), count(2.0));
+    let ((short, report), (long, _)) = (count(0.1), count(2.0));
     assert_eq!(short, long, "{short} allocations in 0.1 s, {long} in 2 s");
-    assert!(short <= 3, "{short} allocations per run");
+    assert!(
+        short <= 3 + report,
+        "{short} allocations per run, {report} of them the damping report's"
+    );
 }

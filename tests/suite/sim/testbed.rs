@@ -178,8 +178,11 @@ fn a_constant_base_force_deflects_the_base_by_force_over_stiffness() {
         excitation: Excitation::Constant(Vector1::new(force)),
         ..Testbed::default()
     };
-    let mut ctrl =
-        CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl = CompositeController::new(
+        &model,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::paper_damping(0.5),
+    );
     let run = run_held(&plant, &mut ctrl, &testbed).unwrap();
     let last = run.last().unwrap();
     assert!(
