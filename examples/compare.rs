@@ -289,9 +289,11 @@ fn run(cli: Cli) -> Res<()> {
     let cpu = Instant::now();
     let model = setting.e.build_model()?;
     let pd = || Pd::from_poles(8.0, 1.0);
+    // The paper's law with the relative rate, as configured before the safe default
+    // (issue 23): the committed comparison keeps its numbers.
     let stab = |z: f64| Stabilizer {
         relative_rate: true,
-        ..Stabilizer::damping(z)
+        ..Stabilizer::paper_damping(z)
     };
     let dt = 1.0 / setting.e.timing.sample_rate;
     let mut rows: Vec<Row> = Vec::new();
@@ -327,13 +329,7 @@ fn run(cli: Cli) -> Res<()> {
         ("composite, stabilizer ζ 0.3", composite(stab(0.3)), &step),
         (
             "add-on, stabilizer ζ 0.3",
-            Box::new(move || {
-                Ok(Box::new(Erased(AddOnController {
-                    model: m,
-                    tracking: pd(),
-                    stabilizer: stab(0.3),
-                })))
-            }),
+            Box::new(move || Ok(Box::new(Erased(AddOnController::new(m, pd(), stab(0.3)))))),
             &step,
         ),
         ("ZVD shaper alone", composite(Stabilizer::off()), &zvd_traj),
@@ -344,12 +340,20 @@ fn run(cli: Cli) -> Res<()> {
         ),
         (
             "full-state LQR (CARE)",
-            Box::new(move || Ok(Box::new(Erased(FullStateLqr::new(m, lqr_w)?)))),
+            Box::new(move || {
+                Ok(Box::new(Erased(
+                    FullStateLqr::new(m, lqr_w)?.with_motion_budget(f64::INFINITY)?,
+                )))
+            }),
             &step,
         ),
         (
             "full-state LQR (DARE, at the sample rate)",
-            Box::new(move || Ok(Box::new(Erased(FullStateLqr::discrete(m, lqr_w, dt)?)))),
+            Box::new(move || {
+                Ok(Box::new(Erased(
+                    FullStateLqr::discrete(m, lqr_w, dt)?.with_motion_budget(f64::INFINITY)?,
+                )))
+            }),
             &step,
         ),
     ];
@@ -672,9 +676,9 @@ fn run(cli: Cli) -> Res<()> {
     for (base, rate) in lqr_weights {
         let w = FullStateWeights::new(8.0, base, rate)?;
         let label = format!("LQR base {base:e}, rate {rate:e}");
-        let mut c = Erased(FullStateLqr::new(m, w)?);
+        let mut c = Erased(FullStateLqr::new(m, w)?.with_motion_budget(f64::INFINITY)?);
         lqr_pts.extend(sweep_point(format!("{label} (CARE)"), &mut c, &step));
-        let mut c = Erased(FullStateLqr::discrete(m, w, dt)?);
+        let mut c = Erased(FullStateLqr::discrete(m, w, dt)?.with_motion_budget(f64::INFINITY)?);
         dlqr_pts.extend(sweep_point(format!("{label} (DARE)"), &mut c, &step));
     }
     let mut shaper_pts = Vec::new();

@@ -40,8 +40,11 @@
 //! let sf = SlowFast::new(&model, &q, &Vector2::zeros(), &Vector2::zeros())?;
 //! assert!(sf.controllability().controllable);
 //!
-//! // 3. The boundary-layer stabilizer (eq. 28): damping ratio 0.3 on the base mode.
-//! let stabilizer = Stabilizer::try_damping(0.3)?;
+//! // 3. The boundary-layer stabilizer (eq. 28): damping ratio 0.3 on the base mode. The
+//! //    resonant force below moves the base by millimetres, which takes more joint motion
+//! //    than the default budget of 0.05 rad allows (past it the damping degrades gracefully,
+//! //    `Stabilizer::motion_budget`): allow 0.2 rad.
+//! let stabilizer = Stabilizer { motion_budget: 0.2, ..Stabilizer::try_damping(0.3)? };
 //! assert!((stabilizer.achieved_damping_ratios(&sf)[0] - 0.3).abs() < 1e-6);
 //!
 //! // 4. The composite controller (eq. 19 through eq. 9): a PD slow part and the
@@ -106,7 +109,7 @@
 //! | 3 | [`model`] | eq. (4): `BaseManipulator`; the planar chain, Appendix A, the spatial chain, URDF |
 //! | 4 | [`inverse`] | eqs. (5)–(12): inverse blocks, feedback linearization |
 //! | 5 | [`perturbation`] | eqs. (15)–(26): time scales, slow manifold, fast subsystem |
-//! | 6 | [`analysis`] | linearization `(A, B)`, base modes |
+//! | 6 | [`analysis`] | linearization `(A, B)`, base modes, the damping the arm can add (achievability) |
 //! | 7 | [`reference`](mod@reference) | desired trajectories: references, the paper's step pulse and sweep, input shaping |
 //! | 8 | [`control`] | eqs. (19)–(28): tracking laws, stabilizer, composite, add-on, estimators, peers |
 //! | 9 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |

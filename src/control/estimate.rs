@@ -159,6 +159,10 @@ where
     fn base_estimate(&self) -> Option<BaseEstimate<P>> {
         self.last
     }
+
+    fn damping_report(&self) -> Option<super::DampingReport> {
+        self.controller.damping_report()
+    }
 }
 
 /// Why a base-state estimator could not be designed.

@@ -10,6 +10,7 @@ mod estimate;
 mod lqr;
 mod pd;
 mod predict;
+mod report;
 mod rns;
 mod stabilizer;
 mod world;
@@ -24,8 +25,11 @@ pub use estimate::{
 pub use lqr::{FullStateGain, FullStateLqr, FullStateWeights};
 pub use pd::Pd;
 pub use predict::{DeckPredictor, PredictionError, PredictorOptions};
+pub use report::{DampingReport, DampingWarning};
 pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, RnsOutput};
-pub use stabilizer::{FastGain, LqrWeights, Stabilizer};
+pub use stabilizer::{
+    DEFAULT_AUTHORITY_FLOOR, DEFAULT_MOTION_BUDGET, FastCommand, FastGain, LqrWeights, Stabilizer,
+};
 pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::model::State;
@@ -167,6 +171,14 @@ pub trait Controller<const N: usize, const P: usize> {
     fn base_estimate(&self) -> Option<BaseEstimate<P>> {
         None
     }
+
+    /// The damping a base-damping controller achieved since its last reset, against what
+    /// was asked, with its warnings ([`DampingReport::warnings`]); `None` (the default) for a
+    /// controller that does not damp the base. Called once a run, at its end (it may
+    /// allocate).
+    fn damping_report(&self) -> Option<DampingReport> {
+        None
+    }
 }
 
 /// The base state a controller's estimator gave it.
@@ -200,6 +212,10 @@ impl<const N: usize, const P: usize, C: Controller<N, P> + ?Sized> Controller<N,
 
     fn base_estimate(&self) -> Option<BaseEstimate<P>> {
         (**self).base_estimate()
+    }
+
+    fn damping_report(&self) -> Option<DampingReport> {
+        (**self).damping_report()
     }
 }
 
@@ -259,6 +275,10 @@ where
 
     fn base_estimate(&self) -> Option<BaseEstimate<P>> {
         self.0.base_estimate()
+    }
+
+    fn damping_report(&self) -> Option<DampingReport> {
+        self.0.damping_report()
     }
 }
 

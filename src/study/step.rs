@@ -617,9 +617,13 @@ where
         let pd = Pd::from_poles(self.tracking_omega, 1.0);
         let stabilizer = |zeta: f64, relative_rate: bool| -> Result<Stabilizer<N, P>, StudyError> {
             let zeta = s.number("zeta").unwrap_or(zeta);
-            Ok(Stabilizer {
-                relative_rate,
-                ..Stabilizer::try_damping(zeta)?
+            // The rate relative to the slow manifold is the safe default; without it, the
+            // paper's exact law (no motion budget, no authority fade).
+            let st = Stabilizer::try_damping(zeta)?;
+            Ok(if relative_rate {
+                st
+            } else {
+                Stabilizer::paper_damping(zeta)
             })
         };
         match self.controller_of(s)?.family {
@@ -644,11 +648,11 @@ where
                 zeta,
                 relative_rate,
             } => self.simulate(
-                &mut Erased(AddOnController {
+                &mut Erased(AddOnController::new(
                     model,
-                    tracking: pd,
-                    stabilizer: stabilizer(zeta, relative_rate)?,
-                }),
+                    pd,
+                    stabilizer(zeta, relative_rate)?,
+                )),
                 model,
                 &testbed,
             ),

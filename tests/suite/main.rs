@@ -17,6 +17,7 @@ mod support;
 #[path = "../../examples/train_fuzzy.rs"]
 mod train_fuzzy;
 
+mod analysis;
 mod control;
 mod examples;
 mod experiments;

@@ -54,11 +54,7 @@ fn hot_paths_allocate_nothing() {
     for st in stabilizers {
         let pd = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), st);
         let fz = CompositeController::new(&plant, &fuzzy, st);
-        let addon = AddOnController {
-            model: &plant,
-            tracking: &fuzzy,
-            stabilizer: st,
-        };
+        let addon = AddOnController::new(&plant, &fuzzy, st);
         let fz_closed = CompositeController::new(&closed, &fuzzy, st);
         // Warm up once (lazy statics in the standard library, if any), then count.
         let _ = (pd.step(&s, &r), fz.step(&s, &r), addon.step(&s, &r));
@@ -107,7 +103,7 @@ fn hot_paths_allocate_nothing() {
 /// allocated once).
 #[test]
 fn a_test_bed_loop_step_allocates_nothing() {
-    use basedamp::control::{Estimated, FilteredDifference};
+    use basedamp::control::{Controller, Estimated, FilteredDifference};
     use basedamp::experiments::{PaperExperiment, Rocking};
     use basedamp::reference::StepPulse;
     use basedamp::sim::{Actuators, Excitation, LoopOptions, Sensors, Spectrum, Testbed, simulate};
@@ -153,13 +149,21 @@ fn a_test_bed_loop_step_allocates_nothing() {
         );
         let tb = testbed(duration);
         let mut stepper = basedamp::sim::Rk4Stepper;
-        allocations_in(|| {
+        let run = allocations_in(|| {
             let run = simulate(&truth, &mut stepper, &mut ctrl, &traj, x0, &tb).unwrap();
             assert_eq!(run.len(), (duration * 1000.0).round() as usize + 1);
-        })
+        });
+        // The damping report the loop asks for once, at the end (its eigenvalues).
+        let report = allocations_in(|| {
+            std::hint::black_box(ctrl.damping_report());
+        });
+        (run, report)
     };
-    let (short, long) = (count(0.1), count(2.0));
+    let ((short, report), (long, _)) = (count(0.1), count(2.0));
     assert_eq!(short, long, "{short} allocations in 0.1 s, {long} in 2 s");
-    // At most 3 for the loop itself, and 1 for the sea's synthesis.
-    assert!(short <= 4, "{short} allocations per run");
+    // At most 3 for the loop itself, 1 for the sea's synthesis, and the damping report's.
+    assert!(
+        short <= 4 + report,
+        "{short} allocations per run, {report} of them the damping report's"
+    );
 }
