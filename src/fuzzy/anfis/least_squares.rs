@@ -6,8 +6,8 @@ use super::progress::{Pass, Tick, maybe_tick};
 use crate::fuzzy::{FuzzyError, Linear, Rule, Tsk};
 use nalgebra::{DMatrix, DVector};
 
-/// The bytes [`train`] holds at its peak to train `initial` on `rows` patterns, beyond the
-/// data sets and `initial` itself: the consequents' least squares, as [`train`] builds it
+/// The bytes [`train`](super::train) holds at its peak to train `initial` on `rows` patterns, beyond the
+/// data sets and `initial` itself: the consequents' least squares, as [`train`](super::train) builds it
 /// for `p = rules · (I + 1)` parameters (a data set of up to `max(4096, 2 (p + 1))` rows
 /// as one regressor of `rows · p` numbers, with its QR, `Q`, `Qᵀ` and the rank-deficient
 /// fallback's SVD factors; a larger one block by block, the triangular factor `(p + 1)²`

@@ -16,7 +16,7 @@ pub struct AnfisOptions {
     pub step_decrease: f64,
     /// Step-size increase rate (MATLAB: 1.1).
     pub step_increase: f64,
-    /// The most memory training may hold, in bytes ([`training_bytes`]; default
+    /// The most memory training may hold, in bytes ([`training_bytes`](super::training_bytes); default
     /// [`DEFAULT_MAX_BYTES`]): a larger problem is refused before anything is allocated,
     /// rather than aborting the process when an allocation fails.
     pub max_bytes: u64,
