@@ -340,6 +340,7 @@ where
 }
 
 /// Table 1's plant about the posture (0.4, 0.6), as a study's plant.
+#[cfg(feature = "study")]
 pub fn table1_plant() -> basedamp::study::PlanarPlant<2, 1> {
     let p = basedamp::model::SeedPaper::default()
         .build()
@@ -357,6 +358,7 @@ pub fn table1_plant() -> basedamp::study::PlanarPlant<2, 1> {
 /// metre, 64 components), `duration` long, metrics from 0.1 s (or half the run), with the undamped, the
 /// stabilized (ζ 0.3, relative rate) and the LQR controllers: the study of the tests and
 /// the study benchmark.
+#[cfg(feature = "study")]
 pub fn table1_step_study(
     duration: f64,
 ) -> basedamp::study::StepStudy<basedamp::study::PlanarPlant<2, 1>, 2, 1> {
