@@ -200,7 +200,7 @@ pub fn svg(panels: &[Panel]) -> String {
 
 /// At most about six round ticks in `[lo, hi]`, counted by index so that a span near the
 /// floating-point resolution of its ends cannot loop (the caller widens such spans).
-pub(crate) fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
     if !(span > 0.0 && span.is_finite()) {
         return Vec::new();
@@ -229,6 +229,28 @@ pub(crate) fn usable_range(lo: f64, hi: f64) -> (f64, f64) {
     } else {
         let c = 0.5 * (lo + hi);
         (c - min_span, c + min_span)
+    }
+}
+
+/// Horizontal grid lines at the nice ticks of `[y0, y1]`, each labelled left of a plot area
+/// `left` from the edge and `width` wide; `sy` maps a value to its pixel row.
+pub(crate) fn y_grid(
+    s: &mut String,
+    (y0, y1): (f64, f64),
+    sy: impl Fn(f64) -> f64,
+    left: f64,
+    width: f64,
+) {
+    for t in nice_ticks(y0, y1) {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{0}" x2="{1}" y2="{0}" stroke="#ddd"/><text x="{2}" y="{3}" text-anchor="end">{4}</text>"##,
+            sy(t),
+            left + width,
+            left - 6.0,
+            sy(t) + 4.0,
+            fmt_tick(t)
+        );
     }
 }
 
@@ -299,17 +321,7 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
             fmt_tick(t)
         );
     }
-    for t in nice_ticks(y0, y1) {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{ML}" y1="{0}" x2="{1}" y2="{0}" stroke="#ddd"/><text x="{2}" y="{3}" text-anchor="end">{4}</text>"##,
-            sy(t),
-            ML + pw,
-            ML - 6.0,
-            sy(t) + 4.0,
-            fmt_tick(t)
-        );
-    }
+    y_grid(s, (y0, y1), sy, ML, pw);
     let _ = writeln!(
         s,
         r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
@@ -364,7 +376,7 @@ fn panel(s: &mut String, p: &Panel, top: f64) {
     s.push_str(&legend);
 }
 
-pub(crate) fn fmt_tick(t: f64) -> String {
+fn fmt_tick(t: f64) -> String {
     let a = t.abs();
     if a != 0.0 && !(1e-3..1e4).contains(&a) {
         format!("{t:.1e}")

@@ -2,7 +2,7 @@
 //! text, the axes drawn as [`crate::experiments::output`] draws its charts.
 
 use super::Statistics;
-use crate::experiments::output::{fmt_tick, nice_ticks, usable_range};
+use crate::experiments::output::{usable_range, y_grid};
 use std::fmt::Write as _;
 
 const W: f64 = 760.0;
@@ -62,17 +62,7 @@ pub fn box_plot(
     let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
     let sy = |y: f64| MT + (1.0 - (y - y0) / (y1 - y0)) * ph;
-    for t in nice_ticks(y0, y1) {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{ML}" y1="{0}" x2="{1}" y2="{0}" stroke="#ddd"/><text x="{2}" y="{3}" text-anchor="end">{4}</text>"##,
-            sy(t),
-            ML + pw,
-            ML - 6.0,
-            sy(t) + 4.0,
-            fmt_tick(t)
-        );
-    }
+    y_grid(&mut s, (y0, y1), sy, ML, pw);
     let _ = writeln!(
         s,
         r#"<text x="16" y="{0}" text-anchor="middle" transform="rotate(-90 16 {0})">{1}</text>"#,
