@@ -144,7 +144,7 @@
 //! | section 4.1 ANFIS hybrid learning | [`fuzzy::anfis::train`] |
 //! | section 4.1 decomposed parallel FLC₁…FLC_N | [`fuzzy::FuzzyTracking`] |
 //! | MATLAB `.fis` interchange | [`fuzzy::fis`], [`fuzzy::Tsk::from_fis`], [`fuzzy::Tsk::to_fis`] |
-//! | sections 5–6, Table 1, Figs. 8–12: the experiments | [`experiments::PaperExperiment`], [`reference::StepPulse`], [`reference::JointSweep`], [`sim::simulate`], [`experiments::metrics`] |
+//! | sections 5–6, Table 1, Figs. 8–12: the experiments | [`experiments::PaperExperiment`], [`reference::StepPulse`], [`reference::JointSweep`], [`sim::run`], [`sim::simulate`], [`experiments::metrics`] |
 //! | the "add-on" use: the stabilizer on an existing tracking controller | [`control::AddOnController`] |
 //! | base-state estimation | [`control::SteadyStateKalman`], [`control::FilteredDifference`], [`control::Estimated`] |
 //! | an arm on a vessel: world-frame motion compensation, deck-motion prediction, the MRU | [`model::TipFrameKinematics`], [`control::MotionCompensation`], [`control::DeckPredictor`], [`sim::Mru`], [`sim::simulate_on_deck`], [`experiments::vessel`] |

@@ -10,7 +10,8 @@
 //!      └───────────── truth plant ◄── stepper (RK4) ◄── excitation f_d(t)
 //! ```
 //!
-//! [`simulate`] runs it; [`Testbed`] holds the options, each validated before a run.
+//! [`run`] runs the common case in one call, [`simulate`] and [`simulate_with`] any other;
+//! [`Testbed`] holds the options, each validated before a run.
 
 mod actuator;
 mod carried;
@@ -21,6 +22,7 @@ mod mru;
 pub(crate) mod noise;
 pub mod observe;
 mod plant;
+mod run;
 mod sample;
 pub mod seakeeping;
 mod sensor;
@@ -38,6 +40,7 @@ pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
 pub use mru::{MAX_MRU_LATENCY, Mru, MruReader};
 pub use observe::{Flow, Observer, Record};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
+pub use run::{DefaultStepper, run};
 pub use sample::{Sample, Seen};
 pub use sensor::Sensors;
 pub use stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};

@@ -19,6 +19,7 @@ mod train_fuzzy;
 
 mod analysis;
 mod control;
+mod docs;
 mod examples;
 mod experiments;
 mod fuzzy;

@@ -758,3 +758,56 @@ fn a_scheduled_lqr_allocates_nothing_at_the_switches() {
         );
     }
 }
+
+/// The damping the LQR reports is the base mode's decay a run measures: the logarithmic
+/// decrement of the base's free vibration under the law (small amplitude, so the linear
+/// model holds; a 10 kHz loop, so the hold's delay does not move it), against the least
+/// damping ratio of the closed-loop eigenvalues.
+#[test]
+fn the_lqrs_reported_damping_is_the_decay_of_the_base_in_a_run() {
+    use basedamp::control::{FullStateLqr, FullStateWeights};
+    use basedamp::reference::Reference;
+    use basedamp::sim::{LoopOptions, Rk4Stepper, Testbed, simulate};
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let q = Vector2::new(0.5, 0.5);
+    // A base weight whose damping is light enough to ring for several periods.
+    let lqr = |base: f64| {
+        FullStateLqr::new(&plant, FullStateWeights::new(8.0, base, 0.0).unwrap())
+            .unwrap()
+            .with_motion_budget(f64::INFINITY)
+            .unwrap()
+    };
+    let (base, zeta) = [1e2, 1e3, 1e4, 1e5, 1e6]
+        .into_iter()
+        .map(|w| (w, lqr(w).achieved_damping(&q).unwrap()))
+        .find(|&(_, z)| (0.04..0.25).contains(&z))
+        .expect("a base weight with a lightly damped base mode");
+    let testbed = Testbed::<2, 1>::ideal(LoopOptions {
+        sample_rate: 1e4,
+        plant_step: 1e-4,
+        duration: 3.0,
+    });
+    let start = State::at_rest(q, SVector::<f64, 1>::new(1e-4));
+    let run = simulate(
+        &plant,
+        &mut Rk4Stepper,
+        &mut lqr(base),
+        &Reference::hold(q),
+        start,
+        &testbed,
+    )
+    .unwrap();
+    let xb: Vec<f64> = run.iter().map(|s| s.state.xb[0]).collect();
+    let peaks: Vec<f64> = (1..xb.len() - 1)
+        .filter(|&k| xb[k] > xb[k - 1] && xb[k] >= xb[k + 1] && xb[k] > 0.0)
+        .map(|k| xb[k])
+        .collect();
+    assert!(peaks.len() >= 4, "{} peaks", peaks.len());
+    let cycles = (peaks.len() - 1).min(4);
+    let delta = (peaks[0] / peaks[cycles]).ln() / cycles as f64;
+    let measured = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+    assert!(
+        (measured / zeta - 1.0).abs() < 0.05,
+        "reported ζ {zeta:.4}, the run's decrement gives {measured:.4} (base weight {base:e})"
+    );
+}

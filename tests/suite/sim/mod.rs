@@ -1,5 +1,6 @@
 mod allocations;
 mod observe;
+mod run;
 mod seakeeping;
 mod support;
 mod synthesis;
