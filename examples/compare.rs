@@ -22,8 +22,9 @@ use basedamp::experiments::metrics::{
     base_peak, normalized_base_rms, normalized_tip_error, overshoot, rms, steady_state_error,
 };
 use basedamp::experiments::output::{Panel, Series, svg, write_csv};
-use basedamp::experiments::{BaseRate, HoldExperiment, PaperExperiment, RedundantArm};
+use basedamp::experiments::{BaseRate, HoldExperiment, PaperExperiment};
 use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State};
+use basedamp::presets::RedundantArm;
 use basedamp::reference::Trajectory;
 use basedamp::reference::{JointSweep, StepPulse};
 use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};

@@ -20,73 +20,21 @@ use basedamp::control::{
 };
 use basedamp::experiments::metrics::{reduction, rms};
 use basedamp::experiments::output::{Panel, svg, write_csv};
-use basedamp::model::{BaseJoint, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State};
+use basedamp::model::State;
+use basedamp::presets::DeckArm;
 use basedamp::reference::StepPulse;
 use basedamp::sim::observe::Columns;
 use basedamp::sim::{
     Actuators, Excitation, LoopOptions, Rk4Stepper, Sample, Sensors, Spectrum, Testbed, simulate,
 };
-use nalgebra::{Matrix2, SVector, Vector2, Vector3};
+use nalgebra::{SVector, Vector3};
 use std::error::Error;
-use std::f64::consts::TAU;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
 
 const DURATION: f64 = 12.0;
-
-/// The deck: 20 kg (2 kg m² in roll) heaving at 2 Hz and rolling at 1.5 Hz with the arm at
-/// its start posture, 2% damping each; the arm's shoulder 0.1 m above the roll pivot.
-fn plant() -> Result<PlanarArmOnBase<3, 2>, Box<dyn Error>> {
-    let links = [
-        Link::uniform_rod(0.4, 3.0),
-        Link::uniform_rod(0.3, 2.0),
-        Link::uniform_rod(0.2, 1.0),
-    ];
-    let g = 9.81;
-    let (mass, roll_inertia) = (20.0, 2.0);
-    let (heave_hz, roll_hz, zeta) = (2.0, 1.5, 0.02);
-    let base = |stiffness: Matrix2<f64>, damping: Matrix2<f64>| PlanarBase {
-        joints: [
-            BaseJoint::Translation {
-                direction: Vector2::new(0.0, 1.0),
-            },
-            BaseJoint::Rotation {
-                pivot: Vector2::new(0.0, -0.1),
-            },
-        ],
-        inertia: Matrix2::new(mass, 0.0, 0.0, roll_inertia),
-        damping,
-        stiffness,
-        own_weight: SVector::<f64, 2>::new(mass * g, 0.0),
-        mount: Vector2::zeros(),
-    };
-    // Size the springs for the frequencies from the inertia the deck carries, arm included.
-    let probe = PlanarArmOnBase::new(
-        links,
-        base(Matrix2::identity(), Matrix2::zeros()),
-        Vector2::new(0.0, -g),
-    )?;
-    let m_bb =
-        basedamp::model::BaseManipulator::mass_blocks(&probe, &start(), &SVector::zeros()).m_bb;
-    let w = Vector2::new(TAU * heave_hz, TAU * roll_hz);
-    let k = Matrix2::from_diagonal(&Vector2::new(
-        w[0] * w[0] * m_bb[(0, 0)],
-        w[1] * w[1] * m_bb[(1, 1)],
-    ));
-    let c = Matrix2::from_diagonal(&Vector2::new(
-        2.0 * zeta * w[0] * m_bb[(0, 0)],
-        2.0 * zeta * w[1] * m_bb[(1, 1)],
-    ));
-    let deck = PlanarArmOnBase::new(links, base(k, c), Vector2::new(0.0, -g))?;
-    Ok(deck.with_origin(BaseOrigin::StaticEquilibrium { q: start() })?)
-}
-
-/// The arm's start posture (rad).
-fn start() -> Vector3<f64> {
-    Vector3::new(0.6, -0.9, 0.5)
-}
 
 /// A 3-link arm on a ship's deck that heaves and rolls, excited by a sea state, under the
 /// paper's composite controller with a Kalman estimate of the deck's motion; with and
@@ -120,8 +68,8 @@ fn main() -> ExitCode {
 fn run(out: &std::path::Path, columns: Columns) -> Result<(), Box<dyn Error>> {
     // 1. The truth plant, and the controller's model (here the same structure; give the
     //    model other parameters to study a mismatch).
-    let truth = plant()?;
-    let model = plant()?;
+    let truth = DeckArm::default().build()?;
+    let model = DeckArm::default().build()?;
 
     // 3. The loop: 1 kHz control, a short-period sea state (peak near the deck's modes) on
     //    heave (2 kN per metre of wave) and roll (300 N m per metre), 5 ms actuator lag, a
@@ -149,10 +97,10 @@ fn run(out: &std::path::Path, columns: Columns) -> Result<(), Box<dyn Error>> {
     };
     let reference = StepPulse {
         amplitude: Vector3::new(0.4, -0.3, 0.3),
-        offset: start(),
+        offset: DeckArm::start(),
         half_period: 2.0,
     };
-    let x0 = State::at_rest(start(), SVector::zeros());
+    let x0 = State::at_rest(DeckArm::start(), SVector::zeros());
 
     // 2. The controller, built anew for each run: PD at 6 rad/s, the stabilizer adding
     //    damping ratio 0.3 to both deck modes, fed by the Kalman filter.
@@ -163,7 +111,7 @@ fn run(out: &std::path::Path, columns: Columns) -> Result<(), Box<dyn Error>> {
     };
     let run = |stabilizer: Stabilizer<3, 2>| -> Result<Vec<Sample<3, 2, ControlOutput<3, 2>>>, Box<dyn Error>> {
         let composite = CompositeController::new(&model, Pd::from_poles(6.0, 1.0), stabilizer);
-        let estimator = SteadyStateKalman::new(&model, &start(), &kalman)?;
+        let estimator = SteadyStateKalman::new(&model, &DeckArm::start(), &kalman)?;
         let mut controller = Estimated::new(composite, estimator);
         Ok(simulate(
             &truth,

@@ -9,10 +9,9 @@
 
 mod common;
 
-use basedamp::experiments::{
-    BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
-};
+use basedamp::experiments::{BaseRate, ExperimentError, JointFriction, PaperExperiment, Structure};
 use basedamp::fuzzy::FuzzyTracking;
+use basedamp::presets::Rocking;
 use basedamp::sim::{Excitation, Spectrum};
 use clap::Parser;
 use nalgebra::SVector;
@@ -93,7 +92,7 @@ struct Row {
 fn row(e: &PaperExperiment, tracking: &FuzzyTracking<2, 5>) -> Result<Row, ExperimentError> {
     let step = e.step_with(tracking)?;
     let circle = e.circle_with(tracking)?;
-    let pair = |r: &basedamp::experiments::paper::MetricRow| (r.without, r.with);
+    let pair = |r: &basedamp::experiments::MetricRow| (r.without, r.with);
     Ok(Row {
         link2: pair(&step.rows[0]),
         base_ss: step.rows[1].reduction(),

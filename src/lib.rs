@@ -107,16 +107,17 @@
 //! | 1 | [`linalg`] | LDLᵀ, Riccati (CARE, DARE), Lyapunov, matrix exponential, definiteness |
 //! | 2 | [`integrate`] | a plain ODE layer: RK4, the driver, observers (no plant inside) |
 //! | 3 | [`model`] | eq. (4): `BaseManipulator`; the planar chain, Appendix A, the spatial chain, URDF |
-//! | 4 | [`inverse`] | eqs. (5)–(12): inverse blocks, feedback linearization |
-//! | 5 | [`perturbation`] | eqs. (15)–(26): time scales, slow manifold, fast subsystem |
-//! | 6 | [`analysis`] | linearization `(A, B)`, base modes, the damping the arm can add (achievability) |
-//! | 7 | [`reference`](mod@reference) | desired trajectories: references, the paper's step pulse and sweep, input shaping |
-//! | 8 | [`control`] | eqs. (19)–(28): tracking laws, stabilizer, composite, add-on, estimators, peers |
-//! | 9 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |
-//! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation (sea states streamed), deck motion (RAOs, MRU), actuators, sensors, the loop |
-//! | 11 | [`experiments`] | the paper's experiments, the redundant-arm hold, metrics, CSV and SVG output |
-//! | 12 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
-//! | 13 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line |
+//! | 4 | [`presets`] | plants ready to simulate: the redundant Table 1 arm, the Table 1 plant with a rocking base, a 3-link arm on a heaving and rolling deck |
+//! | 5 | [`inverse`] | eqs. (5)–(12): inverse blocks, feedback linearization |
+//! | 6 | [`perturbation`] | eqs. (15)–(26): time scales, slow manifold, fast subsystem |
+//! | 7 | [`analysis`] | linearization `(A, B)`, base modes, the damping the arm can add (achievability) |
+//! | 8 | [`reference`](mod@reference) | desired trajectories: references, the paper's step pulse and sweep, input shaping |
+//! | 9 | [`control`] | eqs. (19)–(28): tracking laws, stabilizer, composite, add-on, estimators, peers |
+//! | 10 | [`fuzzy`] | TSK systems, ANFIS, `.fis` interchange, the fuzzy tracking controller |
+//! | 11 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation (sea states streamed), deck motion (RAOs, MRU), actuators, sensors, the loop |
+//! | 12 | [`experiments`] | the paper's experiments, the redundant arm's hold, metrics, CSV and SVG output |
+//! | 13 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
+//! | 14 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller
 //! carries its own model and sees measurements; the loop owns the truth plant.
@@ -170,6 +171,7 @@ pub mod inverse;
 pub mod linalg;
 pub mod model;
 pub mod perturbation;
+pub mod presets;
 pub mod reference;
 pub mod sim;
 #[cfg(feature = "study")]

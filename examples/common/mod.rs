@@ -2,10 +2,9 @@
 #![allow(dead_code)]
 
 use basedamp::control::{FastGain, Stabilizer};
-use basedamp::experiments::{
-    BaseRate, ExperimentError, JointFriction, PaperExperiment, Rocking, Structure,
-};
+use basedamp::experiments::{BaseRate, ExperimentError, JointFriction, PaperExperiment, Structure};
 use basedamp::integrate::IntegrationError;
+use basedamp::presets::Rocking;
 use basedamp::sim::observe::Columns;
 use basedamp::sim::{Excitation, LoopOptions, Sensors, SimulationError, Spectrum};
 use clap::error::ErrorKind;

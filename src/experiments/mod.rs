@@ -1,17 +1,17 @@
 //! The paper's experiments: trajectories, the sampled closed loop, metrics, and output
 //! (CSV and SVG) for plotting.
 
+mod hold;
 pub mod metrics;
 pub mod output;
-pub mod paper;
-pub mod redundant;
+mod paper;
 pub mod vessel;
 
+pub use hold::{HoldExperiment, HoldMetrics};
 pub use paper::{
-    BaseRate, JointFriction, PaperExperiment, PaperSample, Report, Rocking, RockingRuns,
+    BaseRate, JointFriction, MetricRow, PaperExperiment, PaperSample, Report, RockingRuns,
     RockingSample, Structure,
 };
-pub use redundant::{HoldExperiment, HoldMetrics, RedundantArm, SelfMotionPoint};
 
 use crate::control::EstimatorError;
 use crate::error::ParameterError;

@@ -2,8 +2,8 @@
 //! definitions on signals with known answers, and the closed loop's options.
 
 use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::experiments::MetricRow;
 use basedamp::experiments::metrics::*;
-use basedamp::experiments::paper::MetricRow;
 use basedamp::experiments::*;
 use basedamp::model::{SeedPaper, State, TipKinematics};
 use basedamp::reference::{JointSweep, StepPulse, Trajectory};

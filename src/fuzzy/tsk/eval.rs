@@ -24,7 +24,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 
     /// The membership degrees at `x` and their derivatives `dμ/dx`
-    /// ([`MembershipFn::slope`]); bells are computed in one batch as in
+    /// ([`MembershipFn::slope`](crate::fuzzy::MembershipFn::slope)); bells are computed in one batch as in
     /// [`memberships`](Self::memberships), through `|t|^(2b−1)`, which gives the slope
     /// without a division (the degrees agree with `memberships` to rounding).
     #[inline]
@@ -36,7 +36,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
         g.grades_and_slopes(&g.arguments(x))
     }
 
-    /// Each membership function's degree and slope on its own ([`MembershipFn::slope`]).
+    /// Each membership function's degree and slope on its own ([`MembershipFn::slope`](crate::fuzzy::MembershipFn::slope)).
     fn plain_memberships_and_slopes(&self, x: &[f64; I]) -> ([[f64; M]; I], [[f64; M]; I]) {
         let both: [[(f64, f64); M]; I] =
             std::array::from_fn(|i| std::array::from_fn(|m| self.def.inputs[i].mfs[m].slope(x[i])));
@@ -125,7 +125,7 @@ impl<const I: usize, const M: usize> Tsk<I, M> {
     }
 
     /// The output and gradient computed the plain way, as the definition reads: every
-    /// membership function on its own ([`MembershipFn::slope`]) and the weighted sums rule
+    /// membership function on its own ([`MembershipFn::slope`](crate::fuzzy::MembershipFn::slope)) and the weighted sums rule
     /// by rule, with the same zero-firing fallback. The reference the compiled evaluation
     /// ([`eval`](Self::eval), [`eval_with_gradient`](Self::eval_with_gradient)) is tested
     /// against; slower.

@@ -12,16 +12,14 @@ use basedamp::control::{
     WorldTipTracking,
 };
 use basedamp::control::{DampingReport, DampingWarning};
-use basedamp::model::{
-    BaseJoint, BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, SeedPaper, State,
-    TipKinematics,
-};
+use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics};
+use basedamp::presets::DeckArm;
 use basedamp::reference::StepPulse;
 use basedamp::sim::{
     Actuators, Excitation, LoopOptions, Record, Rk4Stepper, Sensors, Spectrum, Testbed,
     simulate_with,
 };
-use nalgebra::{Matrix2, SVector, Vector2, Vector3};
+use nalgebra::{SVector, Vector2, Vector3};
 use std::f64::consts::TAU;
 
 /// One scenario of the set.
@@ -200,57 +198,18 @@ pub fn table1(s: &Scenario) -> Vec<Pair> {
     families(&plant, s, SVector::repeat(200.0), 1.2, &reference, x0)
 }
 
-/// The platform's arm posture at the start (rad).
-fn deck_start() -> Vector3<f64> {
-    Vector3::new(0.6, -0.9, 0.5)
-}
-
 /// A 3-link arm (6 kg) on a 200 kg platform heaving at 1.5 Hz and rolling at 1 Hz (2%
 /// damping each), the shoulder 0.1 m above the roll pivot.
 pub fn platform() -> PlanarArmOnBase<3, 2> {
-    let links = [
-        Link::uniform_rod(0.4, 3.0),
-        Link::uniform_rod(0.3, 2.0),
-        Link::uniform_rod(0.2, 1.0),
-    ];
-    let g = 9.81;
-    let (mass, roll_inertia) = (200.0, 20.0);
-    let (heave_hz, roll_hz, zeta) = (1.5, 1.0, 0.02);
-    let base = |stiffness: Matrix2<f64>, damping: Matrix2<f64>| PlanarBase {
-        joints: [
-            BaseJoint::Translation {
-                direction: Vector2::new(0.0, 1.0),
-            },
-            BaseJoint::Rotation {
-                pivot: Vector2::new(0.0, -0.1),
-            },
-        ],
-        inertia: Matrix2::new(mass, 0.0, 0.0, roll_inertia),
-        damping,
-        stiffness,
-        own_weight: SVector::<f64, 2>::new(mass * g, 0.0),
-        mount: Vector2::zeros(),
-    };
-    let probe = PlanarArmOnBase::new(
-        links,
-        base(Matrix2::identity(), Matrix2::zeros()),
-        Vector2::new(0.0, -g),
-    )
-    .unwrap();
-    let m_bb = probe.mass_blocks(&deck_start(), &SVector::zeros()).m_bb;
-    let w = Vector2::new(TAU * heave_hz, TAU * roll_hz);
-    let k = Matrix2::from_diagonal(&Vector2::new(
-        w[0] * w[0] * m_bb[(0, 0)],
-        w[1] * w[1] * m_bb[(1, 1)],
-    ));
-    let c = Matrix2::from_diagonal(&Vector2::new(
-        2.0 * zeta * w[0] * m_bb[(0, 0)],
-        2.0 * zeta * w[1] * m_bb[(1, 1)],
-    ));
-    PlanarArmOnBase::new(links, base(k, c), Vector2::new(0.0, -g))
-        .unwrap()
-        .with_origin(BaseOrigin::StaticEquilibrium { q: deck_start() })
-        .unwrap()
+    DeckArm {
+        mass: 200.0,
+        roll_inertia: 20.0,
+        heave_frequency: 1.5,
+        roll_frequency: 1.0,
+        damping_ratio: 0.02,
+    }
+    .build()
+    .unwrap()
 }
 
 /// The platform (a step move of the arm, 2 kN per metre of wave on heave, 100 N m on roll:
@@ -259,10 +218,10 @@ pub fn deck(s: &Scenario) -> Vec<Pair> {
     let plant = platform();
     let reference = StepPulse {
         amplitude: Vector3::new(0.4, -0.3, 0.3),
-        offset: deck_start(),
+        offset: DeckArm::start(),
         half_period: 2.0,
     };
-    let x0 = State::at_rest(deck_start(), SVector::zeros());
+    let x0 = State::at_rest(DeckArm::start(), SVector::zeros());
     families(
         &plant,
         s,

@@ -140,8 +140,8 @@ fn controller_steps_allocate_nothing_after_the_first() {
 }
 
 mod redundant_arm {
-    use basedamp::experiments::RedundantArm;
     use basedamp::model::{BaseManipulator, State};
+    use basedamp::presets::RedundantArm;
     use nalgebra::{SVector, Vector2, Vector3};
 
     #[test]
@@ -180,8 +180,9 @@ mod rns {
         Controller, NullSpaceDamping, ReactionNullSpace, RnsOptions, tip_jacobian,
     };
     use basedamp::experiments::metrics::{normalized_tip_error, rms};
-    use basedamp::experiments::{HoldExperiment, HoldMetrics, RedundantArm};
+    use basedamp::experiments::{HoldExperiment, HoldMetrics};
     use basedamp::model::State;
+    use basedamp::presets::RedundantArm;
     use basedamp::reference::JointSweep;
     use basedamp::sim::{LoopOptions, Rk4Stepper, Sample, Testbed, simulate};
     use nalgebra::{SVector, Vector2, Vector3};
@@ -451,9 +452,9 @@ mod rns {
 
 mod rns_any_n {
     use basedamp::control::{ReactionNullSpace, RnsOptions};
-    use basedamp::experiments::RedundantArm;
     use basedamp::experiments::metrics::rms;
     use basedamp::model::{BaseOrigin, Link, PlanarArmOnBase, SeedPaper, State};
+    use basedamp::presets::RedundantArm;
     use basedamp::reference::Reference;
     use basedamp::sim::{LoopOptions, Rk4Stepper, Testbed, simulate};
     use nalgebra::{SVector, Vector2, Vector4};

@@ -104,12 +104,13 @@ fn hot_paths_allocate_nothing() {
 #[test]
 fn a_test_bed_loop_step_allocates_nothing() {
     use basedamp::control::{Controller, Estimated, FilteredDifference};
-    use basedamp::experiments::{PaperExperiment, Rocking};
+    use basedamp::experiments::PaperExperiment;
+    use basedamp::presets::Rocking;
     use basedamp::reference::StepPulse;
     use basedamp::sim::{Actuators, Excitation, LoopOptions, Sensors, Spectrum, Testbed, simulate};
     use nalgebra::SVector;
     let e = PaperExperiment::default();
-    let truth = e.rocking_plant(&Rocking::default()).unwrap();
+    let truth = Rocking::default().plant(&e.truth_paper()).unwrap();
     let model = SeedPaper::default().closed_form().unwrap();
     let sea = Spectrum::Jonswap {
         hs: 0.02,

@@ -7,10 +7,11 @@ use basedamp::control::{
     BaseEstimator, Command, CompositeController, ControlError, ControlOutput, Controller,
     Measurement, Pd, Stabilizer,
 };
+use basedamp::experiments::PaperExperiment;
 use basedamp::experiments::metrics::base_rms;
-use basedamp::experiments::{PaperExperiment, Rocking};
 use basedamp::integrate::IntegrationError;
 use basedamp::model::{AppendixA, BaseManipulator, SeedPaper, State};
+use basedamp::presets::Rocking;
 use basedamp::reference::Reference;
 use basedamp::reference::StepPulse;
 use basedamp::sim::SimulationError;
