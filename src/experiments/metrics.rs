@@ -99,7 +99,7 @@ pub fn normalized_tip_error<const N: usize, const P: usize, D>(
 
 /// RMS world-frame tip error over `[t0, t1]` divided by `radius` (the circle's travel
 /// window, where the reference moves).
-pub fn normalized_tip_error_over<const N: usize, const P: usize, D>(
+pub(crate) fn normalized_tip_error_over<const N: usize, const P: usize, D>(
     s: &[Sample<N, P, D>],
     radius: f64,
     (t0, t1): (f64, f64),

@@ -173,13 +173,7 @@ enum Section {
 
 /// The text of a `.fis` file's bytes: an error naming the line of the first byte that is not
 /// UTF-8.
-///
-/// ```
-/// use basedamp::fuzzy::{FuzzyError, fis};
-/// let e = fis::decode(b"[System]\nName='caf\xe9'\n").unwrap_err();
-/// assert!(matches!(e, FuzzyError::Parse { line: 2, .. }));
-/// ```
-pub fn decode(bytes: &[u8]) -> Result<&str, FuzzyError> {
+pub(crate) fn decode(bytes: &[u8]) -> Result<&str, FuzzyError> {
     std::str::from_utf8(bytes).map_err(|e| {
         let at = e.valid_up_to();
         let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
@@ -192,7 +186,14 @@ pub fn decode(bytes: &[u8]) -> Result<&str, FuzzyError> {
     })
 }
 
-/// [`decode`], then [`parse`].
+/// Parse a `.fis` file's bytes: [`parse`] once they are UTF-8 text, else an error naming the
+/// line of the first byte that is not.
+///
+/// ```
+/// use basedamp::fuzzy::{FuzzyError, fis};
+/// let e = fis::parse_bytes(b"[System]\nName='caf\xe9'\n").unwrap_err();
+/// assert!(matches!(e, FuzzyError::Parse { line: 2, .. }));
+/// ```
 pub fn parse_bytes(bytes: &[u8]) -> Result<FisFile, FuzzyError> {
     parse(decode(bytes)?)
 }

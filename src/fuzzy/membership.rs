@@ -148,7 +148,7 @@ impl MembershipFn {
     /// How many parameters ANFIS trains: 3 for a bell, 2 for a gaussian, 0 otherwise.
     #[inline]
     #[must_use]
-    pub fn trainable(&self) -> usize {
+    pub(crate) fn trainable(&self) -> usize {
         match self {
             Self::Bell { .. } => 3,
             Self::Gaussian { .. } => 2,
@@ -198,7 +198,7 @@ impl MembershipFn {
     /// dominant rule when every firing strength is zero. `−∞` outside a finite support.
     #[inline]
     #[must_use]
-    pub fn log_eval(&self, x: f64) -> f64 {
+    pub(crate) fn log_eval(&self, x: f64) -> f64 {
         match *self {
             Self::Bell { a, b, c } => {
                 let t = ((x - c) / a).abs();

@@ -23,7 +23,7 @@ pub use controller::FuzzyTracking;
 pub use dynamic::{DynInput, DynRule, DynTsk};
 pub use membership::MembershipFn;
 pub use rule::Linear;
-pub use tsk::{Input, PAPER_LABELS, Rule, Tsk};
+pub use tsk::{Input, Rule, Tsk};
 
 /// The power kernels behind the bells, for the accuracy tests and the benchmarks; not part
 /// of the supported API.

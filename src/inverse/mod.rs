@@ -88,16 +88,6 @@ impl<const N: usize, const P: usize> FeedbackLinearization<N, P> {
         &self.mass
     }
 
-    /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a`.
-    pub fn bb_inv_rbt(&self) -> &SMatrix<f64, P, N> {
-        &self.bb_inv_rbt
-    }
-
-    /// `τ₀ = c_arm − M_rb M_bb⁻¹ c_base`: the torque that cancels the drift.
-    pub fn drift_torque(&self) -> &SVector<f64, N> {
-        &self.drift_torque
-    }
-
     /// Build from the mass blocks and bias at a state. Errors with
     /// [`DynamicsError::Singular`] if `M_bb` cannot be factored (a non-finite state).
     pub fn new(mass: &MassBlocks<N, P>, bias: &Bias<N, P>) -> Result<Self, DynamicsError> {

@@ -58,31 +58,31 @@ pub struct AppendixA {
 /// The trigonometric functions of one posture of the two-link arm: `cos`, `sin` of `θ₁`,
 /// `θ₂` and of the absolute angle `θ₁ + θ₂`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PostureTrig {
+pub(crate) struct PostureTrig {
     /// `cos θ₁`.
-    pub c1: f64,
+    pub(crate) c1: f64,
     /// `sin θ₁`.
-    pub s1: f64,
+    pub(crate) s1: f64,
     /// `cos θ₂`.
-    pub c2: f64,
+    pub(crate) c2: f64,
     /// `sin θ₂`.
-    pub s2: f64,
+    pub(crate) s2: f64,
     /// `cos(θ₁ + θ₂)`.
-    pub c12: f64,
+    pub(crate) c12: f64,
     /// `sin(θ₁ + θ₂)`.
-    pub s12: f64,
+    pub(crate) s12: f64,
 }
 
 impl PostureTrig {
     /// The functions at joint angles `q` (one `sin_cos` per joint).
     #[inline(always)]
-    pub fn new(q: &Vector2<f64>) -> Self {
+    pub(crate) fn new(q: &Vector2<f64>) -> Self {
         Self::of_joints(q[0].sin_cos(), q[1].sin_cos())
     }
 
     /// From each joint's `(sin, cos)`; the absolute angle `θ₁ + θ₂` by the addition formulas.
     #[inline(always)]
-    pub fn of_joints((s1, c1): (f64, f64), (s2, c2): (f64, f64)) -> Self {
+    pub(crate) fn of_joints((s1, c1): (f64, f64), (s2, c2): (f64, f64)) -> Self {
         Self {
             c1,
             s1,
@@ -128,7 +128,7 @@ impl AppendixA {
 
     /// The mass blocks at the posture whose functions are `t`.
     #[inline(always)]
-    pub fn mass_at(&self, t: &PostureTrig) -> MassBlocks<2, 1> {
+    pub(crate) fn mass_at(&self, t: &PostureTrig) -> MassBlocks<2, 1> {
         let m12 = self.m22 + self.k12 * t.c2;
         MassBlocks {
             m_r: Matrix2::new(self.m11 + 2.0 * self.k12 * t.c2, m12, m12, self.m22),
@@ -146,7 +146,7 @@ impl AppendixA {
     /// Appendix A). Base row: minus the links' centripetal forces along the base axis
     /// (`k₁ s₁ θ̇₁²`, `k₂ s₁₂ (θ̇₁ + θ̇₂)²`), damping, spring and the total weight.
     #[inline(always)]
-    pub fn bias_at(&self, t: &PostureTrig, s: &State<2, 1>) -> Bias<2, 1> {
+    pub(crate) fn bias_at(&self, t: &PostureTrig, s: &State<2, 1>) -> Bias<2, 1> {
         let w = &s.qd;
         let k12_s2 = self.k12 * t.s2;
         let coriolis = Vector2::new(
@@ -190,7 +190,7 @@ impl AppendixA {
     /// (gravity, spring) so that the velocity terms pass through few operations: an RK4
     /// step is a chain of four of these, bound by latency.
     #[inline(always)]
-    pub fn forward_dynamics_at(
+    pub(crate) fn forward_dynamics_at(
         &self,
         t: &PostureTrig,
         s: &State<2, 1>,

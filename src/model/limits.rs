@@ -50,12 +50,12 @@ impl JointLimits {
     }
 
     /// `x` clamped into the travel.
-    pub fn clamp_position(&self, x: f64) -> f64 {
+    pub(crate) fn clamp_position(&self, x: f64) -> f64 {
         x.clamp(self.lower, self.upper)
     }
 
     /// `v` clamped to the speed limit.
-    pub fn clamp_velocity(&self, v: f64) -> f64 {
+    pub(crate) fn clamp_velocity(&self, v: f64) -> f64 {
         v.clamp(-self.velocity, self.velocity)
     }
 }

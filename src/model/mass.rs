@@ -40,7 +40,6 @@ impl<const N: usize, const P: usize> MassBlocks<N, P> {
         Some(MassFactor {
             ldl_bb,
             ldl_schur,
-            schur,
             bb_inv_rbt,
         })
     }
@@ -54,23 +53,11 @@ pub struct MassFactor<const N: usize, const P: usize> {
     pub(crate) ldl_bb: Ldlt<P>,
     /// LDLᵀ factorization of the Schur complement `S`.
     pub(crate) ldl_schur: Ldlt<N>,
-    /// The Schur complement `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (equal to `H11⁻¹`).
-    pub(crate) schur: SMatrix<f64, N, N>,
     /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a` of eq. (12).
     pub(crate) bb_inv_rbt: SMatrix<f64, P, N>,
 }
 
 impl<const N: usize, const P: usize> MassFactor<N, P> {
-    /// The Schur complement `S = M_r − M_rb M_bb⁻¹ M_rbᵀ` (equal to `H11⁻¹`).
-    pub fn schur(&self) -> &SMatrix<f64, N, N> {
-        &self.schur
-    }
-
-    /// `M_bb⁻¹ M_rbᵀ` (P×N), equal to `−H^a` of eq. (12).
-    pub fn bb_inv_rbt(&self) -> &SMatrix<f64, P, N> {
-        &self.bb_inv_rbt
-    }
-
     /// Solve `M [a; b] = [r_arm; r_base]`.
     #[must_use]
     pub fn solve(

@@ -27,7 +27,8 @@ pub mod support;
 mod tip;
 mod validate;
 
-pub use appendix::{AppendixA, PostureTrig};
+pub use appendix::AppendixA;
+pub(crate) use appendix::PostureTrig;
 pub use error::{DynamicsError, ModelError};
 pub use limits::JointLimits;
 pub use mass::{MassBlocks, MassFactor};
@@ -126,7 +127,7 @@ pub struct BaseBias<const P: usize> {
 impl<const P: usize> BaseBias<P> {
     /// The base rows of a base on springs `K_b` (rest at `spring_rest`) and dampers `C_b`,
     /// at base coordinates `xb` and rates `xbd`, with the arm's `coupling` and `gravity`.
-    pub fn on_springs(
+    pub(crate) fn on_springs(
         coupling: SVector<f64, P>,
         gravity: SVector<f64, P>,
         (stiffness, damping): (&SMatrix<f64, P, P>, &SMatrix<f64, P, P>),

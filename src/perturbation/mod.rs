@@ -25,16 +25,25 @@ use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, MassBlocks, State, Terms};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
-/// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16).
+/// The time-scale parameters `κ` and `ε = κ^(−1/2)` (eq. 16), built from the model so
+/// that the two agree and `κ` is positive.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeScale {
-    /// Stiffness scale `κ` (1/s²).
-    pub kappa: f64,
-    /// Perturbation parameter `ε = κ^(−1/2)` (s).
-    pub epsilon: f64,
+    kappa: f64,
+    epsilon: f64,
 }
 
 impl TimeScale {
+    /// Stiffness scale `κ` (1/s²).
+    pub fn kappa(&self) -> f64 {
+        self.kappa
+    }
+
+    /// Perturbation parameter `ε = κ^(−1/2)` (s).
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
     /// `κ` as the smallest eigenvalue of `K^cl = M_bb⁻¹ K_b`. Errors with
     /// [`DynamicsError::Singular`] if `M_bb` or `K_b` is not positive definite.
     pub fn from_blocks<const P: usize>(
@@ -63,11 +72,6 @@ impl TimeScale {
     ) -> Result<Self, DynamicsError> {
         let m = model.mass_blocks(q, &SVector::zeros());
         Self::from_blocks(&m.m_bb, model.base_stiffness())
-    }
-
-    /// `ξ = x_b / ε²`.
-    pub fn xi<const P: usize>(&self, xb: &SVector<f64, P>) -> SVector<f64, P> {
-        xb * self.kappa
     }
 }
 

@@ -8,7 +8,7 @@ mod redundant;
 mod rocking;
 
 pub use deck::DeckArm;
-pub use redundant::{RedundantArm, SelfMotionPoint};
+pub use redundant::RedundantArm;
 pub use rocking::Rocking;
 
 use crate::model::{

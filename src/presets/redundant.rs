@@ -35,13 +35,11 @@ impl Default for RedundantArm {
 
 /// One posture along a tip's self-motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SelfMotionPoint {
-    /// Absolute angle of link 3 (rad), the self-motion's parameter.
-    pub phi3: f64,
+struct SelfMotionPoint {
     /// The joint angles.
-    pub q: Vector3<f64>,
+    q: Vector3<f64>,
     /// Height of the arm's centre of mass above the shoulder (m).
-    pub com_height: f64,
+    com_height: f64,
 }
 
 impl RedundantArm {
@@ -51,7 +49,7 @@ impl RedundantArm {
     }
 
     /// The arm's mass `m₁ + m₂ + m₃` (kg).
-    pub fn arm_mass(&self) -> f64 {
+    fn arm_mass(&self) -> f64 {
         self.table1.m1 + self.table1.m2 + self.m3
     }
 
@@ -114,12 +112,7 @@ impl RedundantArm {
     /// sampled at `samples` angles of link 3 over a full turn, on the elbow branch of sign
     /// `elbow` (`q₂ ≥ 0` for `+1`). Angles with the wrist out of links 1–2's reach are left
     /// out. Allocates (design time).
-    pub fn self_motion(
-        &self,
-        tip: Vector2<f64>,
-        elbow: f64,
-        samples: usize,
-    ) -> Vec<SelfMotionPoint> {
+    fn self_motion(&self, tip: Vector2<f64>, elbow: f64, samples: usize) -> Vec<SelfMotionPoint> {
         let p = &self.table1;
         let (a1, a2, a3) = (p.a1, p.a2, self.a3);
         let m = self.arm_mass();
@@ -139,7 +132,6 @@ impl RedundantArm {
                 let y2 = y1 + a2 * (q1 + q2).sin();
                 let com_height = (p.m1 * y1 + p.m2 * y2 + self.m3 * tip.y) / m;
                 Some(SelfMotionPoint {
-                    phi3,
                     q: Vector3::new(q1, q2, q3),
                     com_height,
                 })

@@ -19,8 +19,8 @@ pub(super) fn rmse_with<const I: usize, const M: usize>(
 }
 
 /// `Σ (y − ŷ)²` over the data set.
-#[must_use]
-pub fn sum_squared_error<const I: usize, const M: usize>(
+#[cfg(test)]
+pub(crate) fn sum_squared_error<const I: usize, const M: usize>(
     sys: &Tsk<I, M>,
     data: &Dataset<I>,
 ) -> f64 {

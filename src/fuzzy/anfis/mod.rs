@@ -18,10 +18,14 @@ mod premise;
 mod progress;
 
 pub use dataset::{Dataset, csv_columns};
-pub use error_measure::{rmse, sum_squared_error};
+pub use error_measure::rmse;
+#[cfg(test)]
+use error_measure::sum_squared_error;
 pub use least_squares::training_bytes;
 pub use options::{AnfisOptions, DEFAULT_MAX_BYTES, MAX_EPOCHS};
-pub use premise::{apply_premise_step, premise_gradient, premise_vector};
+use premise::apply_premise_step;
+#[cfg(test)]
+use premise::{premise_gradient, premise_vector};
 pub use progress::{EpochObserver, EpochReport, PROGRESS_ROWS, Pass, PrintEpochs, Progress};
 
 use super::{FuzzyError, Tsk};
@@ -396,5 +400,63 @@ mod tests {
         let mut sys = Tsk::<2, 3>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
         fit_consequents(&mut sys, &scaled(1.0, 1.0), 100, &mut |_, _, _| {}).unwrap();
         assert!(rmse(&sys, &scaled(1.0, 1.0)) < 0.1);
+    }
+
+    /// The premise gradient (step 3 of an epoch) against central differences of the
+    /// squared error, off the symmetric start and with non-trivial consequents, so that
+    /// every derivative is exercised.
+    #[test]
+    fn premise_gradient_matches_finite_differences() {
+        let data = surface(400, false);
+        let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        let n = premise_vector(&sys).len();
+        let jitter: Vec<f64> = (0..n)
+            .map(|k| 0.01 * ((k * 37 % 11) as f64 - 5.0))
+            .collect();
+        apply_premise_step(&mut sys, &jitter).unwrap();
+        sys.update_consequents(|k, c| {
+            c.coeffs = [0.1 * (k % 3) as f64, -0.2];
+            c.constant = 0.05 * k as f64;
+        })
+        .unwrap();
+        let g = premise_gradient(&sys, &data);
+        let h = 1e-6;
+        for k in 0..n {
+            let mut d = vec![0.0; n];
+            d[k] = h;
+            let mut plus = sys.clone();
+            apply_premise_step(&mut plus, &d).unwrap();
+            d[k] = -h;
+            let mut minus = sys.clone();
+            apply_premise_step(&mut minus, &d).unwrap();
+            let fd =
+                (sum_squared_error(&plus, &data) - sum_squared_error(&minus, &data)) / (2.0 * h);
+            assert!(
+                (g[k] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "param {k}: {} vs {fd}",
+                g[k]
+            );
+        }
+    }
+
+    /// A premise step rebuilds the compiled evaluator: afterwards the packed evaluation
+    /// equals the rule-by-rule one, value and gradient.
+    #[test]
+    fn a_premise_step_rebuilds_the_compiled_evaluator() {
+        let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        let before = sys.eval(&[0.3, -0.7]);
+        let n = premise_vector(&sys).len();
+        apply_premise_step(&mut sys, &vec![0.01; n]).unwrap();
+        assert_ne!(sys.eval(&[0.3, -0.7]), before, "the step moved nothing");
+        for x in [[0.3, -0.7], [-1.2, 2.2], [0.05, 0.0], [1e200, -1e200]] {
+            let (y, g) = sys.eval_with_gradient(&x);
+            let (yr, gr) = sys.eval_rule_by_rule(&x);
+            let scale = yr.abs().max(1.0);
+            assert!((sys.eval(&x) - yr).abs() <= 1e-12 * scale, "at {x:?}");
+            assert!((y - yr).abs() <= 1e-12 * scale, "at {x:?}");
+            for k in 0..2 {
+                assert!((g[k] - gr[k]).abs() <= 1e-12 * gr[k].abs().max(scale));
+            }
+        }
     }
 }

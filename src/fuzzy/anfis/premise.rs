@@ -7,7 +7,7 @@ use crate::fuzzy::{FuzzyError, Tsk};
 
 /// The trainable premise parameters, input by input, function by function.
 #[must_use]
-pub fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f64> {
+pub(crate) fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f64> {
     let mut v = Vec::new();
     for input in sys.inputs() {
         for mf in &input.mfs {
@@ -20,7 +20,7 @@ pub fn premise_vector<const I: usize, const M: usize>(sys: &Tsk<I, M>) -> Vec<f6
 /// Add `delta` (laid out as [`premise_vector`]) to the premise parameters, keeping every
 /// function valid (a bell's slope stays at least `1e-6`, a width never reaches zero).
 /// Errors, changing nothing, when `delta` is not that long or not finite.
-pub fn apply_premise_step<const I: usize, const M: usize>(
+pub(crate) fn apply_premise_step<const I: usize, const M: usize>(
     sys: &mut Tsk<I, M>,
     delta: &[f64],
 ) -> Result<(), FuzzyError> {
@@ -43,8 +43,8 @@ pub fn apply_premise_step<const I: usize, const M: usize>(
 
 /// The gradient of `Σ (y − ŷ)²` with respect to the premise parameters (layout of
 /// [`premise_vector`]).
-#[must_use]
-pub fn premise_gradient<const I: usize, const M: usize>(
+#[cfg(test)]
+pub(crate) fn premise_gradient<const I: usize, const M: usize>(
     sys: &Tsk<I, M>,
     data: &Dataset<I>,
 ) -> Vec<f64> {

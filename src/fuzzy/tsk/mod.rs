@@ -184,7 +184,7 @@ fn check_range(variable: &str, range: [f64; 2]) -> Result<(), FuzzyError> {
 }
 
 /// The five labels of the paper (section 4.1), used for `M = 5`.
-pub const PAPER_LABELS: [&str; 5] = ["LN", "SN", "ZE", "SP", "LP"];
+pub(crate) const PAPER_LABELS: [&str; 5] = ["LN", "SN", "ZE", "SP", "LP"];
 
 impl<const I: usize, const M: usize> Tsk<I, M> {
     /// Build and validate a system. Errors: an antecedent index `≥ M`, a consequent index out

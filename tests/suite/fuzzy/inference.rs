@@ -11,10 +11,7 @@
 use crate::support;
 
 use basedamp::control::{Pd, TrackingController};
-use basedamp::fuzzy::anfis::{
-    AnfisOptions, Dataset, Termination, apply_premise_step, premise_gradient, premise_vector,
-    sum_squared_error, train,
-};
+use basedamp::fuzzy::anfis::{AnfisOptions, Dataset, Termination, rmse, train};
 use basedamp::fuzzy::{DynTsk, FuzzyError, Linear, MembershipFn, Tsk, fis};
 use basedamp::integrate::Flow;
 use basedamp::reference::Reference;
@@ -437,51 +434,6 @@ fn far_outside_inputs_give_the_dominant_rule_not_nan() {
 }
 
 #[test]
-fn premise_gradient_matches_finite_differences() {
-    let data = support::reference_surface();
-    let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
-    // Move off the symmetric start so that every derivative is exercised.
-    let n = premise_vector(&sys).len();
-    let jitter: Vec<f64> = (0..n)
-        .map(|k| 0.01 * ((k * 37 % 11) as f64 - 5.0))
-        .collect();
-    apply_premise_step(&mut sys, &jitter).unwrap();
-    let _ = train(
-        &sys,
-        &data,
-        None,
-        &AnfisOptions {
-            epochs: 1,
-            ..Default::default()
-        },
-        |_: &_| Flow::Continue,
-    )
-    .unwrap();
-    sys.update_consequents(|k, c| {
-        c.coeffs = [0.1 * (k % 3) as f64, -0.2];
-        c.constant = 0.05 * k as f64;
-    })
-    .unwrap();
-    let g = premise_gradient(&sys, &data);
-    let h = 1e-6;
-    for k in 0..n {
-        let mut d = vec![0.0; n];
-        d[k] = h;
-        let mut plus = sys.clone();
-        apply_premise_step(&mut plus, &d).unwrap();
-        d[k] = -h;
-        let mut minus = sys.clone();
-        apply_premise_step(&mut minus, &d).unwrap();
-        let fd = (sum_squared_error(&plus, &data) - sum_squared_error(&minus, &data)) / (2.0 * h);
-        assert!(
-            (g[k] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
-            "param {k}: {} vs {fd}",
-            g[k]
-        );
-    }
-}
-
-#[test]
 fn anfis_matches_matlab_on_the_reference_surface() {
     let data = support::reference_surface();
     let initial = Tsk::<2, 5>::grid([[-1.0, 1.0], [-1.0, 1.0]]).unwrap();
@@ -512,7 +464,7 @@ fn anfis_matches_matlab_on_the_reference_surface() {
     assert!(best <= 1.5e-3, "best training rmse {best}");
     assert_eq!(result.termination, Termination::EpochLimit);
     // The returned system is the best epoch's, and evaluates to its recorded error.
-    let again = (sum_squared_error(&result.system, &data) / data.len() as f64).sqrt();
+    let again = rmse(&result.system, &data);
     assert!((again - best).abs() < 1e-15);
 }
 
@@ -1138,7 +1090,8 @@ fn flat_bells_at_their_centres_keep_their_degrees() {
 }
 
 /// Every change to a system rebuilds its evaluator: after each of a sequence of changes
-/// (premise functions, consequents, the output range), the compiled evaluation equals the
+/// (premise functions, consequents, the output range; ANFIS's premise step is a unit test
+/// of `fuzzy::anfis`), the compiled evaluation equals the
 /// plain one at points where the weighted average and where the fallback decides.
 #[test]
 fn the_compiled_evaluator_follows_every_change() {
@@ -1173,7 +1126,4 @@ fn the_compiled_evaluator_follows_every_change() {
     agree(&sys, "new consequents");
     sys.set_output_range([-2.0, 7.0]).unwrap();
     agree(&sys, "a new output range");
-    let n = premise_vector(&sys).len();
-    apply_premise_step(&mut sys, &vec![0.01; n]).unwrap();
-    agree(&sys, "a premise step");
 }

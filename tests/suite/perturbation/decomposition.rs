@@ -66,8 +66,8 @@ fn time_scale_is_the_lowest_base_frequency() {
     let p = SeedPaper::default();
     let plant = p.build().unwrap();
     let ts = TimeScale::of(&plant, &Vector2::new(0.3, 0.4)).unwrap();
-    assert!((ts.kappa - p.kb / (p.mb + p.m1 + p.m2)).abs() < 1e-12);
-    assert!((ts.epsilon - ts.kappa.powf(-0.5)).abs() < 1e-15);
+    assert!((ts.kappa() - p.kb / (p.mb + p.m1 + p.m2)).abs() < 1e-12);
+    assert!((ts.epsilon() - ts.kappa().powf(-0.5)).abs() < 1e-15);
     // P = 3: κ is an eigenvalue of K^cl = M_bb⁻¹ K_b and the smallest in modulus.
     let m = mixed_model::<6, 3>();
     let q = SVector::<f64, 6>::repeat(0.3);
@@ -76,7 +76,7 @@ fn time_scale_is_the_lowest_base_frequency() {
     let kcl = mb.m_bb.try_inverse().unwrap() * m.base_stiffness();
     let eig = DMatrix::from_column_slice(3, 3, kcl.as_slice()).complex_eigenvalues();
     let min = eig.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
-    assert!((ts.kappa - min).abs() < 1e-9 * min);
+    assert!((ts.kappa() - min).abs() < 1e-9 * min);
     assert!(eig.iter().all(|l| l.im.abs() < 1e-9 * l.re));
 }
 
@@ -140,7 +140,7 @@ fn stretched_fast_system_is_the_physical_one_in_sigma_time() {
         .iter()
         .map(|l| l.im.abs())
         .fold(0.0, f64::max);
-    assert!((ls - l * ts.epsilon).abs() < 1e-12);
+    assert!((ls - l * ts.epsilon()).abs() < 1e-12);
     assert!((ls - 1.0).abs() < 1e-12, "K̃^cl = 1 for P = 1");
 }
 
@@ -284,6 +284,6 @@ fn a_stiffness_that_is_not_positive_definite_has_no_time_scale() {
     assert!(TimeScale::from_blocks(&Matrix1::new(-1.0), &Matrix1::new(1.0)).is_err());
     assert!(
         TimeScale::from_blocks(&Matrix1::new(2.0), &Matrix1::new(8.0))
-            .is_ok_and(|t| (t.kappa - 4.0).abs() < 1e-12)
+            .is_ok_and(|t| (t.kappa() - 4.0).abs() < 1e-12)
     );
 }

@@ -44,7 +44,7 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
     let pd = Pd::from_poles(5.0, 1.0);
     // Fast gains scaled with 1/ε so the fast damping ratio stays 0.7.
     let stabilizer = if stabilized {
-        Stabilizer::paper_pole_placement(ts.kappa.sqrt(), 0.7)
+        Stabilizer::paper_pole_placement(ts.kappa().sqrt(), 0.7)
     } else {
         Stabilizer::off()
     };
@@ -90,7 +90,7 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
             slow_error = slow_error.max((s.q - slow_path[i]).amax());
             if t >= 0.5 {
                 let out = ctrl.step(s, &target).unwrap();
-                fast_error = fast_error.max(ts.kappa * out.eta.amax());
+                fast_error = fast_error.max(ts.kappa() * out.eta.amax());
             }
             i += 1;
             Flow::Continue
@@ -100,7 +100,7 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
     Run {
         slow_error,
         fast_error,
-        epsilon: ts.epsilon,
+        epsilon: ts.epsilon(),
     }
 }
 
@@ -187,7 +187,7 @@ fn stabilizer_makes_the_base_settle_five_times_faster() {
     let (off, _) = step_response(&plant, Stabilizer::off(), q0, 1.0, 3.0, 15.0);
     let (on, err) = step_response(
         &plant,
-        Stabilizer::paper_pole_placement(ts.kappa.sqrt(), 0.7),
+        Stabilizer::paper_pole_placement(ts.kappa().sqrt(), 0.7),
         q0,
         1.0,
         3.0,
@@ -233,7 +233,7 @@ fn multi_dof<const N: usize, const P: usize>() {
     let (r_off, r_on) = (rms(&off, 2.0), rms(&on, 2.0));
     println!(
         "({N},{P}) lowest base frequency {:.1} rad/s; base rms over 2–4 s: {r_off:.3e} without, {r_on:.3e} with; tracking error {err:.1e}",
-        ts.kappa.sqrt()
+        ts.kappa().sqrt()
     );
     assert!(err < 1e-3, "tracking error {err}");
     assert!(r_on < 0.1 * r_off);
