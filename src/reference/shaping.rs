@@ -126,11 +126,11 @@ impl Shaper {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShapedTrajectory<T, const N: usize> {
     /// The unshaped trajectory.
-    pub trajectory: T,
+    trajectory: T,
     /// The shaper.
-    pub shaper: Shaper,
+    shaper: Shaper,
     /// The posture held before `t = 0`.
-    pub initial: SVector<f64, N>,
+    initial: SVector<f64, N>,
 }
 
 impl<T: Trajectory<N>, const N: usize> ShapedTrajectory<T, N> {
