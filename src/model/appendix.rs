@@ -282,7 +282,7 @@ impl BaseManipulator<2, 1> for AppendixA {
             + 0.5 * self.paper.kb * stretch * stretch
     }
 
-    /// See [`AppendixA::forward_dynamics_at`] (one `sin_cos` per joint, one division).
+    /// By the adjugate of the 3×3 mass matrix (one `sin_cos` per joint, one division).
     fn forward_dynamics(
         &self,
         s: &State<2, 1>,

@@ -444,6 +444,12 @@ mod tests {
     #[test]
     fn a_premise_step_rebuilds_the_compiled_evaluator() {
         let mut sys = Tsk::<2, 5>::grid([[-1.0, 1.0], [-2.0, 2.0]]).unwrap();
+        // Distinct consequents, so that moving the premises moves the output.
+        sys.update_consequents(|k, c| {
+            c.coeffs = [(k as f64 * 0.7).sin(), (k as f64 * 1.3).cos()];
+            c.constant = k as f64 / 10.0 - 1.0;
+        })
+        .unwrap();
         let before = sys.eval(&[0.3, -0.7]);
         let n = premise_vector(&sys).len();
         apply_premise_step(&mut sys, &vec![0.01; n]).unwrap();
