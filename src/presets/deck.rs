@@ -5,20 +5,21 @@ use crate::model::{Link, ModelError, PlanarArmOnBase};
 use nalgebra::{Matrix2, Vector2, Vector3};
 
 /// A 3-link arm of uniform rods (0.4 m and 3 kg, 0.3 m and 2 kg, 0.2 m and 1 kg) on a deck
-/// that heaves and rolls about a pivot 0.1 m below the shoulder, each deck mode sized for
-/// its frequency with the arm at [`start`](Self::start). The defaults are a 20 kg deck
-/// (2 kg m² in roll) heaving at 2 Hz and rolling at 1.5 Hz, 2% damping each.
+/// that heaves and rolls about a pivot 0.1 m below the shoulder. Each deck spring and damper
+/// is sized for its DOF's frequency and damping ratio with the other DOF held and the arm
+/// locked at [`start`](Self::start) (the coupled modes lie near these). The defaults are a
+/// 20 kg deck (2 kg m² in roll) heaving at 2 Hz and rolling at 1.5 Hz, 2% damping each.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeckArm {
     /// The deck's own mass (kg).
     pub mass: f64,
     /// The deck's own rotational inertia about the roll pivot (kg m²).
     pub roll_inertia: f64,
-    /// The heave mode's frequency with the arm at the start posture (Hz).
+    /// The heave frequency, roll held and the arm locked at the start posture (Hz).
     pub heave_frequency: f64,
-    /// The roll mode's frequency with the arm at the start posture (Hz).
+    /// The roll frequency, heave held and the arm locked at the start posture (Hz).
     pub roll_frequency: f64,
-    /// Damping ratio of both deck modes.
+    /// Damping ratio of both deck DOF, sized the same way.
     pub damping_ratio: f64,
 }
 
