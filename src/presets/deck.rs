@@ -7,8 +7,8 @@ use nalgebra::{Matrix2, Vector2, Vector3};
 /// A 3-link arm of uniform rods (0.4 m and 3 kg, 0.3 m and 2 kg, 0.2 m and 1 kg) on a deck
 /// that heaves and rolls about a pivot 0.1 m below the shoulder. Each deck spring and damper
 /// is sized for its DOF's frequency and damping ratio with the other DOF held and the arm
-/// locked at [`start`](Self::start). The defaults are a
-/// 20 kg deck (2 kg m² in roll) heaving at 2 Hz and rolling at 1.5 Hz, 2% damping each.
+/// locked at [`start`](Self::start). The defaults are a 20 kg deck (2 kg m² in roll) heaving
+/// at 2 Hz and rolling at 1.5 Hz, 2% damping each.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeckArm {
     /// The deck's own mass (kg).
