@@ -109,6 +109,11 @@ fn composite_stabilizer_lowers_base_rms_and_peak_after_every_step_and_tracks() {
         e_late < 0.02,
         "link 2 error at the end of each pulse {e_late}"
     );
+    // The run's summary says what the stabilizer achieved of the ζ = 0.3 asked, and prints it.
+    let d = r.damping.expect("the stabilized run reports its damping");
+    assert_eq!(d.requested, Some(0.3));
+    assert!(d.achieved > 0.0 && d.achieved <= 0.3 + 1e-9, "{d}");
+    assert!(r.table().contains(&format!("with the stabilizer: {d}")));
 }
 
 #[test]
@@ -258,6 +263,7 @@ fn undefined_metrics_print_as_a_dash_with_the_reason() {
             },
         ],
         truth: None,
+        damping: None,
     };
     let table = report.table();
     assert!(!table.contains("NaN") && !table.contains("inf"), "{table}");

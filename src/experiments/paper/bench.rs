@@ -5,8 +5,8 @@ use super::plant::JointFriction;
 use super::report::RockingSample;
 use super::{BaseRate, PaperExperiment, PaperSample, Structure};
 use crate::control::{
-    AddOnController, CompositeController, ControlOutput, Controller, Estimated, FilteredDifference,
-    Stabilizer,
+    AddOnController, CompositeController, ControlOutput, Controller, DampingReport, Estimated,
+    FilteredDifference, Stabilizer,
 };
 use crate::experiments::ExperimentError;
 use crate::fuzzy::FuzzyTracking;
@@ -18,9 +18,13 @@ use crate::sim::{
 };
 use nalgebra::SVector;
 
-/// One run: its samples as the controller's model has them, and on a truth plant with more
-/// base DOF, all of them.
-type Run = (Vec<PaperSample>, Option<Vec<RockingSample>>);
+/// One run: its samples as the controller's model has them, on a truth plant with more
+/// base DOF all of them, and the damping its controller reported.
+pub(super) struct Run {
+    pub samples: Vec<PaperSample>,
+    pub truth: Option<Vec<RockingSample>>,
+    pub damping: Option<DampingReport>,
+}
 
 impl PaperExperiment {
     /// The test-bed preset: 10 ms actuator lag on both joints plus a one-sample
@@ -78,7 +82,7 @@ impl PaperExperiment {
     ) -> Result<Vec<PaperSample>, ExperimentError> {
         Ok(self
             .run_all(tracking, trajectory, x0, duration, stabilized)?
-            .0)
+            .samples)
     }
 
     /// [`run`](Self::run), and the samples with every truth DOF where the truth plant has
@@ -177,7 +181,11 @@ impl PaperExperiment {
                 x0,
                 &self.testbed(timing, self.excitation.embed()),
             )?;
-            return Ok((run.iter().map(translation_only).collect(), Some(run)));
+            return Ok(Run {
+                samples: run.iter().map(translation_only).collect(),
+                truth: Some(run),
+                damping: controller.damping_report(),
+            });
         }
         let testbed = self.testbed(timing, self.excitation.clone());
         let truth = self.truth_paper().closed_form()?;
@@ -189,7 +197,11 @@ impl PaperExperiment {
             x0,
             &testbed,
         )?;
-        Ok((run, None))
+        Ok(Run {
+            samples: run,
+            truth: None,
+            damping: controller.damping_report(),
+        })
     }
 }
 

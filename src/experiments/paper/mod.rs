@@ -174,8 +174,9 @@ impl PaperExperiment {
     pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let (without, truth_without) = self.run_all(tracking, &traj, x0, 10.0, false)?;
-        let (with, truth_with) = self.run_all(tracking, &traj, x0, 10.0, true)?;
+        let off = self.run_all(tracking, &traj, x0, 10.0, false)?;
+        let on = self.run_all(tracking, &traj, x0, 10.0, true)?;
+        let (without, with) = (off.samples, on.samples);
         let switches = traj.switch_times(10.0);
         let peak = base_peak(&without, 0);
         let rows = vec![
@@ -208,7 +209,8 @@ impl PaperExperiment {
             without,
             with,
             rows,
-            truth: rocking_runs(truth_without, truth_with),
+            truth: rocking_runs(off.truth, on.truth),
+            damping: on.damping,
         })
     }
 
@@ -226,8 +228,9 @@ impl PaperExperiment {
             duration: 3.0,
         };
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let (without, truth_without) = self.run_all(tracking, &traj, x0, 4.0, false)?;
-        let (with, truth_with) = self.run_all(tracking, &traj, x0, 4.0, true)?;
+        let off = self.run_all(tracking, &traj, x0, 4.0, false)?;
+        let on = self.run_all(tracking, &traj, x0, 4.0, true)?;
+        let (without, with) = (off.samples, on.samples);
         let radius = self.plant.a1 + self.plant.a2;
         let travel = (0.0, traj.duration);
         let rows = vec![
@@ -248,7 +251,8 @@ impl PaperExperiment {
             without,
             with,
             rows,
-            truth: rocking_runs(truth_without, truth_with),
+            truth: rocking_runs(off.truth, on.truth),
+            damping: on.damping,
         })
     }
 }

@@ -1,7 +1,7 @@
 //! The metrics of both runs of an experiment, beside the paper's figures.
 
 use super::PaperSample;
-use crate::control::ControlOutput;
+use crate::control::{ControlOutput, DampingReport};
 use crate::experiments::metrics::reduction;
 use crate::sim::Sample;
 
@@ -37,6 +37,9 @@ pub struct Report {
     /// Both runs with every DOF of the truth plant, where it has more base DOF than the
     /// controller's model (the unmodelled rocking): the runs above hold its translation.
     pub truth: Option<RockingRuns>,
+    /// What the stabilized run's controller achieved on the base, against what it was
+    /// asked, with its warnings (`None` with the stabilizer off).
+    pub damping: Option<DampingReport>,
 }
 
 /// A sample of the rocking truth plant: the translation and the rocking angle.
@@ -91,6 +94,12 @@ impl Report {
         if undefined {
             s += "—: not defined, a 0/0 (the run without the stabilizer has none of the quantity to \
                   compare with or normalize by)\n";
+        }
+        if let Some(d) = &self.damping {
+            s += &format!("with the stabilizer: {d}\n");
+            for w in d.warnings() {
+                s += &format!("warning: {w}\n");
+            }
         }
         s
     }
