@@ -173,44 +173,35 @@ impl PaperExperiment {
     /// settings on the same controllers).
     pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
-        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let off = self.run_all(tracking, &traj, x0, 10.0, false)?;
-        let on = self.run_all(tracking, &traj, x0, 10.0, true)?;
-        let (without, with) = (off.samples, on.samples);
         let switches = traj.switch_times(10.0);
-        let peak = base_peak(&without, 0);
-        let rows = vec![
-            MetricRow {
-                name: "link-2 steady-state error, 5–8 s (rad)",
-                without: steady_state_error(&without, 1, (5.0, 8.0), &switches, 0.5),
-                with: steady_state_error(&with, 1, (5.0, 8.0), &switches, 0.5),
-                paper: (1.3e-2, 5.4e-3, 58.5),
-            },
-            MetricRow {
-                name: "steady-state base displacement, 6.25–7 s (m)",
-                without: base_rms(&without, 0, (6.25, 7.0)),
-                with: base_rms(&with, 0, (6.25, 7.0)),
-                paper: (1.5e-1, 3.1e-2, 79.8),
-            },
-            MetricRow {
-                name: "normalized rms base displacement",
-                without: normalized_base_rms(&without, 0, peak),
-                with: normalized_base_rms(&with, 0, peak),
-                paper: (0.632, 0.382, 40.0),
-            },
-            MetricRow {
-                name: "link-1 overshoot, largest over the pulses (%)",
-                without: overshoot(&without, 0, &switches),
-                with: overshoot(&with, 0, &switches),
-                paper: (f64::NAN, f64::NAN, f64::NAN),
-            },
-        ];
-        Ok(Report {
-            without,
-            with,
-            rows,
-            truth: rocking_runs(off.truth, on.truth),
-            damping: on.damping,
+        self.both_runs(tracking, &traj, 10.0, |without, with| {
+            let peak = base_peak(without, 0);
+            vec![
+                MetricRow {
+                    name: "link-2 steady-state error, 5–8 s (rad)",
+                    without: steady_state_error(without, 1, (5.0, 8.0), &switches, 0.5),
+                    with: steady_state_error(with, 1, (5.0, 8.0), &switches, 0.5),
+                    paper: (1.3e-2, 5.4e-3, 58.5),
+                },
+                MetricRow {
+                    name: "steady-state base displacement, 6.25–7 s (m)",
+                    without: base_rms(without, 0, (6.25, 7.0)),
+                    with: base_rms(with, 0, (6.25, 7.0)),
+                    paper: (1.5e-1, 3.1e-2, 79.8),
+                },
+                MetricRow {
+                    name: "normalized rms base displacement",
+                    without: normalized_base_rms(without, 0, peak),
+                    with: normalized_base_rms(with, 0, peak),
+                    paper: (0.632, 0.382, 40.0),
+                },
+                MetricRow {
+                    name: "link-1 overshoot, largest over the pulses (%)",
+                    without: overshoot(without, 0, &switches),
+                    with: overshoot(with, 0, &switches),
+                    paper: (f64::NAN, f64::NAN, f64::NAN),
+                },
+            ]
         })
     }
 
@@ -227,30 +218,43 @@ impl PaperExperiment {
             sweep: std::f64::consts::TAU,
             duration: 3.0,
         };
-        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-        let off = self.run_all(tracking, &traj, x0, 4.0, false)?;
-        let on = self.run_all(tracking, &traj, x0, 4.0, true)?;
-        let (without, with) = (off.samples, on.samples);
         let radius = self.plant.a1 + self.plant.a2;
         let travel = (0.0, traj.duration);
-        let rows = vec![
-            MetricRow {
-                name: "normalized rms tip tracking error",
-                without: normalized_tip_error(&without, radius),
-                with: normalized_tip_error(&with, radius),
-                paper: (0.447, 0.155, 65.3),
-            },
-            MetricRow {
-                name: "the same over the travel, 0–3 s",
-                without: normalized_tip_error_over(&without, radius, travel),
-                with: normalized_tip_error_over(&with, radius, travel),
-                paper: (f64::NAN, f64::NAN, f64::NAN),
-            },
-        ];
+        self.both_runs(tracking, &traj, 4.0, |without, with| {
+            vec![
+                MetricRow {
+                    name: "normalized rms tip tracking error",
+                    without: normalized_tip_error(without, radius),
+                    with: normalized_tip_error(with, radius),
+                    paper: (0.447, 0.155, 65.3),
+                },
+                MetricRow {
+                    name: "the same over the travel, 0–3 s",
+                    without: normalized_tip_error_over(without, radius, travel),
+                    with: normalized_tip_error_over(with, radius, travel),
+                    paper: (f64::NAN, f64::NAN, f64::NAN),
+                },
+            ]
+        })
+    }
+
+    /// Both runs of `trajectory` from rest at the horizontal arm, for `duration` (s),
+    /// without and with the stabilizer, and the report of the metrics `rows` measures on
+    /// them (without, with).
+    fn both_runs<T: Trajectory<2>>(
+        &self,
+        tracking: &FuzzyTracking<2, 5>,
+        trajectory: &T,
+        duration: f64,
+        rows: impl FnOnce(&[PaperSample], &[PaperSample]) -> Vec<MetricRow>,
+    ) -> Result<Report, ExperimentError> {
+        let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
+        let off = self.run_all(tracking, trajectory, x0, duration, false)?;
+        let on = self.run_all(tracking, trajectory, x0, duration, true)?;
         Ok(Report {
-            without,
-            with,
-            rows,
+            rows: rows(&off.samples, &on.samples),
+            without: off.samples,
+            with: on.samples,
             truth: rocking_runs(off.truth, on.truth),
             damping: on.damping,
         })
