@@ -18,6 +18,15 @@
 //! On a straight arm (the paper's circle, at full reach) the base pushes the tip past the
 //! reach: the solve then bends the elbow to pull it back, which only a warm start can find
 //! (at `q₂ = 0` the Jacobian has no radial direction).
+//!
+//! **Yielding the task** ([`WorldTipTracking::with_correction_budget`]). Where the base
+//! moves more than the arm can counter (the world target leaves the workspace, or passes
+//! near the shoulder), the solve follows the target around and the joints wind up by whole
+//! turns, driving the base through their reactions. The correction `Δq` is therefore scaled
+//! (every joint by one factor, so its direction is kept, and the rate correction by the
+//! same factor) to at most the correction budget: below it the tip is held exactly, above
+//! it the arm tracks the desired joint motion plus the budget's share of the correction.
+//! The scaling holds no state, so there is nothing to wind up.
 
 use super::{Command, CompositeController, ControlOutput, Controller, Measurement};
 use super::{Stabilizer, TrackingController};
@@ -28,6 +37,9 @@ use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, TipKinematics};
 use crate::reference::Reference;
 use nalgebra::{SMatrix, SVector};
+
+/// The default [`WorldTipTracking::with_correction_budget`] (rad).
+pub const DEFAULT_CORRECTION_BUDGET: f64 = 0.3;
 
 /// The DLS options of [`WorldTipTracking`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,6 +132,8 @@ pub struct WorldTipTracking<M, T, const N: usize, const P: usize> {
     /// The joint-space controller that tracks the world-frame joint reference.
     pub inner: CompositeController<M, T, N, P>,
     dls: DampedLeastSquares,
+    /// The largest joint correction `‖q_r − q_d‖∞` (rad) before the task yields.
+    correction_budget: f64,
     /// The last sample's `(q_d, q_r)`: the next solve starts from `q_r` shifted by the
     /// reference's change, so that a bent elbow the solve found is kept (from a straight
     /// arm, the Jacobian's missing direction cannot be found by Newton steps).
@@ -153,13 +167,51 @@ where
         Ok(Self {
             inner: CompositeController::new(model, tracking, stabilizer),
             dls,
+            correction_budget: DEFAULT_CORRECTION_BUDGET,
             previous: None,
         })
     }
 
+    /// The same controller with the world-frame correction bounded by `budget` (rad, `> 0`
+    /// or `+∞` for the unbounded task): `‖q_r − q_d‖∞ ≤ budget` (module docs: yielding the
+    /// task). Default [`DEFAULT_CORRECTION_BUDGET`]: a base excursion the arm counters by
+    /// less is held exactly.
+    pub fn with_correction_budget(mut self, budget: f64) -> Result<Self, ParameterError> {
+        check::positive_or_infinite("WorldTipTracking correction budget (rad)", budget)?;
+        self.correction_budget = budget;
+        Ok(self)
+    }
+
+    /// The joint reference `q_d + s Δq` for the solve's `q = q_d + Δq` and the rate of the
+    /// scaled correction, from the solve's rate correction `Δq̇`: within the budget `q` and
+    /// `Δq̇` themselves; else `s = budget / |Δq_k|` (`k` the joint of the largest
+    /// correction) and the rate `s Δq̇ + ṡ Δq`, `ṡ = −s sgn(Δq_k) Δq̇_k / |Δq_k|`, so that
+    /// the rate reference is the position reference's derivative (the bound joint's
+    /// reference rests at the budget instead of running past it).
+    fn yielded(
+        &self,
+        q_d: &SVector<f64, N>,
+        q: &SVector<f64, N>,
+        rate: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, SVector<f64, N>) {
+        let correction = q - q_d;
+        let k = correction.iamax();
+        let peak = correction[k].abs();
+        if peak <= self.correction_budget {
+            return (*q, *rate);
+        }
+        let share = self.correction_budget / peak;
+        let share_rate = -share * correction[k].signum() * rate[k] / peak;
+        (
+            q_d + correction * share,
+            rate * share + correction * share_rate,
+        )
+    }
+
     /// The joint reference that puts the tip, on the base at `xb` moving at `xbd`, where
     /// `reference` puts it on a base at rest at zero; the DLS iterations start from `start`
-    /// (`reference.q` for a cold start).
+    /// (`reference.q` for a cold start). The correction is scaled to the correction budget
+    /// (module docs).
     pub fn world_reference(
         &self,
         reference: &Reference<N>,
@@ -192,13 +244,13 @@ where
         // The correction to the desired joint rates, not a least-norm rate: where the arm is
         // redundant for the tip (a straight arm), the minimum-norm rate would move joints
         // the position reference holds, and the two references would disagree.
-        let qd = reference.qd
-            + self
-                .dls
-                .solve(&j, &(desired.velocity - base_velocity - j * reference.qd))?;
+        let rate = self
+            .dls
+            .solve(&j, &(desired.velocity - base_velocity - j * reference.qd))?;
+        let (q, rate) = self.yielded(&reference.q, &q, &rate);
         let r = Reference {
             q,
-            qd,
+            qd: reference.qd + rate,
             qdd: reference.qdd,
         };
         r.check()?;

@@ -292,14 +292,8 @@ struct Row {
     runs: usize,
 }
 
-// Open (issue 23): on main after the merges the world-frame tip tracking at Hs 0.5 on
-// Table 1 raises the base rms by 2.3% (ideal loop) and 4.1% (test bed, torque limit) over
-// the 20 seeds, where its branch measured 0.926 and 0.950: at Hs ≥ 0.2 these runs are
-// chaotic (single seeds 1.1–1.4×) and a rounding-level change (the generalized DLS solve,
-// the streamed sea) moves the pooled ratio by ±10%. The property does not hold robustly
-// yet; run with `--ignored` to see the table.
+/// The table in docs/damping.md is this test's output (`--nocapture`).
 #[test]
-#[ignore = "fails: world-frame tip tracking at Hs 0.5 (1.023, 1.041 > 1.02); issue 23 open"]
 fn every_base_damping_controller_does_no_harm_across_the_scenario_set() {
     let mut cases = Vec::new();
     for plant in ["Table 1", "platform"] {

@@ -672,6 +672,56 @@ mod world {
         assert!((w.q - r.q).norm() > 1e-3);
     }
 
+    /// The world reference at a base moving at `v` through `xb`: where the base moves more
+    /// than the correction budget counters, `‖q_r − q_d‖∞` is the budget; within it or not,
+    /// the rate reference is the position reference's time derivative (central differences
+    /// of converged solves along the base's motion).
+    #[test]
+    fn the_correction_budget_bounds_the_reference_and_keeps_its_rate_its_derivative() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let dls = DampedLeastSquares {
+            iterations: 60,
+            ..DampedLeastSquares::default()
+        };
+        let c =
+            WorldTipTracking::new(plant, Pd::from_poles(8.0, 1.0), Stabilizer::off(), dls).unwrap();
+        let budget = 0.3;
+        let bounded = c.clone().with_correction_budget(budget).unwrap();
+        let r = Reference::hold(Vector2::new(0.3, 1.2));
+        let v = SVector::<f64, 1>::new(0.7);
+        let d = 1e-5;
+        for (x, binds) in [(0.01, false), (0.09, true)] {
+            let at = |c: &WorldTipTracking<_, _, 2, 1>, x: f64| {
+                c.world_reference(&r, &SVector::<f64, 1>::from_element(x), &v, &r.q)
+                    .unwrap()
+            };
+            let full = at(&c, x);
+            let w = at(&bounded, x);
+            let peak = (w.q - r.q).amax();
+            assert_eq!(
+                binds,
+                (full.q - r.q).amax() > budget,
+                "{}",
+                (full.q - r.q).amax()
+            );
+            if binds {
+                assert!((peak - budget).abs() < 1e-12, "{peak}");
+                // The direction of the correction is kept.
+                let (a, b) = (w.q - r.q, full.q - r.q);
+                assert!((a.normalize() - b.normalize()).norm() < 1e-12);
+            } else {
+                assert_eq!(w, full);
+            }
+            let rate = (at(&bounded, x + v[0] * d).q - at(&bounded, x - v[0] * d).q) / (2.0 * d);
+            assert!(
+                (rate - w.qd).norm() < 1e-6 * w.qd.norm(),
+                "{rate} vs {}",
+                w.qd
+            );
+        }
+        assert!(c.with_correction_budget(-1.0).is_err());
+    }
+
     #[test]
     fn on_the_circle_the_world_tip_error_is_at_most_0_6_of_joint_space() {
         let plant = SeedPaper::default().closed_form().unwrap();
