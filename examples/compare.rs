@@ -6,9 +6,10 @@
 //! `-- --help` lists the options).
 //! Prints one table, writes each run's CSV into `DIR/runs/` (`runs_testbed/`) and
 //! `pareto.svg` (or `pareto_testbed.svg`): the step's base
-//! reduction against link 2's tracking error, each family swept over its tuning. Every
-//! controller tracks with the same PD (8 rad/s, critically damped) rather than the
-//! trained fuzzy controllers, so that the families differ only in how they treat the base.
+//! reduction against the tracking error on all joints, each family swept over its tuning.
+//! Every controller tracks at the same bandwidth (8 rad/s, critically damped: the joints'
+//! PD, and reaction-null-space control's tip task) rather than with the trained fuzzy
+//! controllers, so that the families differ only in how they treat the base.
 
 mod common;
 
@@ -23,7 +24,7 @@ use basedamp::experiments::metrics::{
 };
 use basedamp::experiments::output::{Panel, Series, svg, write_csv};
 use basedamp::experiments::{BaseRate, HoldExperiment, PaperExperiment, RedundantArm};
-use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State};
+use basedamp::model::{BaseOrigin, PlanarArmOnBase, SeedPaper, State, TipKinematics};
 use basedamp::reference::Trajectory;
 use basedamp::reference::{JointSweep, StepPulse};
 use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
@@ -235,10 +236,28 @@ fn torques<const N: usize>(run: &[Sample<N, 1, Acceleration<N>>]) -> (f64, f64) 
     )
 }
 
-/// Link 2's RMS error against the unshaped step over the run (a shaper's delay counts).
-fn link2_vs_step(run: &[Sample<2, 1, Acceleration<2>>], step: &StepPulse<2>) -> f64 {
-    rms(run.iter().map(|s| step.at(s.t).q[1] - s.state.q[1]))
+/// The RMS joint error (the norm over all joints) against the unshaped step over the run
+/// (a shaper's delay counts).
+fn joints_vs_step(run: &[Sample<2, 1, Acceleration<2>>], step: &StepPulse<2>) -> f64 {
+    rms(run.iter().map(|s| (step.at(s.t).q - s.state.q).norm()))
 }
+
+/// The RMS world-frame tip error against where the unshaped step puts the tip on a base at
+/// rest (m).
+fn tip_vs_step<M: TipKinematics<2, 1>>(
+    model: &M,
+    run: &[Sample<2, 1, Acceleration<2>>],
+    step: &StepPulse<2>,
+) -> f64 {
+    rms(run.iter().map(|s| {
+        let want = model.tip(&State::at_rest(step.at(s.t).q, SVector::zeros()));
+        (s.tip.xy() - want.position).norm()
+    }))
+}
+
+/// The common tracking bandwidth (rad/s): the joints' PD and the tip task of
+/// reaction-null-space control, all critically damped.
+const BANDWIDTH: f64 = 8.0;
 
 const STEP_T: f64 = 10.0;
 
@@ -288,7 +307,7 @@ fn run(cli: Cli) -> Res<()> {
     let setting = Setting { e };
     let cpu = Instant::now();
     let model = setting.e.build_model()?;
-    let pd = || Pd::from_poles(8.0, 1.0);
+    let pd = || Pd::from_poles(BANDWIDTH, 1.0);
     // The paper's law with the relative rate, as configured before the safe default
     // (issue 23): the committed comparison keeps its numbers.
     let stab = |z: f64| Stabilizer {
@@ -316,7 +335,7 @@ fn run(cli: Cli) -> Res<()> {
         ))
     };
     let zvd_traj = ShapedTrajectory::new(step, zvd, SVector::zeros());
-    let lqr_w = FullStateWeights::new(8.0, 1e8, 1e5)?;
+    let lqr_w = FullStateWeights::new(BANDWIDTH, 1e8, 1e5)?;
     type Make<'a> =
         Box<dyn Fn() -> Res<Box<dyn Controller<2, 1, Diagnostics = Acceleration<2>> + 'a>> + 'a>;
     let m = &model;
@@ -466,24 +485,24 @@ fn run(cli: Cli) -> Res<()> {
     };
     type Make3<'a> =
         Box<dyn Fn() -> Res<Box<dyn Controller<3, 1, Diagnostics = Acceleration<3>> + 'a>> + 'a>;
+    // The tip task at the common bandwidth (its default, 30 rad/s, holds the tip tighter).
+    let rns_options = || RnsOptions {
+        task_omega: BANDWIDTH,
+        ..RnsOptions::default()
+    };
     let rns_set: Vec<(&str, Make3)> = vec![
         (
             "world frame, no base damping (posture null space)",
             Box::new(move || {
                 Ok(Box::new(Erased(ReactionNullSpace::new(
                     m3,
-                    RnsOptions::default().without_base_damping(),
+                    rns_options().without_base_damping(),
                 )?)))
             }),
         ),
         (
             "reaction null space",
-            Box::new(move || {
-                Ok(Box::new(Erased(ReactionNullSpace::new(
-                    m3,
-                    RnsOptions::default(),
-                )?)))
-            }),
+            Box::new(move || Ok(Box::new(Erased(ReactionNullSpace::new(m3, rns_options())?)))),
         ),
     ];
     let mut circle3 = Vec::new();
@@ -557,7 +576,9 @@ fn run(cli: Cli) -> Res<()> {
     } else {
         "ideal loop (1 kHz, exact measurements)"
     };
-    println!("compare: {loop_name}; every controller tracks with PD 8 rad/s, ζ 1");
+    println!(
+        "compare: {loop_name}; every controller tracks at {BANDWIDTH} rad/s, ζ 1 (the joints' PD; reaction null space: its tip task)"
+    );
     println!(
         "{:<14} {:<44} {:>8} {:>10} {:>10} {:>10} {:>7} {:>9} {:>7} {:>7} {:>7}",
         "experiment",
@@ -643,12 +664,13 @@ fn run(cli: Cli) -> Res<()> {
     // ---- Pareto sweep on the step ----
     let point = |run: &[Sample<2, 1, Acceleration<2>>]| {
         (
-            link2_vs_step(run, &step),
+            joints_vs_step(run, &step),
             100.0 * (1.0 - normalized_base_rms(run, 0, peak) / none_rms),
+            tip_vs_step(m, run, &step),
         )
     };
     println!(
-        "Pareto (step): (x, y) = (link-2 rms error against the unshaped step over 10 s (rad), base reduction (%))"
+        "Pareto (step): (x, y) = (rms joint error, all joints, against the unshaped step over 10 s (rad), base reduction (%)); tip: rms world-frame tip error against the unshaped step's (m)"
     );
     // A tuning whose loop diverges is reported and left off the figure.
     let sweep_point =
@@ -657,8 +679,8 @@ fn run(cli: Cli) -> Res<()> {
          traj: &dyn Trajectory<2>| match setting.run2(c, traj, STEP_T) {
             Ok(run) => {
                 let p = point(&run);
-                println!("  {label:<36} ({:.4}, {:.1})", p.0, p.1);
-                Some(p)
+                println!("  {label:<36} ({:.4}, {:.1})  tip {:.4}", p.0, p.1, p.2);
+                Some((p.0, p.1))
             }
             Err(err) => {
                 println!("  {label}: no point ({err})");
@@ -674,7 +696,7 @@ fn run(cli: Cli) -> Res<()> {
     let mut lqr_pts = Vec::new();
     let mut dlqr_pts = Vec::new();
     for (base, rate) in lqr_weights {
-        let w = FullStateWeights::new(8.0, base, rate)?;
+        let w = FullStateWeights::new(BANDWIDTH, base, rate)?;
         let label = format!("LQR base {base:e}, rate {rate:e}");
         let mut c = Erased(FullStateLqr::new(m, w)?.with_motion_budget(f64::INFINITY)?);
         lqr_pts.extend(sweep_point(format!("{label} (CARE)"), &mut c, &step));
@@ -693,8 +715,8 @@ fn run(cli: Cli) -> Res<()> {
     }
     let none_pt = point(&step_runs[0].1);
     println!(
-        "  {:<36} ({:.4}, {:.1})",
-        "no damping", none_pt.0, none_pt.1
+        "  {:<36} ({:.4}, {:.1})  tip {:.4}",
+        "no damping", none_pt.0, none_pt.1, none_pt.2
     );
     let dominated = lqr_pts
         .iter()
@@ -713,7 +735,7 @@ fn run(cli: Cli) -> Res<()> {
         };
     // A lone point is drawn as a short tick.
     let tick = |(x, y): (f64, f64)| vec![(x - 1e-4, y), (x + 1e-4, y)];
-    // The excess over the undamped run's link-2 error (which the step itself dominates).
+    // The excess over the undamped run's joint error (which the step itself dominates).
     let excess = |pts: &[(f64, f64)]| -> Vec<(f64, f64)> {
         pts.iter().map(|(x, y)| (x - none_pt.0, *y)).collect()
     };
@@ -731,7 +753,7 @@ fn run(cli: Cli) -> Res<()> {
     ];
     let title = |what: &str| {
         format!(
-            "step, {}: base reduction against link-2 tracking cost{what}",
+            "step, {}: base reduction against the joints' tracking cost{what}",
             if testbed {
                 "test-bed preset"
             } else {
@@ -741,7 +763,9 @@ fn run(cli: Cli) -> Res<()> {
     };
     let panel = |what: &str, x_range| Panel {
         title: title(what),
-        x_label: "link-2 rms error vs the unshaped step, minus the undamped run's (rad)".into(),
+        x_label:
+            "rms joint error (all joints) vs the unshaped step, minus the undamped run's (rad)"
+                .into(),
         y_label: "base normalized-rms reduction (%)".into(),
         x_range,
         equal_aspect: false,
@@ -749,7 +773,7 @@ fn run(cli: Cli) -> Res<()> {
     };
     let panels = [
         panel("", None),
-        panel(" (feedback only)", Some((-0.001, 0.025))),
+        panel(" (feedback only)", Some((-0.002, 0.12))),
     ];
     std::fs::create_dir_all(&out).map_err(common::at(&out))?;
     let file = out.join(if testbed {
