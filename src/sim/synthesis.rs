@@ -133,7 +133,7 @@ struct Stream<const P: usize, const D: usize> {
     ring: [[SVector<f64, P>; D]; RING],
     kept: usize,
     /// The interval of the last evaluation and its polynomial's coefficients per order.
-    poly: Option<(i64, [[SVector<f64, P>; NODES]; D])>,
+    poly: Option<(i64, Coefficients<P, D>)>,
     /// Values and time derivatives on the stage grid's points `first … first + len − 1`.
     chunk_first: i64,
     chunk_len: usize,
@@ -268,12 +268,27 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
     }
 
     /// The chunk of grid points from `m` on; false when `m` lies behind the kept window.
+    /// The points of one coarse interval are evaluated in one pass from its polynomial (the
+    /// same arithmetic as [`interpolate`](Self::interpolate), point by point, without its
+    /// per-point lookup of the interval).
     fn fill(&self, s: &mut Stream<P, D>, m: i64, spacing: f64) -> bool {
-        for n in 0..CHUNK {
-            let Some(point) = self.interpolate(s, (m + n as i64) as f64 * spacing) else {
+        let scaled = |n: usize| (m + n as i64) as f64 * spacing * self.inv_step;
+        let mut n = 0;
+        while n < CHUNK {
+            let Some(j) = interval(scaled(n)) else {
                 return false;
             };
-            s.chunk[n] = point;
+            let Some(c) = self.polynomial(s, j) else {
+                return false;
+            };
+            while n < CHUNK {
+                let u = scaled(n);
+                if interval(u) != Some(j) {
+                    break;
+                }
+                s.chunk[n] = horner(&c, u - j as f64 - 0.5, self.inv_step);
+                n += 1;
+            }
         }
         s.chunk_first = m;
         s.chunk_len = CHUNK;
@@ -284,35 +299,65 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
     /// kept window, or too far from 0 for the interval's index to be exact).
     fn interpolate(&self, s: &mut Stream<P, D>, t: f64) -> Option<Point<P, D>> {
         let u = t * self.inv_step;
-        // Also false for NaN.
-        if u.abs() >= 4.0e15 || u.is_nan() {
+        let j = interval(u)?;
+        let c = self.polynomial(s, j)?;
+        Some(horner(&c, u - j as f64 - 0.5, self.inv_step))
+    }
+
+    /// The coefficients of coarse interval `j`'s polynomial, computed once per interval
+    /// (`None` when its nodes lie behind the kept window).
+    #[inline(always)]
+    fn polynomial(&self, s: &mut Stream<P, D>, j: i64) -> Option<Coefficients<P, D>> {
+        if let Some((i, c)) = &s.poly
+            && *i == j
+        {
+            return Some(*c);
+        }
+        let first = j - (NODES as i64 / 2 - 1);
+        if !s.reach(first, self.step) {
             return None;
         }
-        let j = u.floor() as i64;
-        let sigma = u - j as f64 - 0.5;
-        if !matches!(s.poly, Some((i, _)) if i == j) {
-            let first = j - (NODES as i64 / 2 - 1);
-            if !s.reach(first, self.step) {
-                return None;
-            }
-            let coefficients = s.interpolant(&self.basis, first);
-            s.poly = Some((j, coefficients));
-        }
-        let (_, c) = s.poly.as_ref()?;
-        let mut value = [SVector::zeros(); D];
-        let mut rate = [SVector::zeros(); D];
-        for d in 0..D {
-            // Horner for the polynomial and its derivative in σ.
-            let (mut p, mut dp) = (c[d][NODES - 1], SVector::zeros());
-            for cm in c[d][..NODES - 1].iter().rev() {
-                dp = dp * sigma + p;
-                p = p * sigma + cm;
-            }
-            value[d] = p;
-            rate[d] = dp * self.inv_step;
-        }
-        Some((value, rate))
+        let coefficients = s.interpolant(&self.basis, first);
+        s.poly = Some((j, coefficients));
+        Some(coefficients)
     }
+}
+
+/// The monomial coefficients of an interval's polynomial, per order.
+type Coefficients<const P: usize, const D: usize> = [[SVector<f64, P>; NODES]; D];
+
+/// The coarse interval `⌊u⌋` of the scaled time `u = t/Δ` (`None` for NaN or `|u| ≥ 4·10¹⁵`,
+/// where the index would not be exact). By conversion rather than `floor`, a library call on
+/// the baseline x86-64 target; equal to `u.floor() as i64` in that range.
+#[inline(always)]
+fn interval(u: f64) -> Option<i64> {
+    if u.is_nan() || u.abs() >= 4.0e15 {
+        return None;
+    }
+    let j = u as i64;
+    Some(if (j as f64) > u { j - 1 } else { j })
+}
+
+/// Horner for the polynomial and its derivative in σ, per order; the derivative in time is
+/// `dp/dσ · 1/Δ`.
+#[inline(always)]
+fn horner<const P: usize, const D: usize>(
+    c: &Coefficients<P, D>,
+    sigma: f64,
+    inv_step: f64,
+) -> Point<P, D> {
+    let mut value = [SVector::zeros(); D];
+    let mut rate = [SVector::zeros(); D];
+    for d in 0..D {
+        let (mut p, mut dp) = (c[d][NODES - 1], SVector::zeros());
+        for cm in c[d][..NODES - 1].iter().rev() {
+            dp = dp * sigma + p;
+            p = p * sigma + cm;
+        }
+        value[d] = p;
+        rate[d] = dp * inv_step;
+    }
+    (value, rate)
 }
 
 impl<const P: usize, const D: usize> Stream<P, D> {
