@@ -1,6 +1,9 @@
-//! A plant and a study in a TOML file, run without writing Rust: the robust comparison of
-//! the base-damping controllers across the file's scenarios and seeds, the recommendation,
-//! and the per-run CSV, summaries, box plots and heat maps.
+//! A plant and a study in a TOML file, run without writing Rust: the achievability table
+//! at the plant's posture, the gains of each base-damping family tuned over the file's
+//! scenarios (`[tune]`), the robust comparison of the file's and the tuned controllers
+//! across the scenarios and seeds, the recommendation, and the per-run CSV, summaries, box
+//! plots, heat maps, the achievability plot, the tuning's evaluations and its Pareto
+//! frontiers.
 //!
 //! `cargo run --release --example design -- examples/plants/table1.toml [--out DIR]`
 //! (`examples/plants/` has the Table 1 plant, a 3-link arm on a heave + roll platform and
@@ -10,9 +13,16 @@ mod common;
 #[path = "common/study.rs"]
 mod study_output;
 
-use basedamp::config::Design;
-use basedamp::study::StudyOptions;
+use basedamp::analysis::{JointLimits, achievability};
+use basedamp::config::{Design, Plant, Tuning};
+use basedamp::control::DEFAULT_MOTION_BUDGET;
+use basedamp::experiments::output::{Panel, svg};
+use basedamp::study::{
+    Axis, ControllerSpec, Levels, PlantFamily, ScenarioSpace, StepStudy, StudyOptions,
+};
+use basedamp::tune::{Objective, Scenarios, Tunable, frontier_csv, frontier_svg, tune};
 use clap::Parser;
+use nalgebra::SVector;
 use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -32,42 +42,172 @@ struct Cli {
     threads: usize,
 }
 
-/// The achievability table (the damping the arm can add per base mode, issue 23 item 1):
-/// built by another part of the crate; until it lands, this hook says so.
-fn achievability(_design: &Design) -> Option<String> {
-    None
+/// The tuning set: the study's axes but the controller and its gains, times the `[tune]`
+/// seeds.
+fn scenarios(space: &ScenarioSpace, tuning: &Tuning) -> Scenarios {
+    Scenarios {
+        axes: space
+            .axes()
+            .iter()
+            .filter(|a| !["controller", "zeta", "lqr_base"].contains(&a.name.as_str()))
+            .cloned()
+            .collect(),
+        seeds: tuning.seeds,
+        base_seed: tuning.base_seed,
+    }
 }
 
-/// The tuned gains per controller family (issue 23 item 4): until the tuning lands, the
-/// comparison runs the gains written in the file, and this hook says so.
-fn tuned_gains(_design: &Design) -> Option<String> {
-    None
+/// The achievability table at the plant's posture, the tuned gains per family, their
+/// Pareto frontiers (`achievability.svg`, `tuning.csv`, `pareto.svg`); then the tuned
+/// controllers join the study's, and the comparison's space (the file's, its controller
+/// axis extended by them) is returned.
+fn tune_and_extend<F: PlantFamily<N, P>, const N: usize, const P: usize>(
+    study: &mut StepStudy<F, N, P>,
+    space: &ScenarioSpace,
+    tuning: &Tuning,
+    out: &Path,
+    threads: usize,
+    written: &mut Vec<PathBuf>,
+) -> Result<ScenarioSpace, Box<dyn Error>>
+where
+    F::Plant: Sync,
+{
+    let mut put = |name: &str, text: &str| -> Result<(), Box<dyn Error>> {
+        let path = out.join(name);
+        common::write_atomically(&path, text.as_bytes()).map_err(common::at(&path))?;
+        written.push(path);
+        Ok(())
+    };
+    let set = scenarios(space, tuning);
+    let tuned = {
+        let objective = Objective::new(study, &set, tuning.budgets, threads)?;
+        println!(
+            "tuning set: {} scenarios ({} seeds per grid point from base seed {}), budgets (ratios \
+             to the undamped run): joint error {}, tip error {}, peak torque {}",
+            objective.space().runs(),
+            set.seeds,
+            set.base_seed,
+            tuning.budgets.joint_error,
+            tuning.budgets.tip_error,
+            tuning.budgets.peak_torque
+        );
+        // The base excursion to counter: the undamped runs' largest rms, as an amplitude.
+        let excursion = SVector::<f64, P>::from_fn(|i, _| {
+            std::f64::consts::SQRT_2
+                * objective
+                    .undamped()
+                    .iter()
+                    .map(|m| m[i])
+                    .fold(0.0, f64::max)
+        });
+        let limits = JointLimits {
+            torque: study.testbed.actuators.torque_limit,
+            rate: SVector::repeat(f64::INFINITY),
+            motion: SVector::repeat(DEFAULT_MOTION_BUDGET),
+        };
+        let posture = study.plant.posture();
+        let a = achievability(study.truth(), &posture, &excursion, &limits)?;
+        let x: Vec<String> = excursion.iter().map(|v| format!("{v:.3e}")).collect();
+        println!(
+            "achievability: the base excursion [{}] (√2 × the undamped runs' largest rms), the \
+             file's torque limit, the stabilizer's joint-motion budget {DEFAULT_MOTION_BUDGET} rad",
+            x.join(", ")
+        );
+        print!("{a}");
+        let budgets: Vec<f64> = (1..=40).map(|k| 0.005 * k as f64).collect();
+        put(
+            "achievability.svg",
+            &svg(&[Panel::damping_frontier(&a, &budgets)]),
+        )?;
+        let mut tuned = Vec::new();
+        for t in Tunable::for_plant(study.truth(), &posture)? {
+            if tuning.families.contains(&t.kind()) {
+                tuned.push(tune(&objective, &t, &tuning.options)?);
+            }
+        }
+        tuned
+    };
+    println!(
+        "tuned gains per family (Nelder–Mead on the log of the gains over the tuning set; ratios \
+         to the undamped run, mean over the scenarios, peak torque the worst):"
+    );
+    println!(
+        "{:<12} {:<44} {:>9} {:>10} {:>9} {:>11} {:>6} {:>9}",
+        "family", "gains", "base", "joint err", "tip err", "peak torque", "evals", "feasible"
+    );
+    for t in &tuned {
+        let b = &t.best;
+        println!(
+            "{:<12} {:<44} {:>9.4} {:>10.4} {:>9.4} {:>11.4} {:>6} {:>9}",
+            t.tunable.name(),
+            t.tunable.describe(&b.gains),
+            b.base_ratio,
+            b.joint_ratio,
+            b.tip_ratio,
+            b.torque_ratio,
+            t.evaluations.len(),
+            if b.feasible(&tuning.budgets) {
+                "yes"
+            } else {
+                "no"
+            }
+        );
+    }
+    put("tuning.csv", &frontier_csv(&tuned))?;
+    put("pareto.svg", &frontier_svg(&tuned))?;
+    // The comparison: the file's controllers and the tuned ones, on the file's scenarios.
+    let mut names: Vec<String> = match space.axis("controller").map(|i| &space.axes()[i].levels) {
+        Some(Levels::Labels(l)) => l.clone(),
+        _ => study.controllers.iter().map(|c| c.name.clone()).collect(),
+    };
+    for t in &tuned {
+        let name = format!("{}_tuned", t.tunable.name());
+        study.controllers.push(ControllerSpec {
+            name: name.clone(),
+            family: t.family(),
+        });
+        names.push(name);
+    }
+    let labels: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut axes = vec![Axis::labels("controller", &labels)?];
+    axes.extend(
+        space
+            .axes()
+            .iter()
+            .filter(|a| a.name != "controller")
+            .cloned(),
+    );
+    Ok(ScenarioSpace::new(axes, space.seeds(), space.base_seed())?)
 }
 
 fn run(file: &Path, out: &Path, threads: usize) -> Result<(), Box<dyn Error>> {
-    let design = Design::load(file)?;
+    let mut design = Design::load(file)?;
     println!("{}: {}", file.display(), design.describe());
     println!("scenarios: {}", study_output::describe(&design.space));
-    match achievability(&design) {
-        Some(table) => println!("{table}"),
-        None => println!(
-            "achievability: not available yet (the achievability analysis, issue 23 item 1, \
-             will print its table here)"
-        ),
-    }
-    match tuned_gains(&design) {
-        Some(table) => println!("{table}"),
-        None => println!(
-            "tuned gains: not available yet (issue 23 item 4); the controllers run with the \
-             gains in the file"
-        ),
-    }
+    let mut tuning_files = Vec::new();
+    let (space, tuning) = (&design.space, &design.tuning);
+    let files = &mut tuning_files;
+    let space = match &mut design.plant {
+        Plant::TwoLinksOneDof(s) => {
+            tune_and_extend(s.as_mut(), space, tuning, out, threads, files)?
+        }
+        Plant::ThreeLinksTwoDof(s) => {
+            tune_and_extend(s.as_mut(), space, tuning, out, threads, files)?
+        }
+        Plant::SixJointsSixDof(s) => {
+            tune_and_extend(s.as_mut(), space, tuning, out, threads, files)?
+        }
+    };
+    println!(
+        "robust comparison with the tuned gains: {}",
+        study_output::describe(&space)
+    );
     let options = StudyOptions {
         threads,
         ..StudyOptions::default()
     };
     let started = std::time::Instant::now();
-    let results = study_output::run_with_progress(&design.space, design.experiment(), &options)?;
+    let results = study_output::run_with_progress(&space, design.experiment(), &options)?;
     println!(
         "{} runs ({} diverged), took {:.1} s",
         results.len(),
@@ -98,7 +238,11 @@ fn run(file: &Path, out: &Path, threads: usize) -> Result<(), Box<dyn Error>> {
              in some scenario, or has no values"
         ),
     }
-    println!("wrote {} files to {}/", written.files.len(), out.display());
+    println!(
+        "wrote {} files to {}/",
+        written.files.len() + tuning_files.len(),
+        out.display()
+    );
     Ok(())
 }
 

@@ -116,7 +116,8 @@
 //! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation (sea states streamed), deck motion (RAOs, MRU), actuators, sensors, the loop |
 //! | 11 | [`experiments`] | the paper's experiments, the redundant-arm hold, metrics, CSV and SVG output |
 //! | 12 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
-//! | 13 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line |
+//! | 13 | `tune` | robust tuning (feature `tune`): each family's gains by Nelder–Mead over a study's scenarios, within budgets; Pareto frontiers |
+//! | 14 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line, the tuning's settings |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller
 //! carries its own model and sees measurements; the loop owns the truth plant.
@@ -174,6 +175,8 @@ pub mod reference;
 pub mod sim;
 #[cfg(feature = "study")]
 pub mod study;
+#[cfg(feature = "tune")]
+pub mod tune;
 
 // The README's quick start is a doc-test too.
 #[cfg(doctest)]

@@ -14,10 +14,10 @@ use std::path::Path;
 use toml::Spanned;
 
 /// Where a span starts, as a line.
-struct Lines<'a>(&'a str);
+pub(super) struct Lines<'a>(pub(super) &'a str);
 
 impl Lines<'_> {
-    fn of<T>(&self, s: &Spanned<T>) -> usize {
+    pub(super) fn of<T>(&self, s: &Spanned<T>) -> usize {
         self.at(s.span().start)
     }
 
@@ -25,7 +25,12 @@ impl Lines<'_> {
         self.0[..offset.min(self.0.len())].matches('\n').count() + 1
     }
 
-    fn invalid<T>(&self, key: &str, s: &Spanned<T>, reason: impl Into<String>) -> ConfigError {
+    pub(super) fn invalid<T>(
+        &self,
+        key: &str,
+        s: &Spanned<T>,
+        reason: impl Into<String>,
+    ) -> ConfigError {
         ConfigError::Invalid {
             key: key.into(),
             line: self.of(s),
@@ -41,7 +46,7 @@ impl Lines<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
+    pub(super) fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
         let x = *v.get_ref();
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -88,7 +93,12 @@ impl Lines<'_> {
         Ok(x)
     }
 
-    fn whole(&self, key: &str, v: &Spanned<i64>, min: i64) -> Result<usize, ConfigError> {
+    pub(super) fn whole(
+        &self,
+        key: &str,
+        v: &Spanned<i64>,
+        min: i64,
+    ) -> Result<usize, ConfigError> {
         let x = *v.get_ref();
         if x >= min {
             Ok(x as usize)
@@ -138,7 +148,12 @@ pub(super) fn design(text: &str, dir: &Path) -> Result<Design, ConfigError> {
             });
         }
     };
-    let d = Design { plant, space };
+    let tuning = super::tuning::settings(file.tune.as_ref(), &l)?;
+    let d = Design {
+        plant,
+        space,
+        tuning,
+    };
     d.experiment()
         .check_space(&d.space)
         .map_err(|e| axis_error(&file, &l, e))?;

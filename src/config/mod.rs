@@ -1,7 +1,8 @@
 //! A plant and a study over it in a TOML file (feature `config`): planar links or a URDF
 //! arm, the base (its DOF, mass, stiffness or frequencies, damping or damping ratios,
 //! mount), the actuators, the sensors, the sea state, the loop, the step experiment, the
-//! controllers and the study's axes and seeds. [`Design::parse`] reads it into a
+//! controllers, the study's axes and seeds, and the tuning's settings (`[tune]`,
+//! [`Tuning`]). [`Design::parse`] reads it into a
 //! [`StepStudy`] at compile-time sizes: the file's links and base DOF dispatch to one of
 //! the [`SUPPORTED`] combinations (another is a [`ConfigError::Unsupported`] naming it).
 //!
@@ -11,6 +12,9 @@
 
 mod build;
 mod schema;
+mod tuning;
+
+pub use tuning::Tuning;
 
 use crate::study::{Experiment, ScenarioSpace, StepStudy, StudyError};
 use crate::study::{PlanarPlant, SpatialPlant};
@@ -132,6 +136,8 @@ pub struct Design {
     pub plant: Plant,
     /// The scenario space.
     pub space: ScenarioSpace,
+    /// The file's `[tune]` settings (the defaults where it has none).
+    pub tuning: Tuning,
 }
 
 impl Design {

@@ -28,6 +28,8 @@ pub struct File {
     pub experiment: StepExperiment,
     pub controllers: Spanned<Vec<Controller>>,
     pub study: Study,
+    /// The tuning's settings (`design`'s tuned gains per family).
+    pub tune: Option<Tune>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -179,4 +181,19 @@ pub struct AxisEntry {
 pub enum Values {
     Numbers(Vec<f64>),
     Labels(Vec<String>),
+}
+
+/// `[tune]`: which families to tune, over which seeds, within which budgets.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tune {
+    /// "stabilizer", "addon", "lqr".
+    pub families: Option<Spanned<Vec<String>>>,
+    pub seeds: Option<Spanned<i64>>,
+    pub base_seed: Option<Spanned<i64>>,
+    pub joint_error_budget: Option<Num>,
+    pub tip_error_budget: Option<Num>,
+    pub peak_torque_budget: Option<Num>,
+    pub start_points: Option<Spanned<i64>>,
+    pub max_iterations: Option<Spanned<i64>>,
 }

@@ -168,6 +168,11 @@ impl ScenarioSpace {
         self.seeds
     }
 
+    /// The base seed the runs' seeds are drawn from.
+    pub fn base_seed(&self) -> u64 {
+        self.base_seed
+    }
+
     /// The grid points.
     pub fn points(&self) -> usize {
         self.points

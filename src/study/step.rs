@@ -187,6 +187,15 @@ pub enum ControllerFamily {
         /// The rate relative to the slow manifold.
         relative_rate: bool,
     },
+    /// The composite controller with the stabilizer placing every base mode at frequency
+    /// `omega` with damping ratio `zeta` ([`Stabilizer::try_pole_placement`], the safe
+    /// variant: the rate relative to the slow manifold, the joint-motion budget).
+    PolePlacement {
+        /// Closed-loop base frequency (rad/s).
+        omega: f64,
+        /// Closed-loop damping ratio of the base modes.
+        zeta: f64,
+    },
     /// The stabilizer added on to the tracking command ([`AddOnController`]).
     AddOn {
         /// Requested damping ratio of the base modes.
@@ -602,6 +611,22 @@ where
     }
 
     fn run(&self, s: &Scenario<'_>) -> Result<Outcome, StudyError> {
+        self.run_family(&self.controller_of(s)?.family, s)
+    }
+}
+
+impl<F: PlantFamily<N, P>, const N: usize, const P: usize> StepStudy<F, N, P>
+where
+    F::Plant: Sync,
+{
+    /// Run `scenario` with the controller `family` in place of the one its `controller`
+    /// axis names (the gains a tuner tries on the study's scenarios); the space's `zeta`
+    /// and `lqr_base` axes still override the family's gains.
+    pub fn run_family(
+        &self,
+        family: &ControllerFamily,
+        s: &Scenario<'_>,
+    ) -> Result<Outcome, StudyError> {
         let mut testbed = self.loop_of(s);
         if let Some((spectrum, force)) = self.sea_of(s) {
             let components = self.sea.as_ref().map_or(0, |sea| sea.components);
@@ -626,7 +651,7 @@ where
                 Stabilizer::paper_damping(zeta)
             })
         };
-        match self.controller_of(s)?.family {
+        match *family {
             ControllerFamily::Undamped => self.simulate(
                 &mut Erased(CompositeController::new(model, pd, Stabilizer::off())),
                 model,
@@ -640,6 +665,15 @@ where
                     model,
                     pd,
                     stabilizer(zeta, relative_rate)?,
+                )),
+                model,
+                &testbed,
+            ),
+            ControllerFamily::PolePlacement { omega, zeta } => self.simulate(
+                &mut Erased(CompositeController::new(
+                    model,
+                    pd,
+                    Stabilizer::try_pole_placement(omega, s.number("zeta").unwrap_or(zeta))?,
                 )),
                 model,
                 &testbed,

@@ -32,3 +32,5 @@ mod robustness;
 mod sim;
 #[cfg(feature = "study")]
 mod study;
+#[cfg(feature = "tune")]
+mod tune;
