@@ -1,23 +1,24 @@
 //! From the file's schema to a checked study: every value checked with its key and line.
 
 use super::schema::{self, File, Num};
-use super::{ConfigError, Design, Plant, SUPPORTED};
+use super::{ConfigError, Design, Plant, SUPPORTED, Tuning};
 use crate::model::spatial::{RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase};
 use crate::model::{BaseJoint, BaseManipulator, Link, PlanarArmOnBase, PlanarBase};
 use crate::study::{
     Axis, BaseRateSource, ControllerFamily, ControllerSpec, Levels, PlanarPlant, PlantFamily,
     ScenarioSpace, SeaState, SpatialPlant, StepStudy, StudyError,
 };
+use crate::tune::TunableKind;
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, Vector2, Vector3};
 use std::f64::consts::TAU;
 use std::path::Path;
 use toml::Spanned;
 
 /// Where a span starts, as a line.
-pub(super) struct Lines<'a>(pub(super) &'a str);
+struct Lines<'a>(&'a str);
 
 impl Lines<'_> {
-    pub(super) fn of<T>(&self, s: &Spanned<T>) -> usize {
+    fn of<T>(&self, s: &Spanned<T>) -> usize {
         self.at(s.span().start)
     }
 
@@ -25,12 +26,7 @@ impl Lines<'_> {
         self.0[..offset.min(self.0.len())].matches('\n').count() + 1
     }
 
-    pub(super) fn invalid<T>(
-        &self,
-        key: &str,
-        s: &Spanned<T>,
-        reason: impl Into<String>,
-    ) -> ConfigError {
+    fn invalid<T>(&self, key: &str, s: &Spanned<T>, reason: impl Into<String>) -> ConfigError {
         ConfigError::Invalid {
             key: key.into(),
             line: self.of(s),
@@ -46,7 +42,7 @@ impl Lines<'_> {
         }
     }
 
-    pub(super) fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
+    fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
         let x = *v.get_ref();
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -93,12 +89,7 @@ impl Lines<'_> {
         Ok(x)
     }
 
-    pub(super) fn whole(
-        &self,
-        key: &str,
-        v: &Spanned<i64>,
-        min: i64,
-    ) -> Result<usize, ConfigError> {
+    fn whole(&self, key: &str, v: &Spanned<i64>, min: i64) -> Result<usize, ConfigError> {
         let x = *v.get_ref();
         if x >= min {
             Ok(x as usize)
@@ -148,7 +139,7 @@ pub(super) fn design(text: &str, dir: &Path) -> Result<Design, ConfigError> {
             });
         }
     };
-    let tuning = super::tuning::settings(file.tune.as_ref(), &l)?;
+    let tuning = tuning(file.tune.as_ref(), &l)?;
     let d = Design {
         plant,
         space,
@@ -627,4 +618,59 @@ fn controllers(file: &File, l: &Lines<'_>) -> Result<Vec<ControllerSpec>, Config
 #[allow(dead_code)]
 fn is_labels(a: &Axis) -> bool {
     matches!(a.levels, Levels::Labels(_))
+}
+
+/// `[tune]` checked, each value with its key and line.
+fn tuning(tune: Option<&schema::Tune>, l: &Lines<'_>) -> Result<Tuning, ConfigError> {
+    let mut out = Tuning::default();
+    let Some(t) = tune else {
+        return Ok(out);
+    };
+    if let Some(f) = &t.families {
+        let mut families = Vec::new();
+        for name in f.get_ref() {
+            let kind = match name.as_str() {
+                "stabilizer" => TunableKind::Stabilizer,
+                "addon" => TunableKind::AddOn,
+                "lqr" => TunableKind::Lqr,
+                other => {
+                    return Err(l.invalid(
+                        "tune.families",
+                        f,
+                        format!("'{other}' is not one of stabilizer, addon, lqr"),
+                    ));
+                }
+            };
+            if families.contains(&kind) {
+                return Err(l.invalid("tune.families", f, format!("'{name}' is repeated")));
+            }
+            families.push(kind);
+        }
+        if families.is_empty() {
+            return Err(l.invalid("tune.families", f, "at least one family"));
+        }
+        out.families = families;
+    }
+    if let Some(v) = &t.seeds {
+        out.seeds = l.whole("tune.seeds", v, 1)?;
+    }
+    if let Some(v) = &t.base_seed {
+        out.base_seed = l.whole("tune.base_seed", v, 0)? as u64;
+    }
+    if let Some(v) = &t.joint_error_budget {
+        out.budgets.joint_error = l.positive("tune.joint_error_budget", v)?;
+    }
+    if let Some(v) = &t.tip_error_budget {
+        out.budgets.tip_error = l.positive("tune.tip_error_budget", v)?;
+    }
+    if let Some(v) = &t.peak_torque_budget {
+        out.budgets.peak_torque = l.positive("tune.peak_torque_budget", v)?;
+    }
+    if let Some(v) = &t.start_points {
+        out.options.start_points = l.whole("tune.start_points", v, 2)?;
+    }
+    if let Some(v) = &t.max_iterations {
+        out.options.max_iterations = l.whole("tune.max_iterations", v, 0)? as u64;
+    }
+    Ok(out)
 }

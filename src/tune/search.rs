@@ -68,6 +68,23 @@ impl Tuned {
     pub fn family(&self) -> ControllerFamily {
         self.tunable.family(&self.best.gains)
     }
+
+    /// The gains whose tuned value is at an end of its range (within 0.1% of the range's
+    /// logarithmic width): there the range, not the objective, stopped the search (widen
+    /// it, or read it as the family's limit).
+    pub fn at_bounds(&self) -> Vec<&'static str> {
+        self.tunable
+            .gains()
+            .iter()
+            .zip(&self.best.gains)
+            .filter(|(g, v)| {
+                let (a, b) = g.log_range();
+                let x = v.ln();
+                (x - a).min(b - x) <= 1e-3 * (b - a)
+            })
+            .map(|(g, _)| g.name)
+            .collect()
+    }
 }
 
 /// `k` log-spaced points over `[low, high]` (the ends included; the centre for `k = 1`).
@@ -171,12 +188,12 @@ where
         match self.objective.evaluate(self.tunable.family(&gains), &gains) {
             Ok(e) => {
                 let cost = e.cost + outside;
-                lock(&self.log).push(e);
+                lock(self.log).push(e);
                 Ok(cost)
             }
             Err(e) => {
                 let text = e.to_string();
-                *lock(&self.failure) = Some(e);
+                *lock(self.failure) = Some(e);
                 Err(argmin::core::Error::msg(text))
             }
         }

@@ -287,3 +287,69 @@ fn the_csvs_hold_what_the_controller_saw_and_every_truth_dof() {
     assert!(header(&none).contains("xd_b_c1"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `design PLANT.toml` prints the achievability table, the tuned gains per family, the
+/// comparison with the tuned controllers and the recommendation, each with numbers, and
+/// writes the tuning's CSV and plots (Table 1's file, cut to 0.6 s runs and a short search).
+#[test]
+fn design_prints_achievability_tuned_gains_and_the_comparison_with_numbers() {
+    let plants = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/plants");
+    let text = std::fs::read_to_string(format!("{plants}/table1.toml")).unwrap();
+    let mut cut = String::new();
+    for line in text.lines() {
+        let line = match line.split_whitespace().next() {
+            Some("duration") => "duration = 0.6",
+            Some("settle") => "settle = 0.2",
+            Some("seeds") => "seeds = 1",
+            Some("start_points") => "start_points = 2",
+            Some("max_iterations") => "max_iterations = 3",
+            Some("families") => "families = [\"stabilizer\", \"lqr\"]",
+            _ => line,
+        };
+        cut.push_str(line);
+        cut.push('\n');
+    }
+    let dir = std::env::temp_dir().join(format!("basedamp-design-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("table1.toml");
+    std::fs::write(&file, cut).unwrap();
+    let out = dir.join("out");
+    let args = [file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let Some((code, stdout, stderr)) = run("design", &args) else {
+        return;
+    };
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let after = |header: &str| -> Vec<&str> {
+        let at = stdout
+            .find(header)
+            .unwrap_or_else(|| panic!("no '{header}': {stdout}"));
+        stdout[at..].lines().skip(1).collect()
+    };
+    let numbers = |line: &str| {
+        line.split([' ', ',', '='])
+            .filter(|w| w.parse::<f64>().is_ok_and(f64::is_finite))
+            .count()
+    };
+    // The achievability table: one base mode, with its frequency, damping, authority.
+    let mode = after("achievable base damping at q = [0.40, 0.60] rad")[1];
+    assert!(mode.starts_with("1 ") && numbers(mode) >= 6, "{mode}");
+    // The tuned gains: both families, with their gains and ratios.
+    let rows = after("tuned gains per family");
+    for family in ["stabilizer ", "lqr "] {
+        let row = rows.iter().find(|l| l.starts_with(family)).unwrap();
+        assert!(numbers(row) >= 7, "{row}");
+    }
+    // The comparison holds the tuned controllers, and a recommendation follows.
+    let table = after("robust comparison across the scenarios");
+    for name in ["stabilizer_tuned", "lqr_tuned"] {
+        let row = table.iter().find(|l| l.starts_with(name)).unwrap();
+        assert!(numbers(row) >= 5, "{row}");
+    }
+    assert!(stdout.contains("recommendation: "), "{stdout}");
+    for f in ["achievability.svg", "tuning.csv", "pareto.svg", "runs.csv"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 0, "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("tuning.csv")).unwrap();
+    assert!(csv.starts_with("family,gains,cost,base_ratio"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

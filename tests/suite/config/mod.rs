@@ -200,3 +200,91 @@ fn unsupported_sizes_and_unknown_axes_are_refused_naming_them() {
         "{e:?}"
     );
 }
+
+#[test]
+fn the_tune_section_is_read_and_its_keys_are_checked_with_their_lines() {
+    use basedamp::tune::TunableKind;
+    let base = tiny("table1.toml");
+    let d = Design::parse(&base, Path::new(PLANTS)).unwrap();
+    let t = &d.tuning;
+    assert_eq!(
+        t.families,
+        [
+            TunableKind::Stabilizer,
+            TunableKind::AddOn,
+            TunableKind::Lqr
+        ]
+    );
+    // `tiny` sets every `seeds =` to 1, the study's and the tuning's.
+    assert_eq!((t.seeds, t.base_seed), (1, 1001));
+    assert_eq!(
+        (
+            t.budgets.joint_error,
+            t.budgets.tip_error,
+            t.budgets.peak_torque
+        ),
+        (1.5, 1.5, 2.0)
+    );
+    assert_eq!((t.options.start_points, t.options.max_iterations), (3, 40));
+    // Without the section, the defaults.
+    let start = base.find("[tune]").unwrap();
+    let without = Design::parse(&base[..start], Path::new(PLANTS)).unwrap();
+    assert_eq!(without.tuning, basedamp::config::Tuning::default());
+    let text = base.replace("max_iterations = 40", "max_iterations = 40\nmax_iter = 3");
+    assert!(
+        matches!(refusal(&text), ConfigError::Syntax { line, message }
+            if line == line_of(&text, "max_iter =") && message.contains("max_iter")),
+    );
+    for (from, to, key) in [
+        (
+            "joint_error_budget = 1.5",
+            "joint_error_budget = 0.0",
+            "tune.joint_error_budget",
+        ),
+        (
+            "peak_torque_budget = 2.0",
+            "peak_torque_budget = -2.0",
+            "tune.peak_torque_budget",
+        ),
+        (
+            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            "families = [\"stabilizer\", \"pid\"]",
+            "tune.families",
+        ),
+        (
+            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            "families = [\"lqr\", \"lqr\"]",
+            "tune.families",
+        ),
+        (
+            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            "families = []",
+            "tune.families",
+        ),
+        ("start_points = 3", "start_points = 1", "tune.start_points"),
+        ("base_seed = 1001", "base_seed = -1", "tune.base_seed"),
+    ] {
+        let text = base.replace(from, to);
+        match refusal(&text) {
+            ConfigError::Invalid { key: k, line, .. } => {
+                assert_eq!((k.as_str(), line), (key, line_of(&text, to)), "{to}");
+            }
+            e => panic!("{to}: {e:?}"),
+        }
+    }
+    // Zero tuning seeds: the tuning set would have no scenarios.
+    let text = format!(
+        "{}{}",
+        &base[..start],
+        base[start..].replacen("seeds = 1", "seeds = 0", 1)
+    );
+    match refusal(&text) {
+        ConfigError::Invalid { key, line, .. } => {
+            assert_eq!(
+                (key.as_str(), line),
+                ("tune.seeds", line_of(&text, "seeds = 0"))
+            );
+        }
+        e => panic!("{e:?}"),
+    }
+}

@@ -84,6 +84,14 @@ fn tuned_stabilizer_and_lqr_match_a_200_point_grid_and_hold_on_100_new_seeds() {
             let same = tuned.evaluations.iter().find(|e| e.gains == corner.gains);
             assert_eq!(same, Some(corner), "{}", t.name());
         }
+        // A gain is reported at a bound exactly when it lies within 0.1% (of the log
+        // range) of one.
+        for (g, v) in t.gains().iter().zip(&best.gains) {
+            let near = [g.low, g.high]
+                .iter()
+                .any(|b| (v / b).ln().abs() <= 1e-3 * (g.high / g.low).ln());
+            assert_eq!(tuned.at_bounds().contains(&g.name), near, "{}", g.name);
+        }
         let again = objective.evaluate(tuned.family(), &best.gains).unwrap();
         assert_eq!(&again, best);
         // Match or beat the grid's best point, within 1%, and keep the budgets: the
