@@ -152,6 +152,14 @@ where
                 "no"
             }
         );
+        let bounds = t.at_bounds();
+        if !bounds.is_empty() {
+            println!(
+                "  {}: {} at an end of its range (the range stopped the search there)",
+                t.tunable.name(),
+                bounds.join(", ")
+            );
+        }
     }
     put("tuning.csv", &frontier_csv(&tuned))?;
     put("pareto.svg", &frontier_svg(&tuned))?;
@@ -161,6 +169,14 @@ where
         _ => study.controllers.iter().map(|c| c.name.clone()).collect(),
     };
     for t in &tuned {
+        // A family that cannot keep the budgets is not offered (nor recommended).
+        if !t.best.feasible(&tuning.budgets) {
+            println!(
+                "{}: no gains in its ranges keep the budgets; left out of the comparison",
+                t.tunable.name()
+            );
+            continue;
+        }
         let name = format!("{}_tuned", t.tunable.name());
         study.controllers.push(ControllerSpec {
             name: name.clone(),
