@@ -10,8 +10,9 @@ use std::collections::BTreeSet;
 
 /// The run: 3 s on Table 1's test bed. The base's period is 0.42 s (15 rad/s with the arm
 /// on it) and the sea's peak period 1 s, so a run holds seven base periods and three of the
-/// sea's after the first step; metrics from 0.5 s (the step's transient, damped in about
-/// 1/(ζω) = 0.2 s at ζ = 0.3, is in them by design: tracking it is part of the cost).
+/// sea's; metrics from 0.5 s, past the first step's transient (the base's own decay
+/// 1/(ζ₀ω) = 3.3 s is what damping shortens, so the undamped run is still ringing), with the
+/// pulse's switch at 2 s inside them: tracking it is part of the cost.
 const DURATION: f64 = 3.0;
 
 /// The plant step: 0.5 ms, ωh = 0.008 on the base mode; against 0.1 ms the undamped and
