@@ -33,3 +33,5 @@ mod robustness;
 mod sim;
 #[cfg(feature = "study")]
 mod study;
+#[cfg(feature = "tune")]
+mod tune;
