@@ -13,9 +13,8 @@
 //! 2. **Rate reference**: `q̇_r = Jᵀ(JJᵀ + λ²I)⁻¹ (ẋ_task − J_b x̂̇_b)`, the task rate
 //!    less what the deck's motion gives the tool, clamped to the joints' speed limits.
 //! 3. **Acceleration reference**: differentiating `J q̇_r + J_b ẋ_b = ẋ_task` gives
-//!    `J q̈_r = −J_b ẍ_b − (J̇ q̇_r + J̇_b ẋ_b)`; the velocity-product term is the tool
-//!    twist's rate along the current motion with the rates held, by a forward difference
-//!    over `δ = 10⁻⁴ s`.
+//!    `J q̈_r = −J_b ẍ_b − (J̇ q̇_r + J̇_b ẋ_b)`, the velocity-product term from the
+//!    model ([`TipFrameKinematics::tip_bias`]: exact for spatial arms).
 //! 4. **Computed torque** on the joint references with the crate's dynamics at the
 //!    measured joints and the deck estimate:
 //!    `τ = M_r (q̈_r + K_p (q_r − q) + K_d (q̇_r − q̇)) + (C_r + C_b/r) + M_rb x̂̈_b`,
@@ -25,11 +24,12 @@
 //! for: choose [`ToolTask::Position`].
 
 use super::predict::{DeckPredictor, PredictionError, PredictorOptions};
-use super::{Command, ControlError, Controller, DampedLeastSquares, Diagnostics, Measurement, Pd};
-use crate::error::ParameterError;
-use crate::model::{
-    BaseManipulator, JointLimits, State, SupportState, TipFrame, TipFrameKinematics, twist,
+use super::{
+    Command, ControlError, Controller, DampedInverse, DampedLeastSquares, Diagnostics, Measurement,
+    Pd,
 };
+use crate::error::ParameterError;
+use crate::model::{BaseManipulator, JointLimits, State, SupportState, TipFrameKinematics};
 use crate::reference::Reference;
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 
@@ -155,9 +155,6 @@ pub struct MotionCompensation<M, const N: usize, const P: usize> {
     head: usize,
 }
 
-/// The velocity-product term's difference step (s).
-const DELTA: f64 = 1e-4;
-
 impl<M, const N: usize, const P: usize> MotionCompensation<M, N, P>
 where
     M: BaseManipulator<N, P> + TipFrameKinematics<N, P>,
@@ -205,31 +202,31 @@ where
         self.predictor.as_ref().map(DeckPredictor::error)
     }
 
-    /// The task error `e` of the tool frame `tip` against the target: position, then the
+    /// The task error `e` of the tool pose `pose` against the target: position, then the
     /// rotation vector taking the tool's orientation to the target's.
-    fn task_error(&self, tip: &TipFrame) -> SVector<f64, 6> {
-        let p = self.target.translation.vector - tip.pose.translation.vector;
-        let r: Vector3<f64> = (self.target.rotation * tip.pose.rotation.inverse()).scaled_axis();
+    fn task_error(&self, pose: &Isometry3<f64>) -> SVector<f64, 6> {
+        let p = self.target.translation.vector - pose.translation.vector;
+        let r: Vector3<f64> = (self.target.rotation * pose.rotation.inverse()).scaled_axis();
         SVector::<f64, 6>::new(p.x, p.y, p.z, r.x, r.y, r.z)
     }
 
-    /// The DLS step on the task's rows of the 6-row `j` and `v`.
-    fn dls(
-        &self,
-        j: &SMatrix<f64, 6, N>,
-        v: &SVector<f64, 6>,
-    ) -> Result<SVector<f64, N>, ControlError> {
-        match self.options.task {
-            ToolTask::Pose => self.options.dls.solve(j, v),
-            ToolTask::Position => self.options.dls.solve(
-                &j.fixed_rows::<3>(0).into_owned(),
-                &v.fixed_rows::<3>(0).into_owned(),
-            ),
-        }
+    /// The DLS inverse of the task's rows of the 6-row Jacobian `j`.
+    fn inverse(&self, j: &SMatrix<f64, 6, N>) -> Result<TaskInverse<N>, ControlError> {
+        let dls = &self.options.dls;
+        Ok(match self.options.task {
+            ToolTask::Pose => TaskInverse::Pose(dls.factor(j)?),
+            ToolTask::Position => {
+                TaskInverse::Position(dls.factor(&j.fixed_rows::<3>(0).into_owned())?)
+            }
+        })
     }
 
     /// The joint references `(q_r, q̇_r, q̈_r)` that hold the tool at the target on the
     /// deck state `deck`, the solve starting from `start`; and whether a limit clipped them.
+    /// One pass of the chain per DLS iteration ([`TipFrameKinematics::tip_jacobians`]),
+    /// one for the rates' Jacobians, one for the velocity product
+    /// ([`TipFrameKinematics::tip_bias`]); the rate and the acceleration share one damped
+    /// inverse.
     pub fn joint_references(
         &self,
         deck: &SupportState<P>,
@@ -239,37 +236,44 @@ where
         let limits = &self.options.limits;
         let mut q = *start;
         for _ in 0..self.options.dls.iterations {
-            let tip = self.model.tip_frame(&State::at_rest(q, *xb));
-            let j = self.model.geometric_jacobian(&q, xb);
-            q += self.dls(&j, &self.task_error(&tip))?;
+            let k = self.model.tip_jacobians(&q, xb);
+            q += self.inverse(&k.arm)?.solve(&self.task_error(&k.pose));
         }
         let clamped_q = SVector::from_fn(|i, _| limits[i].clamp_position(q[i]));
         let mut limited = clamped_q != q;
         let q = clamped_q;
-        let j = self.model.geometric_jacobian(&q, xb);
-        let qd = self.dls(&j, &-self.model.base_twist(&q, xb, xbd))?;
+        let k = self.model.tip_jacobians(&q, xb);
+        let inverse = self.inverse(&k.arm)?;
+        let qd = inverse.solve(&-(k.base * xbd));
         let clamped_qd = SVector::from_fn(|i, _| limits[i].clamp_velocity(qd[i]));
         limited |= clamped_qd != qd;
         let qd = clamped_qd;
-        // J̇ q̇ + J̇_b ẋ_b: the twist's rate along the motion, the rates held.
-        let now = State {
+        let bias = self.model.tip_bias(&State {
             q,
             xb: *xb,
             qd,
             xbd: *xbd,
-        };
-        let ahead = State {
-            q: q + qd * DELTA,
-            xb: xb + xbd * DELTA,
-            ..now
-        };
-        let bias =
-            (twist(&self.model.tip_frame(&ahead)) - twist(&self.model.tip_frame(&now))) / DELTA;
-        let deck_acc = self.model.base_twist(&q, xb, &deck.acceleration);
-        let qdd = self.dls(&j, &-(deck_acc + bias))?;
+        });
+        let qdd = inverse.solve(&-(k.base * deck.acceleration + bias));
         let r = Reference { q, qd, qdd };
         r.check()?;
         Ok((r, limited))
+    }
+}
+
+/// The damped inverse of a task's rows.
+enum TaskInverse<const N: usize> {
+    Position(DampedInverse<3, N>),
+    Pose(DampedInverse<6, N>),
+}
+
+impl<const N: usize> TaskInverse<N> {
+    /// The joint motion for the task-space motion `v` (its task rows).
+    fn solve(&self, v: &SVector<f64, 6>) -> SVector<f64, N> {
+        match self {
+            Self::Position(f) => f.solve(&v.fixed_rows::<3>(0).into_owned()),
+            Self::Pose(f) => f.solve(v),
+        }
     }
 }
 

@@ -30,7 +30,7 @@ pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, Rns
 pub use stabilizer::{
     DEFAULT_AUTHORITY_FLOOR, DEFAULT_MOTION_BUDGET, FastCommand, FastGain, LqrWeights, Stabilizer,
 };
-pub use world::{DampedLeastSquares, WorldTipTracking, tip_jacobian};
+pub use world::{DampedInverse, DampedLeastSquares, WorldTipTracking, tip_jacobian};
 
 use crate::model::State;
 use crate::reference::Reference;

@@ -23,7 +23,7 @@ use super::{Command, CompositeController, ControlOutput, Controller, Measurement
 use super::{Stabilizer, TrackingController};
 use crate::control::ControlError;
 use crate::error::{ParameterError, check};
-use crate::linalg::{ldlt, symmetric_eigenvalues};
+use crate::linalg::{Ldlt, ldlt, symmetric_eigenvalues};
 use crate::model::DynamicsError;
 use crate::model::{BaseManipulator, State, TipKinematics};
 use crate::reference::Reference;
@@ -68,6 +68,12 @@ impl DampedLeastSquares {
     /// `λ²` for a Jacobian whose `JJᵀ` is `jjt` (any task dimension `M`): from its
     /// smallest eigenvalue `σ_min²`.
     pub fn damping_squared<const M: usize>(&self, jjt: &SMatrix<f64, M, M>) -> f64 {
+        // σ_min > σ₀ exactly when JJᵀ − σ₀²I is positive definite: a factorization that
+        // succeeds proves that no damping is due, without the eigenvalues.
+        let s0 = self.sigma0 * self.sigma0;
+        if ldlt(&(jjt - SMatrix::<f64, M, M>::identity() * s0)).is_some() {
+            return 0.0;
+        }
         let s2 = symmetric_eigenvalues(jjt)[0].max(0.0);
         let r = s2 / (self.sigma0 * self.sigma0);
         if r < 1.0 {
@@ -83,13 +89,39 @@ impl DampedLeastSquares {
         j: &SMatrix<f64, M, N>,
         v: &SVector<f64, M>,
     ) -> Result<SVector<f64, N>, ControlError> {
+        Ok(self.factor(j)?.solve(v))
+    }
+
+    /// The damped inverse `Jᵀ(JJᵀ + λ²I)⁻¹` of `j`, factored once for several right-hand
+    /// sides (a rate and an acceleration on the same Jacobian).
+    pub fn factor<const M: usize, const N: usize>(
+        &self,
+        j: &SMatrix<f64, M, N>,
+    ) -> Result<DampedInverse<M, N>, ControlError> {
         let jjt = j * j.transpose();
         let l2 = self.damping_squared(&jjt);
         let m = jjt + SMatrix::<f64, M, M>::identity() * l2;
         let f = ldlt(&m).ok_or(DynamicsError::Singular {
             what: "damped tip Jacobian JJᵀ + λ²I",
         })?;
-        Ok(j.transpose() * f.solve(v))
+        Ok(DampedInverse {
+            jt: j.transpose(),
+            factor: f,
+        })
+    }
+}
+
+/// `Jᵀ(JJᵀ + λ²I)⁻¹` of one Jacobian, factored ([`DampedLeastSquares::factor`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedInverse<const M: usize, const N: usize> {
+    jt: SMatrix<f64, N, M>,
+    factor: Ldlt<M>,
+}
+
+impl<const M: usize, const N: usize> DampedInverse<M, N> {
+    /// `Jᵀ(JJᵀ + λ²I)⁻¹ v`.
+    pub fn solve(&self, v: &SVector<f64, M>) -> SVector<f64, N> {
+        self.jt * self.factor.solve(v)
     }
 }
 

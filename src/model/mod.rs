@@ -38,7 +38,7 @@ pub use spring::BaseOrigin;
 pub use support::{
     AtRest, Mounting, SupportMotion, SupportState, rigid_forward_dynamics, rigid_inverse_dynamics,
 };
-pub use tip::{TipFrame, TipFrameKinematics, twist};
+pub use tip::{TipFrame, TipFrameKinematics, TipJacobians, twist};
 
 use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};
@@ -263,6 +263,19 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
         self.kinetic_energy(state) + self.potential_energy(&state.q, &state.xb)
     }
 
+    /// The arm rows on a deck whose motion is given (the rigid limit): `M_r` and
+    /// `h_r + M_rb ẍ_s` at `state` (its base part the deck's), `ẍ_s` the deck's
+    /// acceleration `deck_acceleration`. The default takes them from
+    /// [`terms`](Self::terms); models override it to skip the base rows.
+    fn arm_rows_on_deck(
+        &self,
+        state: &State<N, P>,
+        deck_acceleration: &SVector<f64, P>,
+    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let t = self.terms(state);
+        (t.mass.m_r, t.arm + t.mass.m_rb * deck_acceleration)
+    }
+
     /// Forward dynamics: `(q̈, ẍ_b)` under joint torques `tau` and base excitation `f_d`.
     ///
     /// Solved by block elimination on the mass matrix (see [`MassFactor`]). For a finite
@@ -341,5 +354,12 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
         (**self).forward_dynamics(state, tau, f_d)
+    }
+    fn arm_rows_on_deck(
+        &self,
+        state: &State<N, P>,
+        deck_acceleration: &SVector<f64, P>,
+    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        (**self).arm_rows_on_deck(state, deck_acceleration)
     }
 }

@@ -132,9 +132,8 @@ pub fn rigid_forward_dynamics<M, const N: usize, const P: usize>(
 where
     M: BaseManipulator<N, P> + ?Sized,
 {
-    let t = model.terms(state);
-    let rhs = tau - t.arm - t.mass.m_rb * deck_acceleration;
-    ldlt(&t.mass.m_r).map_or(SVector::repeat(f64::NAN), |f| f.solve(&rhs))
+    let (m_r, h) = model.arm_rows_on_deck(state, deck_acceleration);
+    ldlt(&m_r).map_or(SVector::repeat(f64::NAN), |f| f.solve(&(tau - h)))
 }
 
 /// Inverse dynamics of the arm on a rigid deck: the joint torques
@@ -149,8 +148,8 @@ pub fn rigid_inverse_dynamics<M, const N: usize, const P: usize>(
 where
     M: BaseManipulator<N, P> + ?Sized,
 {
-    let t = model.terms(state);
-    t.mass.m_r * qdd + t.mass.m_rb * deck_acceleration + t.arm
+    let (m_r, h) = model.arm_rows_on_deck(state, deck_acceleration);
+    m_r * qdd + h
 }
 
 /// How a truth plant's base is held by a support whose motion is given.

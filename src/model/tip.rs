@@ -55,7 +55,51 @@ pub trait TipFrameKinematics<const N: usize, const P: usize> {
             xbd: *xbd,
         }))
     }
+
+    /// The pose and the Jacobians `J`, `J_b` at `(q, x_b)`. The default assembles them
+    /// from [`tip_frame`](Self::tip_frame), [`geometric_jacobian`](Self::geometric_jacobian)
+    /// and the base twists of unit base rates; the models override it with one pass.
+    fn tip_jacobians(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> TipJacobians<N, P> {
+        TipJacobians {
+            pose: self.tip_frame(&State::at_rest(*q, *xb)).pose,
+            arm: self.geometric_jacobian(q, xb),
+            base: SMatrix::from_fn(|r, c| {
+                let mut unit = SVector::zeros();
+                unit[c] = 1.0;
+                self.base_twist(q, xb, &unit)[r]
+            }),
+        }
+    }
+
+    /// The velocity-product term `J̇ q̇ + J̇_b ẋ_b` at `state`: the tip twist's rate with no
+    /// generalized acceleration, so that `d/dt [v; ω] = J q̈ + J_b ẍ_b + tip_bias`. The
+    /// default is a forward difference of the twist along the motion, the rates held, over
+    /// 10⁻⁴ s (first order in it); spatial arms override it with the exact one-pass form.
+    fn tip_bias(&self, state: &State<N, P>) -> SVector<f64, 6> {
+        let ahead = State {
+            q: state.q + state.qd * BIAS_STEP,
+            xb: state.xb + state.xbd * BIAS_STEP,
+            ..*state
+        };
+        (twist(&self.tip_frame(&ahead)) - twist(&self.tip_frame(state))) / BIAS_STEP
+    }
 }
+
+/// The tip's pose and both of its Jacobians at one posture `(q, x_b)`: what a
+/// differential inverse kinematics step needs, from one pass of the chain where the model
+/// has one ([`TipFrameKinematics::tip_jacobians`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipJacobians<const N: usize, const P: usize> {
+    /// The tip frame's world pose.
+    pub pose: Isometry3<f64>,
+    /// `J = ∂[v; ω]/∂q̇` (6×N).
+    pub arm: SMatrix<f64, 6, N>,
+    /// `J_b = ∂[v; ω]/∂ẋ_b` (6×P).
+    pub base: SMatrix<f64, 6, P>,
+}
+
+/// The forward-difference step (s) of the default [`TipFrameKinematics::tip_bias`].
+const BIAS_STEP: f64 = 1e-4;
 
 /// The twist `[v; ω]` of a tip frame, as the Jacobians' rows order it.
 pub fn twist(tip: &TipFrame) -> SVector<f64, 6> {
@@ -79,5 +123,11 @@ impl<T: TipFrameKinematics<N, P> + ?Sized, const N: usize, const P: usize> TipFr
         xbd: &SVector<f64, P>,
     ) -> SVector<f64, 6> {
         (**self).base_twist(q, xb, xbd)
+    }
+    fn tip_jacobians(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> TipJacobians<N, P> {
+        (**self).tip_jacobians(q, xb)
+    }
+    fn tip_bias(&self, state: &State<N, P>) -> SVector<f64, 6> {
+        (**self).tip_bias(state)
     }
 }

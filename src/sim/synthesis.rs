@@ -29,9 +29,11 @@
 //!   polynomial, and a stage reads its point, corrected to first order for the rounding of
 //!   its time (a lookup and one multiply-add per channel instead of a Horner chain).
 //! - **Access pattern.** Times that move forward (as a run's stages do) advance the stream;
-//!   a jump far ahead sets the phasors at the new place; a time behind the kept window is
-//!   answered by the direct sum ([`SineSynthesis::direct`], which the tests also compare
-//!   with). Nothing is allocated after construction.
+//!   a jump far ahead, or back behind the kept window (a second run on the same synthesis),
+//!   sets the phasors at the new place and streams on from there; only a time too far from
+//!   0 for its coarse index to be exact is answered by the direct sum
+//!   ([`SineSynthesis::direct`], which the tests also compare with). Nothing is allocated
+//!   after construction.
 //!
 //! The cost per run is `K` phasor rotations per coarse step (`duration/Δ` of them) plus a
 //! fixed cost per evaluation, so it no longer scales as `K` times the number of stages.
@@ -267,7 +269,7 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
         }
     }
 
-    /// The chunk of grid points from `m` on; false when `m` lies behind the kept window.
+    /// The chunk of grid points from `m` on; false when a point's coarse index is not exact.
     fn fill(&self, s: &mut Stream<P, D>, m: i64, spacing: f64) -> bool {
         for n in 0..CHUNK {
             let Some(point) = self.interpolate(s, (m + n as i64) as f64 * spacing) else {
@@ -280,8 +282,8 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
         true
     }
 
-    /// The interpolant's value and time derivative at `t` (`None` when `t` lies behind the
-    /// kept window, or too far from 0 for the interval's index to be exact).
+    /// The interpolant's value and time derivative at `t` (`None` when `t` lies too far
+    /// from 0 for the interval's index to be exact).
     fn interpolate(&self, s: &mut Stream<P, D>, t: f64) -> Option<Point<P, D>> {
         let u = t * self.inv_step;
         // Also false for NaN.
@@ -292,9 +294,7 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
         let sigma = u - j as f64 - 0.5;
         if !matches!(s.poly, Some((i, _)) if i == j) {
             let first = j - (NODES as i64 / 2 - 1);
-            if !s.reach(first, self.step) {
-                return None;
-            }
+            s.reach(first, self.step);
             let coefficients = s.interpolant(&self.basis, first);
             s.poly = Some((j, coefficients));
         }
@@ -316,21 +316,21 @@ impl<const P: usize, const D: usize> SineSynthesis<P, D> {
 }
 
 impl<const P: usize, const D: usize> Stream<P, D> {
-    /// Bring the coarse values `first … first + NODES − 1` into the ring; false when
-    /// `first` lies behind the kept window.
-    fn reach(&mut self, first: i64, step: f64) -> bool {
+    /// Bring the coarse values `first … first + NODES − 1` into the ring.
+    fn reach(&mut self, first: i64, step: f64) {
         let last = first + NODES as i64 - 1;
-        if !self.started || last >= self.next + RING as i64 {
+        // A jump far ahead, or back behind the kept window (a second run on the same
+        // synthesis): set the phasors there, one `sin_cos` per sinusoid, what a single
+        // direct evaluation costs, and stream on from it.
+        if !self.started || last >= self.next + RING as i64 || first < self.next - self.kept as i64
+        {
             self.set_phasors(first, step);
             self.started = true;
             self.kept = 0;
-        } else if first < self.next - self.kept as i64 {
-            return false;
         }
         while self.next <= last {
             self.advance(step);
         }
-        true
     }
 
     /// Set the phasors exactly at coarse index `index`.

@@ -54,3 +54,22 @@ pub(crate) fn gravity_from_composites<const N: usize, const P: usize>(
     }
     out
 }
+
+/// The arm block `M_r` alone: the composites of the arm's bodies, the arm joints' rows.
+#[inline]
+pub(crate) fn arm_block<const N: usize, const P: usize>(
+    pos: &Positions<N, P>,
+) -> nalgebra::SMatrix<f64, N, N> {
+    let mut m = nalgebra::SMatrix::zeros();
+    let mut acc = Inertia::ZERO;
+    for k in (P..N + P).rev() {
+        acc += pos.body[k];
+        let f = acc.apply(&pos.s[k]);
+        for i in P..=k {
+            let v = pos.s[i].dot(&f);
+            m[(i - P, k - P)] = v;
+            m[(k - P, i - P)] = v;
+        }
+    }
+    m
+}

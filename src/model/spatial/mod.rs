@@ -29,7 +29,7 @@ use super::spring::{BaseOrigin, Spring};
 use super::validate::{finite, symmetric_definite};
 use super::{
     Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipFrame,
-    TipFrameKinematics,
+    TipFrameKinematics, TipJacobians,
 };
 use crate::model::ModelError;
 use algebra::{Inertia, M3, V3, V6, join, rotate_inertia, skew};
@@ -361,7 +361,24 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     }
 
     /// The posture pass: joint motion vectors and world body inertias.
+    #[inline]
     pub(crate) fn positions(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> Positions<N, P> {
+        self.posture::<true>(q, xb)
+    }
+
+    /// The posture pass of the kinematics alone: joint motion vectors and the poses, the
+    /// body inertias left zero.
+    #[inline]
+    fn kinematics(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> Positions<N, P> {
+        self.posture::<false>(q, xb)
+    }
+
+    /// The posture pass, with the world body inertias if `BODIES`.
+    fn posture<const BODIES: bool>(
+        &self,
+        q: &SVector<f64, N>,
+        xb: &SVector<f64, P>,
+    ) -> Positions<N, P> {
         let coords = Split::from_parts(xb, q);
         let mut s = Split::<_, N, P>::splat(V6::zeros());
         let mut body = Split::<_, N, P>::splat(Inertia::ZERO);
@@ -385,7 +402,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
                 rot *= jd.rot + jd.rot_k1 * sin + jd.rot_k2 * (1.0 - cos);
                 trans = t0;
             }
-            if jd.mass > 0.0 {
+            if BODIES && jd.mass > 0.0 {
                 let c = trans + rot * jd.com;
                 body[k] = Inertia::from_com(jd.mass, &c, &rotate_inertia(&rot, &jd.ic));
             }
@@ -463,13 +480,9 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
 
     /// The tip frame ([`SpatialArm::tip`] on the last link) and its motion at `state`.
     pub fn tip(&self, state: &State<N, P>) -> SpatialTip {
-        let pos = self.positions(&state.q, &state.xb);
+        let pos = self.kinematics(&state.q, &state.xb);
         let vel = rnea::velocities(&pos, &Split::from_parts(&state.xbd, &state.qd));
-        let last = Isometry3::from_parts(
-            Translation3::from(pos.last_trans),
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(pos.last_rot)),
-        );
-        let pose = last * self.arm.tip;
+        let pose = self.tip_pose(&pos);
         let v = vel.v[N + P - 1];
         let w = algebra::top(&v);
         let p = pose.translation.vector;
@@ -522,6 +535,20 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
             arm: vel_arm + g_arm + self.friction(&s.qd),
             base: self.base_terms(s, vel_base, g_base),
         }
+    }
+
+    /// One posture and velocity pass, then the composites and the inward Newton–Euler pass
+    /// over the arm's bodies only, the base's accelerations given.
+    fn arm_rows_on_deck(
+        &self,
+        state: &State<N, P>,
+        deck_acceleration: &SVector<f64, P>,
+    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let pos = self.positions(&state.q, &state.xb);
+        let vel = rnea::velocities(&pos, &Split::from_parts(&state.xbd, &state.qd));
+        let acc = Split::from_parts(deck_acceleration, &SVector::zeros());
+        let h = rnea::arm_rows(&pos, &vel, &acc, &self.gravity);
+        (crba::arm_block(&pos), h + self.friction(&state.qd))
     }
 
     fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
@@ -579,6 +606,15 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     fn tip_point(&self, pos: &Positions<N, P>) -> V3 {
         pos.last_trans + pos.last_rot * self.arm.tip.translation.vector
     }
+
+    /// The tip frame's world pose at a posture pass.
+    fn tip_pose(&self, pos: &Positions<N, P>) -> Isometry3<f64> {
+        let last = Isometry3::from_parts(
+            Translation3::from(pos.last_trans),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(pos.last_rot)),
+        );
+        last * self.arm.tip
+    }
 }
 
 /// The twist `[v_tip; ω]` of a joint motion vector `s = [ω; v_O]` at the tip point `p`.
@@ -596,7 +632,7 @@ impl<const N: usize, const P: usize> TipFrameKinematics<N, P> for SpatialArmOnBa
     /// Column `i` is joint `i`'s world motion vector moved to the tip point: one posture
     /// pass, no velocities.
     fn geometric_jacobian(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> SMatrix<f64, 6, N> {
-        let pos = self.positions(q, xb);
+        let pos = self.kinematics(q, xb);
         let p = self.tip_point(&pos);
         let mut j = SMatrix::<f64, 6, N>::zeros();
         for i in 0..N {
@@ -611,9 +647,45 @@ impl<const N: usize, const P: usize> TipFrameKinematics<N, P> for SpatialArmOnBa
         xb: &SVector<f64, P>,
         xbd: &SVector<f64, P>,
     ) -> SVector<f64, 6> {
-        let pos = self.positions(q, xb);
+        let pos = self.kinematics(q, xb);
         let p = self.tip_point(&pos);
         (0..P).map(|k| twist_at(&pos.s.base[k], &p) * xbd[k]).sum()
+    }
+
+    /// One posture pass: the tip pose, and every arm joint's and base DOF's world motion
+    /// vector moved to the tip point.
+    fn tip_jacobians(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> TipJacobians<N, P> {
+        let pos = self.kinematics(q, xb);
+        let pose = self.tip_pose(&pos);
+        let p = pose.translation.vector;
+        let mut out = TipJacobians::<N, P> {
+            pose,
+            arm: SMatrix::zeros(),
+            base: SMatrix::zeros(),
+        };
+        for i in 0..N {
+            out.arm.set_column(i, &twist_at(&pos.s.arm[i], &p));
+        }
+        for k in 0..P {
+            out.base.set_column(k, &twist_at(&pos.s.base[k], &p));
+        }
+        out
+    }
+
+    /// Exact, from one posture and velocity pass: with no generalized acceleration the last
+    /// body's spatial acceleration is `a = Σ_k Ṡ_k Ẋ_k` (the velocity products of
+    /// recursive Newton–Euler), so the tip point's acceleration is `a_O + ω̇ × p + ω × v_p`
+    /// and the angular part `ω̇`.
+    fn tip_bias(&self, state: &State<N, P>) -> SVector<f64, 6> {
+        let pos = self.kinematics(&state.q, &state.xb);
+        let vel = rnea::velocities(&pos, &Split::from_parts(&state.xbd, &state.qd));
+        let a: V6 = (0..N + P).map(|k| vel.c[k]).sum();
+        let v = vel.v[N + P - 1];
+        let p = self.tip_point(&pos);
+        let (w, wd) = (algebra::top(&v), algebra::top(&a));
+        let vp = algebra::bottom(&v) + w.cross(&p);
+        let ap = algebra::bottom(&a) + wd.cross(&p) + w.cross(&vp);
+        SVector::<f64, 6>::new(ap.x, ap.y, ap.z, wd.x, wd.y, wd.z)
     }
 }
 

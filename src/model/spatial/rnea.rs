@@ -60,6 +60,25 @@ pub(crate) fn rnea<const N: usize, const P: usize>(
     project(pos, &body_forces(pos, vel, qdd, gravity))
 }
 
+/// The arm rows of [`rnea`] with gravity `g`: the inward pass stopped at the first arm
+/// joint.
+#[inline]
+pub(crate) fn arm_rows<const N: usize, const P: usize>(
+    pos: &Positions<N, P>,
+    vel: &Velocities<N, P>,
+    qdd: &Split<f64, N, P>,
+    g: &V3,
+) -> nalgebra::SVector<f64, N> {
+    let f = body_forces(pos, vel, Some(qdd), Some(g));
+    let mut out = nalgebra::SVector::zeros();
+    let mut total = V6::zeros();
+    for k in (P..N + P).rev() {
+        total += f[k];
+        out[k - P] = pos.s[k].dot(&total);
+    }
+    out
+}
+
 /// The outward pass of [`rnea`]: each body's net force `f_k = I_k a_k + v_k ×* I_k v_k`
 /// (world coordinates, about the origin), with gravity as a base acceleration `−g`: the
 /// wrench its inboard joint must transmit to it beyond what its outboard bodies take.

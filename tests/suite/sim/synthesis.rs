@@ -96,7 +96,7 @@ fn streamed_values_hold_at_the_coarse_and_reset_boundaries_and_off_the_grid() {
             assert!((v - d).abs() < 1e-12 * a, "t = {t}: {v} vs {d}");
         }
     }
-    // Backwards, behind the kept window (answered directly, so exactly), then a jump far
+    // Backwards, behind the kept window (the stream restarted there), then a jump far
     // ahead, and irregular times.
     let irregular = [
         0.3,
