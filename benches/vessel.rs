@@ -33,11 +33,20 @@ fn case() -> VesselCase {
 
 fn vessel(c: &mut Criterion) {
     let case = case();
+    // The case as the first version of the example placed it (5 m aft, 3 m to port), for a
+    // comparison with builds from before the pedestal moved.
+    let first = case
+        .clone()
+        .with_pedestal(nalgebra::Vector3::new(-5.0, 3.0, 2.0))
+        .expect("a valid pedestal");
     let sea = SeaDeck::jonswap(&supply_vessel_rao(), (1.5, 9.0, 180.0), 200, 3).expect("a sea");
     let mut g = c.benchmark_group("vessel_arm");
     g.sample_size(10);
     g.bench_function("ur5_10s_1kHz_prediction", |b| {
         b.iter(|| black_box(case.run(&sea, |_, _| {}).expect("the run completes")))
+    });
+    g.bench_function("ur5_10s_1kHz_prediction_pedestal_-5_3_2", |b| {
+        b.iter(|| black_box(first.run(&sea, |_, _| {}).expect("the run completes")))
     });
     g.finish();
 }

@@ -3,19 +3,23 @@
 //! with it and deck-motion prediction over the MRU's and the actuators' latency.
 //!
 //! `cargo run --release --example vessel_arm [-- --urdf DIR] [--hs M] [--tp S] [--out DIR] …`
+//! or `… -- --plant examples/plants/vessel_ur5.toml` (the same case from a file).
 //!
 //! With `--urdf DIR` (or `BASEDAMP_URDF_DIR`) the arm is `DIR/ur5_robot.urdf` (a UR5
 //! description, chain to `ee_link`, its joint limits read from it); by default it is the
-//! built-in UR5-class URDF of `ship_arm`. The arm's pedestal stands 5 m aft, 3 m to
-//! port and 2 m above the vessel's centre of motion; the deck heaves, rolls and pitches
+//! built-in UR5-class URDF of `ship_arm`. The arm's pedestal stands 2 m aft of and 2 m
+//! above the vessel's centre of motion; the deck heaves, rolls and pitches
 //! in a JONSWAP sea through parametric RAOs. Writes `vessel_arm.csv` and `vessel_arm.svg`
 //! to `out/vessel_arm`.
 
 mod common;
 
+use basedamp::config::VesselDesign;
 use basedamp::control::PredictorOptions;
 use basedamp::experiments::output::{Panel, Series, svg};
-use basedamp::experiments::vessel::{SeaDeck, ToolScore, VesselCase, supply_vessel_rao};
+use basedamp::experiments::vessel::{
+    REACH_SETTLE, REACH_TOLERANCE, Reach, SeaDeck, ToolScore, VesselCase, supply_vessel_rao,
+};
 use basedamp::model::JointLimits;
 use basedamp::model::spatial::SpatialArm;
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
@@ -61,6 +65,43 @@ struct Cli {
     /// runs).
     #[arg(long, value_name = "DIR", default_value = "out/vessel_arm")]
     out: PathBuf,
+    /// A vessel file (TOML, e.g. examples/plants/vessel_ur5.toml): the arm, pedestal, RAOs,
+    /// sea state, latency, MRU and run length from it instead of the options.
+    #[arg(long, value_name = "FILE", conflicts_with_all = [
+        "urdf", "hs", "tp", "heading", "latency", "duration", "mru_noise", "seed"
+    ])]
+    plant: Option<PathBuf>,
+}
+
+/// The case, its deck, and what to call them in the report.
+struct Setup {
+    case: VesselCase,
+    sea: SeaDeck,
+    source: String,
+    /// `(Hs (m), Tp (s), heading (deg))`.
+    sea_state: (f64, f64, f64),
+}
+
+/// The case from `--plant FILE`, or from the options and the arm of `urdf`.
+fn setup(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<Setup, Box<dyn Error>> {
+    if let Some(file) = &cli.plant {
+        let d = VesselDesign::load(file)
+            .map_err(|e| format!("--plant {}: {}", file.display(), common::causes(&e)))?;
+        return Ok(Setup {
+            case: d.case,
+            sea: d.sea,
+            source: file.display().to_string(),
+            sea_state: d.sea_state,
+        });
+    }
+    let (arm, limits, source) = arm(urdf)?;
+    let sea_state = (cli.hs, cli.tp, cli.heading);
+    Ok(Setup {
+        case: VesselCase::ur5(arm, limits, cli.latency * 1e-3, cli.duration, cli.mru_noise)?,
+        sea: SeaDeck::jonswap(&supply_vessel_rao(), sea_state, 200, cli.seed)?,
+        source: source.to_string(),
+        sea_state,
+    })
 }
 
 fn main() -> ExitCode {
@@ -121,22 +162,16 @@ fn arm(
 }
 
 fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>> {
-    let (arm, limits, source) = arm(urdf)?;
-    let latency = cli.latency * 1e-3;
-    let sea = SeaDeck::jonswap(
-        &supply_vessel_rao(),
-        (cli.hs, cli.tp, cli.heading),
-        200,
-        cli.seed,
-    )?;
-    let plain = VesselCase::ur5(arm, limits, latency, cli.duration, cli.mru_noise)?;
+    let setup = setup(cli, urdf)?;
+    let (plain, sea) = (&setup.case, &setup.sea);
     let predicted = plain
         .clone()
         .with_prediction(Some(PredictorOptions::default()));
     let out = &cli.out;
     let mut rows: Vec<[f64; 7]> = Vec::new();
     let started = std::time::Instant::now();
-    let without = plain.run(&sea, |s, locked| {
+    let reach = plain.reach(sea)?;
+    let without = plain.run_within(sea, Some(&reach), |s, locked| {
         let target = plain.target().translation.vector;
         rows.push([
             s.t,
@@ -151,7 +186,7 @@ fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>
     let mut k = 0;
     // The mount wrench (in the mount frame) of the run with prediction: peak and rms.
     let (mut f_peak, mut t_peak, mut f_sq, mut t_sq) = (0.0f64, 0.0f64, 0.0, 0.0);
-    let with = predicted.run(&sea, |s, _| {
+    let with = predicted.run_within(sea, Some(&reach), |s, _| {
         rows[k][3] = (s.tool.translation.vector - predicted.target().translation.vector).norm();
         k += 1;
         let model = &predicted.model;
@@ -172,22 +207,29 @@ fn run(cli: &Cli, urdf: Option<&(PathBuf, String)>) -> Result<(), Box<dyn Error>
         (t_sq / n).sqrt()
     );
     let elapsed = started.elapsed();
-    report(cli, source, &plain, &without, &with);
+    report(&setup, &without, &with);
+    report_reach(&reach, &without, &with);
     write_outputs(out, &rows)?;
     println!(
         "wrote CSV and SVG to {}/ ({:.0} ms for both {} s runs)",
         out.display(),
         elapsed.as_secs_f64() * 1e3,
-        cli.duration
+        plain.deck_loop.timing.duration
     );
     Ok(())
 }
 
-fn report(cli: &Cli, source: &str, case: &VesselCase, plain: &ToolScore, pred: &ToolScore) {
+fn report(setup: &Setup, plain: &ToolScore, pred: &ToolScore) {
+    let case = &setup.case;
+    let (hs, tp, heading) = setup.sea_state;
+    let latency = case.latency() * 1e3;
     println!(
-        "UR5 ({source}) on a supply vessel's deck, pedestal (-5, 3, 2) m from the centre of \
-         motion; JONSWAP Hs {} m Tp {} s, heading {}°; {} ms total latency; scored from {} s",
-        cli.hs, cli.tp, cli.heading, cli.latency, case.score_from
+        "UR5 ({}) on a supply vessel's deck, pedestal {:?} m from the centre of motion; \
+         JONSWAP Hs {hs} m Tp {tp} s, heading {heading}°; {latency} ms total latency; \
+         scored from {} s",
+        setup.source,
+        case.pedestal().as_slice(),
+        case.score_from
     );
     println!(
         "{:<44} {:>10} {:>10} {:>8}",
@@ -214,9 +256,8 @@ fn report(cli: &Cli, source: &str, case: &VesselCase, plain: &ToolScore, pred: &
     );
     if let Some(p) = pred.prediction {
         println!(
-            "deck prediction over {} ms, rms error: heave {:.2} mm (held {:.2}), roll {:.3} mrad \
-             (held {:.3}), pitch {:.3} mrad (held {:.3})",
-            cli.latency,
+            "deck prediction over {latency} ms, rms error: heave {:.2} mm (held {:.2}), roll \
+             {:.3} mrad (held {:.3}), pitch {:.3} mrad (held {:.3})",
             p.predicted[2] * 1e3,
             p.held[2] * 1e3,
             p.predicted[3] * 1e3,
@@ -241,6 +282,43 @@ fn report(cli: &Cli, source: &str, case: &VesselCase, plain: &ToolScore, pred: &
         "commands clipped by a limit: {:.2}% of samples",
         100.0 * pred.limited
     );
+}
+
+/// The deck's excursion at the mount, how often the target was out of the arm's reach,
+/// and the errors within reach.
+fn report_reach(reach: &Reach, plain: &ToolScore, pred: &ToolScore) {
+    let (r, p) = (reach.mount_rms, reach.mount_peak);
+    println!(
+        "mount excursion (x, y, z): rms ({:.0}, {:.0}, {:.0}) mm, peak ({:.0}, {:.0}, {:.0}) mm",
+        r.x * 1e3,
+        r.y * 1e3,
+        r.z * 1e3,
+        p.x * 1e3,
+        p.y * 1e3,
+        p.z * 1e3
+    );
+    println!(
+        "target out of reach (ideal compensation misses it by > {} mm, or did within {} s): \
+         {:.1}% of scored samples",
+        REACH_TOLERANCE * 1e3,
+        REACH_SETTLE,
+        100.0 * reach.out_of_reach
+    );
+    for (name, s) in [
+        ("compensation", plain),
+        ("compensation with prediction", pred),
+    ] {
+        if let Some(w) = s.within_reach {
+            println!(
+                "within reach, {name}: tool error rms {:.2} mm of excursion {:.1} mm ({:.2}%); \
+                 a limit clipped {:.2}% of these samples",
+                w.error_rms * 1e3,
+                w.excursion_rms * 1e3,
+                100.0 * w.relative_error(),
+                100.0 * w.limited
+            );
+        }
+    }
 }
 
 fn write_outputs(out: &Path, rows: &[[f64; 7]]) -> Result<(), Box<dyn Error>> {

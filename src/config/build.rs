@@ -14,22 +14,41 @@ use std::path::Path;
 use toml::Spanned;
 
 /// Where a span starts, as a line.
-struct Lines<'a>(&'a str);
+pub(super) struct Lines<'a>(pub(super) &'a str);
 
 impl Lines<'_> {
-    fn of<T>(&self, s: &Spanned<T>) -> usize {
+    pub(super) fn of<T>(&self, s: &Spanned<T>) -> usize {
         self.at(s.span().start)
     }
 
-    fn at(&self, offset: usize) -> usize {
+    pub(super) fn at(&self, offset: usize) -> usize {
         self.0[..offset.min(self.0.len())].matches('\n').count() + 1
     }
 
-    fn invalid<T>(&self, key: &str, s: &Spanned<T>, reason: impl Into<String>) -> ConfigError {
+    pub(super) fn invalid<T>(
+        &self,
+        key: &str,
+        s: &Spanned<T>,
+        reason: impl Into<String>,
+    ) -> ConfigError {
         ConfigError::Invalid {
             key: key.into(),
             line: self.of(s),
             reason: reason.into(),
+        }
+    }
+
+    /// The library's refusal of a value, at its key and line.
+    pub(super) fn case<T>(
+        &self,
+        key: &str,
+        s: &Spanned<T>,
+        source: impl std::error::Error + Send + Sync + 'static,
+    ) -> ConfigError {
+        ConfigError::Case {
+            key: key.into(),
+            line: self.of(s),
+            source: Box::new(source),
         }
     }
 
@@ -41,7 +60,7 @@ impl Lines<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
+    pub(super) fn positive(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
         let x = *v.get_ref();
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -50,7 +69,7 @@ impl Lines<'_> {
         }
     }
 
-    fn non_negative(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
+    pub(super) fn non_negative(&self, key: &str, v: &Num) -> Result<f64, ConfigError> {
         let x = *v.get_ref();
         if x.is_finite() && x >= 0.0 {
             Ok(x)
@@ -60,7 +79,7 @@ impl Lines<'_> {
     }
 
     /// A list of `K` finite numbers.
-    fn vector<const K: usize>(
+    pub(super) fn vector<const K: usize>(
         &self,
         key: &str,
         v: &Spanned<Vec<f64>>,
@@ -88,7 +107,12 @@ impl Lines<'_> {
         Ok(x)
     }
 
-    fn whole(&self, key: &str, v: &Spanned<i64>, min: i64) -> Result<usize, ConfigError> {
+    pub(super) fn whole(
+        &self,
+        key: &str,
+        v: &Spanned<i64>,
+        min: i64,
+    ) -> Result<usize, ConfigError> {
         let x = *v.get_ref();
         if x >= min {
             Ok(x as usize)

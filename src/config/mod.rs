@@ -11,6 +11,11 @@
 
 mod build;
 mod schema;
+#[cfg(feature = "urdf")]
+mod vessel;
+
+#[cfg(feature = "urdf")]
+pub use vessel::VesselDesign;
 
 use crate::study::{Experiment, ScenarioSpace, StepStudy, StudyError};
 use crate::study::{PlanarPlant, SpatialPlant};
@@ -71,6 +76,16 @@ pub enum ConfigError {
         /// The library's error.
         source: StudyError,
     },
+    /// A vessel file's value refused by the library (the case, its sea state, its RAO
+    /// table).
+    Case {
+        /// The key the refusal is about.
+        key: String,
+        /// Its line.
+        line: usize,
+        /// The library's error.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The URDF file could not be imported.
     #[cfg(feature = "urdf")]
     Urdf {
@@ -97,7 +112,9 @@ impl fmt::Display for ConfigError {
                 "line {line}: plant.kind: a {kind} plant of {links} links on {dof} base DOF is \
                  not supported; supported (kind, links, DOF): {SUPPORTED:?}"
             ),
-            Self::Study { key, line, .. } => write!(f, "line {line}: {key}"),
+            Self::Study { key, line, .. } | Self::Case { key, line, .. } => {
+                write!(f, "line {line}: {key}")
+            }
             #[cfg(feature = "urdf")]
             Self::Urdf { line, .. } => write!(f, "line {line}: plant.urdf.path"),
         }
@@ -109,6 +126,7 @@ impl std::error::Error for ConfigError {
         match self {
             Self::Io { source, .. } => Some(source),
             Self::Study { source, .. } => Some(source),
+            Self::Case { source, .. } => Some(source.as_ref()),
             #[cfg(feature = "urdf")]
             Self::Urdf { source, .. } => Some(source),
             _ => None,

@@ -16,7 +16,9 @@ use crate::model::JointLimits;
 use crate::model::spatial::{RigidBody, SpatialArm, SpatialArmOnBase, SpatialBase, SpatialError};
 use crate::model::{State, SupportMotion, SupportState, TipFrameKinematics};
 use crate::sim::Spectrum;
-use crate::sim::seakeeping::{DeckMotion, Dof, ParametricRao, Resonance, SeaError, SeaState};
+use crate::sim::seakeeping::{
+    DeckMotion, Dof, ParametricRao, Resonance, ResponseOperator, SeaError, SeaState,
+};
 use crate::sim::{
     Actuators, DeckLoop, DeckSample, LoopOptions, Mru, SimulationError, simulate_on_deck,
 };
@@ -57,7 +59,62 @@ pub struct ToolScore {
     pub limited: f64,
     /// The deck predictor's error, with prediction on.
     pub prediction: Option<PredictionError<6>>,
+    /// The score over the samples where the target was within reach, when the run was
+    /// given the case's [`Reach`] ([`VesselCase::run_within`]).
+    pub within_reach: Option<WithinReach>,
 }
+
+/// A run's score over the samples at which the target was within the arm's reach.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WithinReach {
+    /// The fraction of scored samples at which the target was within reach.
+    pub fraction: f64,
+    /// RMS of the tool's world-frame position error over them (m).
+    pub error_rms: f64,
+    /// RMS of the uncompensated tool excursion over them (m).
+    pub excursion_rms: f64,
+    /// The fraction of them at which a limit clipped the command.
+    pub limited: f64,
+}
+
+impl WithinReach {
+    /// The tool error's RMS as a fraction of the uncompensated excursion's RMS, within
+    /// reach.
+    pub fn relative_error(&self) -> f64 {
+        self.error_rms / self.excursion_rms
+    }
+}
+
+/// Where the target lies against the arm's workspace along a run on a deck: at each
+/// control sample, the *ideal* compensation (the true deck, no latency, no noise; the
+/// case's DLS, joint travel and speed limits) is solved from the last sample's solution;
+/// the target is within reach where that solve (or, failing it, one from the start
+/// posture) puts the tool within [`REACH_TOLERANCE`] of it, and has done so for the last
+/// [`REACH_SETTLE`] (the compensation's recovery once the target is back in reach). Also
+/// the mount's excursion, to compare with the arm's size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reach {
+    /// Per control sample (from `t = 0`), whether the target was within reach.
+    pub within: Vec<bool>,
+    /// The fraction of scored samples at which it was not (or had not been for
+    /// [`REACH_SETTLE`]).
+    pub out_of_reach: f64,
+    /// The RMS of the mount point's world displacement from its place at rest, per world
+    /// axis, over the scored samples (m).
+    pub mount_rms: Vector3<f64>,
+    /// Its peak, per world axis (m).
+    pub mount_peak: Vector3<f64>,
+}
+
+/// How close (m) the ideal compensation must hold the tool for the target to count as
+/// within reach: far above its converged residual, far below the DLS's error at the edge
+/// of the workspace.
+pub const REACH_TOLERANCE: f64 = 1e-3;
+
+/// How long (s) the target must have been within reach for a sample to count as within
+/// reach: a few time constants of the compensation's joint feedback (poles at 15 rad/s),
+/// so that the arm's catching up after an excursion out of reach is not scored as within.
+pub const REACH_SETTLE: f64 = 0.5;
 
 impl ToolScore {
     /// The tool error's RMS as a fraction of the uncompensated excursion's RMS.
@@ -85,7 +142,7 @@ pub struct VesselCase {
 
 impl VesselCase {
     /// The `vessel_arm` case for a UR5-class arm (six joints, the UR5's layout) and its
-    /// limits: the pedestal 5 m aft, 3 m to port and 2 m above the centre of motion, the
+    /// limits: the pedestal at [`PEDESTAL`] from the centre of motion, the
     /// arm at mid-reach with its forearm out and its tool level; 1 kHz control and a 1 ms
     /// plant step; a total latency `latency` (s), half in the MRU and half in the actuators;
     /// an MRU of 2 mm and 0.2 mrad position noise (the same per second on the rates, 10 mm/s²
@@ -102,7 +159,10 @@ impl VesselCase {
         let rate = 1000.0;
         let dofs = |h: f64, angle: f64| SVector::from([0.0, 0.0, h, angle, angle, 0.0]) * noise;
         Ok(Self {
-            model: on_deck(arm, Isometry3::translation(-5.0, 3.0, 2.0))?,
+            model: on_deck(
+                arm,
+                Isometry3::translation(PEDESTAL[0], PEDESTAL[1], PEDESTAL[2]),
+            )?,
             posture: SVector::from([0.0, 0.643, 1.96, -1.03, std::f64::consts::FRAC_PI_2, 0.0]),
             deck_loop: DeckLoop {
                 timing: LoopOptions {
@@ -130,6 +190,19 @@ impl VesselCase {
             },
             score_from: (0.5 * duration).min(20.0),
         })
+    }
+
+    /// This case with the arm's pedestal at `lever` (m) from the centre of motion (x
+    /// forward, y to port, z up), the posture, target and loop kept.
+    /// Errors: a non-finite lever arm (the model's "arm mount").
+    pub fn with_pedestal(mut self, lever: Vector3<f64>) -> Result<Self, SpatialError> {
+        self.model = on_deck(self.model.arm().clone(), Isometry3::from(lever))?;
+        Ok(self)
+    }
+
+    /// The arm's pedestal: its lever arm from the centre of motion (m).
+    pub fn pedestal(&self) -> Vector3<f64> {
+        self.model.base().mount.translation.vector
     }
 
     /// The total latency (s): the MRU's and the actuators' delay.
@@ -171,14 +244,88 @@ impl VesselCase {
 
     /// Run the case with compensation on the deck `support`, each sample handed to
     /// `observe` with the uncompensated tool position; the score.
-    pub fn run<S, F>(&self, support: &S, mut observe: F) -> Result<ToolScore, SimulationError>
+    pub fn run<S, F>(&self, support: &S, observe: F) -> Result<ToolScore, SimulationError>
+    where
+        S: SupportMotion<6> + ?Sized,
+        F: FnMut(&DeckSample<6, 6, crate::control::CompensationOutput<6, 6>>, &Vector3<f64>),
+    {
+        self.run_within(support, None, observe)
+    }
+
+    /// [`run`](Self::run), scored also over the samples where `reach` (this case's
+    /// [`reach`](Self::reach) on the same `support`) has the target within reach.
+    pub fn run_within<S, F>(
+        &self,
+        support: &S,
+        reach: Option<&Reach>,
+        mut observe: F,
+    ) -> Result<ToolScore, SimulationError>
     where
         S: SupportMotion<6> + ?Sized,
         F: FnMut(&DeckSample<6, 6, crate::control::CompensationOutput<6, 6>>, &Vector3<f64>),
     {
         let mut controller = self.controller()?;
         let target = self.target().translation.vector;
-        // Start on the references at the deck's initial state: no start-up transient.
+        let start = self.start(&controller, support)?;
+        let limits = self.compensation.limits;
+        let mut score = Accumulator::default();
+        let mut inside = Accumulator::default();
+        let mut k = 0;
+        simulate_on_deck(
+            &self.model,
+            support,
+            &mut controller,
+            start,
+            &self.deck_loop,
+            |s| {
+                let locked = self
+                    .model
+                    .tip_frame(&State::at_rest(self.posture, s.state.xb))
+                    .pose
+                    .translation
+                    .vector;
+                observe(s, &locked);
+                let within = reach.is_some_and(|r| r.within.get(k).copied().unwrap_or(false));
+                k += 1;
+                if s.t + 1e-12 < self.score_from {
+                    return;
+                }
+                let (error, excursion) = (
+                    (s.tool.translation.vector - target).norm(),
+                    (locked - target).norm(),
+                );
+                score.add(error, excursion);
+                if within {
+                    inside.add(error, excursion);
+                }
+                for i in 0..6 {
+                    score.speed[i] = score.speed[i].max(s.state.qd[i].abs() / limits[i].velocity);
+                    score.torque[i] = score.torque[i].max(s.tau.abs()[i] / limits[i].effort);
+                }
+                score.limited += usize::from(s.diagnostics.limited);
+                if within {
+                    inside.limited += usize::from(s.diagnostics.limited);
+                }
+            },
+        )?;
+        let scored = score.n.max(1) as f64;
+        let mut out = score.finish(controller.prediction_error());
+        out.within_reach = reach.map(|_| WithinReach {
+            fraction: inside.n as f64 / scored,
+            error_rms: inside.rms_error(),
+            excursion_rms: inside.rms_excursion(),
+            limited: inside.limited as f64 / inside.n.max(1) as f64,
+        });
+        Ok(out)
+    }
+
+    /// The joint state the runs start from: the references at the deck's initial state
+    /// (no start-up transient).
+    fn start<S: SupportMotion<6> + ?Sized>(
+        &self,
+        controller: &MotionCompensation<&SpatialArmOnBase<6, 6>, 6, 6>,
+        support: &S,
+    ) -> Result<(SVector<f64, 6>, SVector<f64, 6>), SimulationError> {
         let deck0 = support.at(0.0);
         let at_start = |error| SimulationError::Control { time: 0.0, error };
         let mut q0 = self.posture;
@@ -189,42 +336,97 @@ impl VesselCase {
                 .0
                 .q;
         }
-        let start = controller
+        let r = controller
             .joint_references(&deck0, &q0)
             .map_err(at_start)?
             .0;
-        let limits = self.compensation.limits;
-        let mut score = Accumulator::default();
-        simulate_on_deck(
+        Ok((r.q, r.qd))
+    }
+
+    /// The target against the arm's workspace on the deck `support` over this case's run
+    /// ([`Reach`]).
+    pub fn reach<S: SupportMotion<6> + ?Sized>(
+        &self,
+        support: &S,
+    ) -> Result<Reach, SimulationError> {
+        let ideal = MotionCompensation::new(
             &self.model,
-            support,
-            &mut controller,
-            (start.q, start.qd),
-            &self.deck_loop,
-            |s| {
-                let locked = self
-                    .model
-                    .tip_frame(&State::at_rest(self.posture, s.state.xb))
-                    .pose
-                    .translation
-                    .vector;
-                observe(s, &locked);
-                if s.t + 1e-12 < self.score_from {
-                    return;
-                }
-                score.add(
-                    (s.tool.translation.vector - target).norm(),
-                    (locked - target).norm(),
-                );
-                for i in 0..6 {
-                    score.speed[i] = score.speed[i].max(s.state.qd[i].abs() / limits[i].velocity);
-                    score.torque[i] = score.torque[i].max(s.tau.abs()[i] / limits[i].effort);
-                }
-                score.limited += usize::from(s.diagnostics.limited);
+            self.target(),
+            CompensationOptions {
+                prediction: None,
+                actuator_delay: 0,
+                ..self.compensation
             },
         )?;
-        Ok(score.finish(controller.prediction_error()))
+        let target = self.target().translation.vector;
+        let (samples, _, _) = self.deck_loop.timing.plan()?;
+        let period = 1.0 / self.deck_loop.timing.sample_rate;
+        let mount = self.pedestal();
+        let (mut q, _) = self.start(&ideal, support)?;
+        let mut within = Vec::with_capacity(samples + 1);
+        let (mut n, mut out, mut sq, mut peak) =
+            (0usize, 0usize, Vector3::zeros(), Vector3::zeros());
+        let settle = (REACH_SETTLE * self.deck_loop.timing.sample_rate).round() as usize;
+        let mut run_in = 0usize;
+        for k in 0..=samples {
+            let t = k as f64 * period;
+            let deck = support.at(t);
+            let at = |error| SimulationError::Control { time: t, error };
+            let miss = |q: &SVector<f64, 6>| {
+                (self
+                    .model
+                    .tip_jacobians(q, &deck.position)
+                    .pose
+                    .translation
+                    .vector
+                    - target)
+                    .norm()
+            };
+            q = ideal.joint_references(&deck, &q).map_err(at)?.0.q;
+            if miss(&q) > REACH_TOLERANCE {
+                // Lost at the workspace's edge: start again from the posture.
+                let mut fresh = self.posture;
+                for _ in 0..20 {
+                    fresh = ideal.joint_references(&deck, &fresh).map_err(at)?.0.q;
+                }
+                if miss(&fresh) < miss(&q) {
+                    q = fresh;
+                }
+            }
+            let inside = miss(&q) <= REACH_TOLERANCE;
+            run_in = if inside { run_in + 1 } else { 0 };
+            within.push(run_in > settle);
+            if t + 1e-12 >= self.score_from {
+                let at_rest = nalgebra::Point3::from(mount);
+                let d = deck_pose(&deck.position) * at_rest - at_rest;
+                n += 1;
+                out += usize::from(!within[k]);
+                sq += d.component_mul(&d);
+                peak = peak.zip_map(&d, |p: f64, v: f64| p.max(v.abs()));
+            }
+        }
+        let n = n.max(1) as f64;
+        Ok(Reach {
+            within,
+            out_of_reach: out as f64 / n,
+            mount_rms: (sq / n).map(f64::sqrt),
+            mount_peak: peak,
+        })
     }
+}
+
+/// The lever arm (m) of the `vessel_arm` pedestal from the vessel's centre of motion
+/// (x forward, y to port, z up): near it, on the centreline, so that roll and pitch add
+/// little to the heave the arm has to take.
+pub const PEDESTAL: [f64; 3] = [-2.0, 0.0, 2.0];
+
+/// The deck's pose at the six deck coordinates of [`on_deck`]: translations along the
+/// world axes, then rotations about x, y and z, each in the frame of the one before.
+fn deck_pose(x: &SVector<f64, 6>) -> Isometry3<f64> {
+    let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), x[3])
+        * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::y_axis(), x[4])
+        * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), x[5]);
+    Isometry3::from_parts(nalgebra::Translation3::new(x[0], x[1], x[2]), r)
 }
 
 /// Running sums of a score.
@@ -249,17 +451,26 @@ impl Accumulator {
         self.excursion_peak = self.excursion_peak.max(excursion);
     }
 
+    fn rms_error(&self) -> f64 {
+        (self.error_sq / self.n.max(1) as f64).sqrt()
+    }
+
+    fn rms_excursion(&self) -> f64 {
+        (self.excursion_sq / self.n.max(1) as f64).sqrt()
+    }
+
     fn finish(self, prediction: Option<PredictionError<6>>) -> ToolScore {
         let n = self.n.max(1) as f64;
         ToolScore {
-            error_rms: (self.error_sq / n).sqrt(),
+            error_rms: self.rms_error(),
             error_peak: self.error_peak,
-            excursion_rms: (self.excursion_sq / n).sqrt(),
+            excursion_rms: self.rms_excursion(),
             excursion_peak: self.excursion_peak,
             speed_demand: self.speed,
             torque_demand: self.torque,
             limited: self.limited as f64 / n,
             prediction,
+            within_reach: None,
         }
     }
 }
@@ -299,10 +510,15 @@ impl SeaDeck {
             components,
             seed,
         };
+        Self::new(rao, &sea)
+    }
+
+    /// The deck of the sea state `sea` through `rao` (a parametric RAO or a table).
+    pub fn new(rao: &impl ResponseOperator, sea: &SeaState) -> Result<Self, SeaError> {
         Ok(Self(DeckMotion::new(
             rao,
             [Dof::Heave, Dof::Roll, Dof::Pitch],
-            &sea,
+            sea,
         )?))
     }
 }

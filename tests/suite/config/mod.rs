@@ -1,6 +1,9 @@
 //! A plant and a study in a TOML file: the shipped files load and a tiny study over each
 //! runs; Table 1's file builds Table 1's plant; every refusal names the key and its line.
 
+#[cfg(feature = "urdf")]
+mod vessel;
+
 use basedamp::config::{ConfigError, Design, Plant};
 use basedamp::model::SeedPaper;
 use basedamp::study::{StudyOptions, run_study};

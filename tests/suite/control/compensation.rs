@@ -1,17 +1,23 @@
 //! World-frame motion compensation of a UR5-class arm on a vessel's deck (issue 25 items 4
 //! and 5): the tool error against the uncompensated excursion with 20 ms of latency and
-//! prediction, prediction against none at 50 ms, the plant step's convergence, the deck
+//! prediction, prediction against none at 50 ms (at Hs 0.5 m, and within reach at the
+//! issue's Hs 1.5 m), the one-pass kinematics against the plain forms, a run's
+//! allocations, the plant step's convergence, the deck
 //! predictor and the MRU on signals with known answers, the DLS of any task size against an
 //! SVD pseudo-inverse, the URDF's joint limits, and an allocation-free controller step.
 
 use crate::common::counting::allocations_in;
 use basedamp::control::{
-    Controller, DampedLeastSquares, DeckPredictor, Measurement, PredictorOptions,
+    Controller, DampedLeastSquares, DeckPredictor, Measurement, MotionCompensation,
+    PredictorOptions,
 };
 use basedamp::experiments::vessel::{SeaDeck, ToolScore, VesselCase, supply_vessel_rao};
-use basedamp::model::spatial::SpatialArm;
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
-use basedamp::model::{JointLimits, State, SupportMotion, SupportState};
+use basedamp::model::spatial::{SpatialArm, SpatialArmOnBase};
+use basedamp::model::{
+    BaseManipulator, Bias, JointLimits, MassBlocks, State, SupportMotion, SupportState, TipFrame,
+    TipFrameKinematics,
+};
 use basedamp::reference::Reference;
 use basedamp::sim::{Mru, MruReader};
 use nalgebra::{SMatrix, SVector};
@@ -22,19 +28,29 @@ fn ur5() -> (SpatialArm<6>, [JointLimits; 6]) {
     parse_arm_with_limits::<6>(UR5_CLASS, "tool").expect("the built-in URDF parses")
 }
 
-/// The largest sea state of the issue's range the UR5 holds within its reach on this deck
-/// is below it: Hs 0.5 m, Tp 9 s, head seas (at Hs ≥ 1 m the heave alone exceeds the
-/// arm's vertical reach; the example shows that case).
+/// A sea the UR5 holds everywhere within its reach on this deck: Hs 0.5 m, Tp 9 s, head
+/// seas (the issue's Hs 1.5–2.5 m heave the deck beyond the arm's reach part of the time:
+/// [`issue_sea`]).
 fn sea() -> SeaDeck {
     SeaDeck::jonswap(&supply_vessel_rao(), (0.5, 9.0, 180.0), 200, 3).unwrap()
 }
 
-fn score(latency: f64, prediction: bool, duration: f64) -> ToolScore {
+/// The example's sea state, the issue's smallest: Hs 1.5 m, Tp 9 s, head seas.
+fn issue_sea() -> SeaDeck {
+    SeaDeck::jonswap(&supply_vessel_rao(), (1.5, 9.0, 180.0), 200, 3).unwrap()
+}
+
+fn case(latency: f64, prediction: bool, duration: f64) -> VesselCase {
     let (arm, limits) = ur5();
-    let case = VesselCase::ur5(arm, limits, latency, duration, 1.0)
+    VesselCase::ur5(arm, limits, latency, duration, 1.0)
         .unwrap()
-        .with_prediction(prediction.then(PredictorOptions::default));
-    case.run(&sea(), |_, _| {}).unwrap()
+        .with_prediction(prediction.then(PredictorOptions::default))
+}
+
+fn score(latency: f64, prediction: bool, duration: f64) -> ToolScore {
+    case(latency, prediction, duration)
+        .run(&sea(), |_, _| {})
+        .unwrap()
 }
 
 fn within_limits(s: &ToolScore) {
@@ -82,6 +98,119 @@ fn at_50_ms_prediction_at_least_halves_the_error() {
         pred.error_rms <= 0.5 * plain.error_rms,
         "{plain:?} {pred:?}"
     );
+}
+
+/// At Hs 1.5 m the deck heaves by about the wave elevation (the mount 0.48 m rms, nearly
+/// 1 m peak), beyond the UR5's reach part of the time. Within reach, the criteria hold:
+/// ≤ 5% of the excursion at 20 ms with prediction, and prediction at least halves the
+/// error at 50 ms. At Hs 0.5 m the target is within reach throughout.
+#[test]
+fn at_hs_1_5_m_the_criteria_hold_within_reach() {
+    let rough = issue_sea();
+    let reach = case(0.02, false, 40.0).reach(&rough).unwrap();
+    let within = |latency, prediction| {
+        case(latency, prediction, 40.0)
+            .run_within(&rough, Some(&reach), |_, _| {})
+            .unwrap()
+            .within_reach
+            .unwrap()
+    };
+    let (w20, plain50, pred50) = (within(0.02, true), within(0.05, false), within(0.05, true));
+    eprintln!(
+        "Hs 1.5 m: mount rms {:.0} mm (peak {:.0}) vertical, out of reach {:.1}%; within \
+         reach: 20 ms + prediction {:.2}% of the excursion ({:.2} mm); 50 ms {:.2} mm without \
+         prediction, {:.2} mm with (ratio {:.2}); limits clipped {:.2}%",
+        reach.mount_rms.z * 1e3,
+        reach.mount_peak.z * 1e3,
+        100.0 * reach.out_of_reach,
+        100.0 * w20.relative_error(),
+        w20.error_rms * 1e3,
+        plain50.error_rms * 1e3,
+        pred50.error_rms * 1e3,
+        pred50.error_rms / plain50.error_rms,
+        100.0 * w20.limited
+    );
+    assert!(
+        reach.mount_rms.z > 0.3 && reach.out_of_reach > 0.05,
+        "{reach:?}"
+    );
+    assert!(w20.fraction > 0.5, "{w20:?}");
+    assert!(w20.relative_error() <= 0.05, "{w20:?}");
+    assert!(
+        pred50.error_rms <= 0.5 * plain50.error_rms,
+        "{plain50:?} {pred50:?}"
+    );
+    let calm = case(0.02, false, 40.0).reach(&sea()).unwrap();
+    assert_eq!(calm.out_of_reach, 0.0, "{calm:?}");
+}
+
+/// A model seen through the traits' required methods only: the plain forms (the tip
+/// frame's unit-rate Jacobians, the forward-difference velocity product, the dynamics
+/// from the terms).
+struct Plain<'a>(&'a SpatialArmOnBase<6, 6>);
+
+impl BaseManipulator<6, 6> for Plain<'_> {
+    fn mass_blocks(&self, q: &SVector<f64, 6>, xb: &SVector<f64, 6>) -> MassBlocks<6, 6> {
+        self.0.mass_blocks(q, xb)
+    }
+    fn bias(&self, s: &State<6, 6>) -> Bias<6, 6> {
+        self.0.bias(s)
+    }
+    fn base_stiffness(&self) -> &SMatrix<f64, 6, 6> {
+        self.0.base_stiffness()
+    }
+    fn base_damping(&self) -> &SMatrix<f64, 6, 6> {
+        self.0.base_damping()
+    }
+    fn potential_energy(&self, q: &SVector<f64, 6>, xb: &SVector<f64, 6>) -> f64 {
+        self.0.potential_energy(q, xb)
+    }
+}
+
+impl TipFrameKinematics<6, 6> for Plain<'_> {
+    fn tip_frame(&self, s: &State<6, 6>) -> TipFrame {
+        self.0.tip_frame(s)
+    }
+}
+
+/// The compensation's references on the one-pass kinematics equal those on the plain
+/// forms: the positions and rates to rounding, the accelerations to the forward
+/// difference's first order.
+#[test]
+fn one_pass_kinematics_give_the_plain_references() {
+    let case = case(0.02, false, 1.0);
+    let fast = case.controller().unwrap();
+    let plain =
+        MotionCompensation::new(Plain(&case.model), case.target(), case.compensation).unwrap();
+    let deck = issue_sea();
+    for t in [0.0, 3.7, 11.2, 25.0] {
+        let d = deck.at(t);
+        let (a, la) = fast.joint_references(&d, &case.posture).unwrap();
+        let (b, lb) = plain.joint_references(&d, &case.posture).unwrap();
+        assert_eq!(la, lb);
+        assert!((a.q - b.q).amax() < 1e-12, "{} vs {}", a.q, b.q);
+        assert!((a.qd - b.qd).amax() < 1e-10 * (1.0 + a.qd.amax()));
+        assert!(
+            (a.qdd - b.qdd).amax() < 1e-3 * (1.0 + a.qdd.amax()),
+            "{} vs {}",
+            a.qdd,
+            b.qdd
+        );
+    }
+}
+
+/// A run allocates its delay lines once: as much for 2 s as for 0.5 s.
+#[test]
+fn a_vessel_run_allocates_nothing_per_step() {
+    let sea = sea();
+    let count = |duration| {
+        let case = case(0.02, true, duration);
+        allocations_in(|| {
+            case.run(&sea, |_, _| {}).unwrap();
+        })
+    };
+    let (short, long) = (count(0.5), count(2.0));
+    assert_eq!(short, long, "0.5 s: {short} allocations, 2 s: {long}");
 }
 
 /// The tool path at plant steps 1, 0.5 and 0.25 ms (1 kHz control, no noise): the

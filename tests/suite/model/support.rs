@@ -80,6 +80,11 @@ fn rigid_limit_is_the_full_plant_with_the_base_driven_along_the_deck() {
         let xsdd = d.at(t).acceleration;
         let tau = SVector::<f64, 5>::from_fn(|i, _| 2.0 - 0.7 * i as f64);
         let qdd = rigid_forward_dynamics(&spatial, &s, &xsdd, &tau);
+        // The arm rows alone (one inward pass over the arm) against the whole chain's terms.
+        let (m_r, h) = spatial.arm_rows_on_deck(&s, &xsdd);
+        let t = spatial.terms(&s);
+        assert!((m_r - t.mass.m_r).amax() < 1e-12 * t.mass.m_r.amax());
+        assert!(relative(&h, &(t.arm + t.mass.m_rb * xsdd)) < 1e-12, "{h}");
         let (rnea_tau, _) = spatial.inverse_dynamics(&s, &Accelerations { qdd, xbdd: xsdd });
         assert!(relative(&rnea_tau, &tau) < 1e-10, "{rnea_tau} vs {tau}");
         let back = rigid_inverse_dynamics(&spatial, &s, &qdd, &xsdd);

@@ -1,12 +1,13 @@
 //! The one tip interface of planar and spatial arms: the geometric Jacobian against central
 //! finite differences of the forward kinematics (position and orientation), the spatial
 //! one-pass form against the unit-rate default, the base twist against finite differences
-//! in the base coordinates, and a planar arm's tip frame against the same chain built as a
-//! spatial one.
+//! in the base coordinates, a planar arm's tip frame against the same chain built as a
+//! spatial one, and the spatial one-pass pose and Jacobians and exact velocity product
+//! against the plain forms and central differences of the twist.
 
 use super::spatial::{planar_pair, random_model};
 use basedamp::control::tip_jacobian;
-use basedamp::model::{State, TipFrame, TipFrameKinematics};
+use basedamp::model::{State, TipFrame, TipFrameKinematics, twist};
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// A model seen only through `tip_frame`: the trait's default Jacobians.
@@ -122,5 +123,61 @@ fn planar_tip_frame_equals_the_spatial_chain_and_the_planar_jacobian() {
         assert!((jp.fixed_rows::<2>(0) - j2).amax() < 1e-12);
         assert!(jp.fixed_rows::<3>(2).amax() < 1e-15);
         assert!((jp.row(5) - SMatrix::<f64, 1, 3>::repeat(1.0)).amax() < 1e-15);
+    }
+}
+
+/// The twist's rate along the motion, the rates held, by central differences (`O(δ²)`).
+fn twist_rate<M: TipFrameKinematics<N, P>, const N: usize, const P: usize>(
+    m: &M,
+    s: &State<N, P>,
+    h: f64,
+) -> SVector<f64, 6> {
+    let at = |d: f64| {
+        twist(&m.tip_frame(&State {
+            q: s.q + s.qd * d,
+            xb: s.xb + s.xbd * d,
+            ..*s
+        }))
+    };
+    (at(h) - at(-h)) / (2.0 * h)
+}
+
+#[test]
+fn spatial_one_pass_jacobians_and_velocity_product_equal_the_plain_forms() {
+    for seed in 1..6 {
+        let m = random_model::<6, 6>(seed, true, false);
+        let f = |i: usize, a: f64| a * ((seed * 7 + i as u64) as f64).sin();
+        let s = State {
+            q: SVector::from_fn(|i, _| f(i, 1.1)),
+            xb: SVector::from_fn(|i, _| f(i + 6, 0.3)),
+            qd: SVector::from_fn(|i, _| f(i + 12, 1.5)),
+            xbd: SVector::from_fn(|i, _| f(i + 18, 0.8)),
+        };
+        let (fast, plain) = (
+            m.tip_jacobians(&s.q, &s.xb),
+            Defaults(&m).tip_jacobians(&s.q, &s.xb),
+        );
+        let scale = 1.0 + fast.arm.amax().max(fast.base.amax());
+        assert!((fast.arm - plain.arm).amax() < 1e-12 * scale);
+        assert!((fast.base - plain.base).amax() < 1e-12 * scale);
+        assert!(
+            (fast.pose.translation.vector - plain.pose.translation.vector).amax() < 1e-12
+                && fast.pose.rotation.angle_to(&plain.pose.rotation) < 1e-12
+        );
+        // The twist is J q̇ + J_b ẋ_b.
+        let t = twist(&m.tip_frame(&s));
+        assert!((fast.arm * s.qd + fast.base * s.xbd - t).amax() < 1e-12 * (1.0 + t.amax()));
+        // The exact velocity product against central differences at two steps: the
+        // difference falls as δ² (so it is the differences' error, not the product's).
+        let exact = m.tip_bias(&s);
+        let (e1, e2) = (
+            (twist_rate(&m, &s, 1e-3) - exact).amax(),
+            (twist_rate(&m, &s, 5e-4) - exact).amax(),
+        );
+        let size = 1.0 + exact.amax();
+        assert!(e1 < 1e-5 * size && e1 / e2 > 3.5, "{exact}: {e1:e}, {e2:e}");
+        // The default forward difference agrees to its first order in 10⁻⁴ s.
+        let fd = Defaults(&m).tip_bias(&s);
+        assert!((fd - exact).amax() < 1e-2 * size, "{fd} vs {exact}");
     }
 }
