@@ -262,6 +262,8 @@ where
 }
 
 /// The damped inverse of a task's rows.
+// It lives on the stack for one sample; boxing the larger variant would allocate per step.
+#[allow(clippy::large_enum_variant)]
 enum TaskInverse<const N: usize> {
     Position(DampedInverse<3, N>),
     Pose(DampedInverse<6, N>),

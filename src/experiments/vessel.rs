@@ -196,7 +196,7 @@ impl VesselCase {
     /// forward, y to port, z up), the posture, target and loop kept.
     /// Errors: a non-finite lever arm (the model's "arm mount").
     pub fn with_pedestal(mut self, lever: Vector3<f64>) -> Result<Self, SpatialError> {
-        self.model = on_deck(self.model.arm().clone(), Isometry3::from(lever))?;
+        self.model = on_deck(*self.model.arm(), Isometry3::from(lever))?;
         Ok(self)
     }
 
