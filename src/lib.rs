@@ -116,7 +116,7 @@
 //! | 10 | [`sim`] | the test bed: the plant as an ODE, steppers, excitation (sea states streamed), deck motion (RAOs, MRU), actuators, sensors, the loop |
 //! | 11 | [`experiments`] | the paper's experiments, the redundant-arm hold, metrics, CSV and SVG output |
 //! | 12 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
-//! | 13 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line |
+//! | 13 | `config` | a plant and a study over it in a TOML file (feature `config`), or the vessel case: every key checked with its line |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller
 //! carries its own model and sees measurements; the loop owns the truth plant.

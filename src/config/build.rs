@@ -39,6 +39,7 @@ impl Lines<'_> {
     }
 
     /// The library's refusal of a value, at its key and line.
+    #[cfg(feature = "urdf")]
     pub(super) fn case<T>(
         &self,
         key: &str,

@@ -5,6 +5,10 @@
 //! [`StepStudy`] at compile-time sizes: the file's links and base DOF dispatch to one of
 //! the [`SUPPORTED`] combinations (another is a [`ConfigError::Unsupported`] naming it).
 //!
+//! A vessel file (with the feature `urdf`) holds the `vessel_arm` case instead: the same
+//! `[plant]`, and a `[vessel]` section for the deck's motion (`VesselDesign`; its format is
+//! in `docs/vessel.md`).
+//!
 //! Every table refuses unknown keys; every error names the key and its line
 //! ([`ConfigError`]). The example files are in `examples/plants/`; the format is in
 //! `docs/studies.md`.
