@@ -672,6 +672,56 @@ mod world {
         assert!((w.q - r.q).norm() > 1e-3);
     }
 
+    /// The world reference at a base moving at `v` through `xb`: where the base moves more
+    /// than the correction budget counters, `‖q_r − q_d‖∞` is the budget; within it or not,
+    /// the rate reference is the position reference's time derivative (central differences
+    /// of converged solves along the base's motion).
+    #[test]
+    fn the_correction_budget_bounds_the_reference_and_keeps_its_rate_its_derivative() {
+        let plant = SeedPaper::default().closed_form().unwrap();
+        let dls = DampedLeastSquares {
+            iterations: 60,
+            ..DampedLeastSquares::default()
+        };
+        let c =
+            WorldTipTracking::new(plant, Pd::from_poles(8.0, 1.0), Stabilizer::off(), dls).unwrap();
+        let budget = 0.3;
+        let bounded = c.clone().with_correction_budget(budget).unwrap();
+        let r = Reference::hold(Vector2::new(0.3, 1.2));
+        let v = SVector::<f64, 1>::new(0.7);
+        let d = 1e-5;
+        for (x, binds) in [(0.01, false), (0.09, true)] {
+            let at = |c: &WorldTipTracking<_, _, 2, 1>, x: f64| {
+                c.world_reference(&r, &SVector::<f64, 1>::from_element(x), &v, &r.q)
+                    .unwrap()
+            };
+            let full = at(&c, x);
+            let w = at(&bounded, x);
+            let peak = (w.q - r.q).amax();
+            assert_eq!(
+                binds,
+                (full.q - r.q).amax() > budget,
+                "{}",
+                (full.q - r.q).amax()
+            );
+            if binds {
+                assert!((peak - budget).abs() < 1e-12, "{peak}");
+                // The direction of the correction is kept.
+                let (a, b) = (w.q - r.q, full.q - r.q);
+                assert!((a.normalize() - b.normalize()).norm() < 1e-12);
+            } else {
+                assert_eq!(w, full);
+            }
+            let rate = (at(&bounded, x + v[0] * d).q - at(&bounded, x - v[0] * d).q) / (2.0 * d);
+            assert!(
+                (rate - w.qd).norm() < 1e-6 * w.qd.norm(),
+                "{rate} vs {}",
+                w.qd
+            );
+        }
+        assert!(c.with_correction_budget(-1.0).is_err());
+    }
+
     #[test]
     fn on_the_circle_the_world_tip_error_is_at_most_0_6_of_joint_space() {
         let plant = SeedPaper::default().closed_form().unwrap();
@@ -757,4 +807,57 @@ fn a_scheduled_lqr_allocates_nothing_at_the_switches() {
             "t = {t}"
         );
     }
+}
+
+/// The damping the LQR reports is the base mode's decay a run measures: the logarithmic
+/// decrement of the base's free vibration under the law (small amplitude, so the linear
+/// model holds; a 10 kHz loop, so the hold's delay does not move it), against the least
+/// damping ratio of the closed-loop eigenvalues.
+#[test]
+fn the_lqrs_reported_damping_is_the_decay_of_the_base_in_a_run() {
+    use basedamp::control::{FullStateLqr, FullStateWeights};
+    use basedamp::reference::Reference;
+    use basedamp::sim::{LoopOptions, Rk4Stepper, Testbed, simulate};
+    let plant = SeedPaper::default().closed_form().unwrap();
+    let q = Vector2::new(0.5, 0.5);
+    // A base weight whose damping is light enough to ring for several periods.
+    let lqr = |base: f64| {
+        FullStateLqr::new(&plant, FullStateWeights::new(8.0, base, 0.0).unwrap())
+            .unwrap()
+            .with_motion_budget(f64::INFINITY)
+            .unwrap()
+    };
+    let (base, zeta) = [1e2, 1e3, 1e4, 1e5, 1e6]
+        .into_iter()
+        .map(|w| (w, lqr(w).achieved_damping(&q).unwrap()))
+        .find(|&(_, z)| (0.04..0.25).contains(&z))
+        .expect("a base weight with a lightly damped base mode");
+    let testbed = Testbed::<2, 1>::ideal(LoopOptions {
+        sample_rate: 1e4,
+        plant_step: 1e-4,
+        duration: 3.0,
+    });
+    let start = State::at_rest(q, SVector::<f64, 1>::new(1e-4));
+    let run = simulate(
+        &plant,
+        &mut Rk4Stepper,
+        &mut lqr(base),
+        &Reference::hold(q),
+        start,
+        &testbed,
+    )
+    .unwrap();
+    let xb: Vec<f64> = run.iter().map(|s| s.state.xb[0]).collect();
+    let peaks: Vec<f64> = (1..xb.len() - 1)
+        .filter(|&k| xb[k] > xb[k - 1] && xb[k] >= xb[k + 1] && xb[k] > 0.0)
+        .map(|k| xb[k])
+        .collect();
+    assert!(peaks.len() >= 4, "{} peaks", peaks.len());
+    let cycles = (peaks.len() - 1).min(4);
+    let delta = (peaks[0] / peaks[cycles]).ln() / cycles as f64;
+    let measured = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+    assert!(
+        (measured / zeta - 1.0).abs() < 0.05,
+        "reported ζ {zeta:.4}, the run's decrement gives {measured:.4} (base weight {base:e})"
+    );
 }
