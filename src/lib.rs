@@ -118,7 +118,7 @@
 //! | 12 | [`experiments`] | the paper's experiments, the redundant arm's hold, metrics, CSV and SVG output |
 //! | 13 | `study` | studies (feature `study`): scenario spaces, parallel and sharded runs, per-run CSV, summaries, box plots and heat maps |
 //! | 14 | `tune` | robust tuning (feature `tune`): each family's gains by Nelder–Mead over a study's scenarios, within budgets; Pareto frontiers |
-//! | 15 | `config` | a plant and a study over it in a TOML file (feature `config`): every key checked with its line, the tuning's settings |
+//! | 15 | `config` | a plant and a study over it in a TOML file (feature `config`), or the vessel case: every key checked with its line, the tuning's settings |
 //!
 //! A model says what its dynamics are; a stepper says how they are integrated; a controller
 //! carries its own model and sees measurements; the loop owns the truth plant.

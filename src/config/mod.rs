@@ -6,6 +6,10 @@
 //! [`StepStudy`] at compile-time sizes: the file's links and base DOF dispatch to one of
 //! the [`SUPPORTED`] combinations (another is a [`ConfigError::Unsupported`] naming it).
 //!
+//! A vessel file (with the feature `urdf`) holds the `vessel_arm` case instead: the same
+//! `[plant]`, and a `[vessel]` section for the deck's motion (`VesselDesign`; its format is
+//! in `docs/vessel.md`).
+//!
 //! Every table refuses unknown keys; every error names the key and its line
 //! ([`ConfigError`]). The example files are in `examples/plants/`; the format is in
 //! `docs/studies.md`.
@@ -13,8 +17,12 @@
 mod build;
 mod schema;
 mod tuning;
+#[cfg(feature = "urdf")]
+mod vessel;
 
 pub use tuning::Tuning;
+#[cfg(feature = "urdf")]
+pub use vessel::VesselDesign;
 
 use crate::study::{Experiment, ScenarioSpace, StepStudy, StudyError};
 use crate::study::{PlanarPlant, SpatialPlant};
@@ -75,6 +83,16 @@ pub enum ConfigError {
         /// The library's error.
         source: StudyError,
     },
+    /// A vessel file's value refused by the library (the case, its sea state, its RAO
+    /// table).
+    Case {
+        /// The key the refusal is about.
+        key: String,
+        /// Its line.
+        line: usize,
+        /// The library's error.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The URDF file could not be imported.
     #[cfg(feature = "urdf")]
     Urdf {
@@ -101,7 +119,9 @@ impl fmt::Display for ConfigError {
                 "line {line}: plant.kind: a {kind} plant of {links} links on {dof} base DOF is \
                  not supported; supported (kind, links, DOF): {SUPPORTED:?}"
             ),
-            Self::Study { key, line, .. } => write!(f, "line {line}: {key}"),
+            Self::Study { key, line, .. } | Self::Case { key, line, .. } => {
+                write!(f, "line {line}: {key}")
+            }
             #[cfg(feature = "urdf")]
             Self::Urdf { line, .. } => write!(f, "line {line}: plant.urdf.path"),
         }
@@ -113,6 +133,7 @@ impl std::error::Error for ConfigError {
         match self {
             Self::Io { source, .. } => Some(source),
             Self::Study { source, .. } => Some(source),
+            Self::Case { source, .. } => Some(source.as_ref()),
             #[cfg(feature = "urdf")]
             Self::Urdf { source, .. } => Some(source),
             _ => None,
