@@ -313,3 +313,18 @@ impl TipKinematics<2, 1> for AppendixA {
         }
     }
 }
+
+impl super::MountLoad<2, 1> for AppendixA {
+    /// As the general chain's: the base row of eq. (4) less the base body's own mass `M_b`
+    /// and weight `M_b g` (its only terms: the closed form's base has no velocity products),
+    /// reversed.
+    fn mount_force(&self, state: &State<2, 1>, acc: &Accelerations<2, 1>) -> SVector<f64, 1> {
+        let t = self.terms(state);
+        let own = self.paper.mb;
+        -(t.mass.m_rb.transpose() * acc.qdd
+            + (t.mass.m_bb - Matrix1::new(own)) * acc.xbdd
+            + t.base.coupling
+            + t.base.gravity
+            - Vector1::new(own * self.paper.g))
+    }
+}

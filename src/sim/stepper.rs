@@ -6,7 +6,7 @@
 //! form of Appendix A, built from that model's public terms.
 
 use crate::integrate::{OdeState, Rk4};
-use crate::model::{BaseManipulator, State};
+use crate::model::{Accelerations, BaseManipulator, State};
 use crate::sim::DrivenPlant;
 use nalgebra::SVector;
 
@@ -27,6 +27,23 @@ pub trait PlantStepper<M: ?Sized, const N: usize, const P: usize> {
         h: f64,
         n: usize,
     ) -> Result<(), NonFiniteStep<N, P>>;
+
+    /// The accelerations the steps integrate at time `t` and state `x` under the torques
+    /// `tau` and the base force `f_d`: what a base accelerometer on the truth plant reads.
+    /// The plant's forward dynamics, for a stepper that adds no forces of its own.
+    fn accelerations(
+        &self,
+        plant: &M,
+        _t: f64,
+        x: &State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+    ) -> Accelerations<N, P>
+    where
+        M: BaseManipulator<N, P>,
+    {
+        plant.forward_dynamics(x, tau, f_d)
+    }
 }
 
 /// Where a [`PlantStepper`] stopped: the first step whose result was not finite.

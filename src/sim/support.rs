@@ -4,10 +4,10 @@
 //! With [`Mounting::Springs`] the support's pull `K_b x_s + C_b ẋ_s` is added to the base
 //! force `f_d(t)` at every stage of the inner stepper; with [`Mounting::Rigid`] the arm rows
 //! are integrated by RK4 on the deck's given motion and the base state is set to the deck's
-//! after each step. The loop's own evaluations stay the plain plant's: [`Sample::f_d`]
-//! records the excitation without the support's pull, and a base accelerometer
-//! ([`Sensors`](super::Sensors)) reads the plain plant's `ẍ_b`; [`MountLog`] evaluates
-//! each sample through the mounting.
+//! after each step. [`Sample::f_d`] records the excitation without the support's pull; a
+//! base accelerometer ([`Sensors`](super::Sensors)) reads the base's acceleration through
+//! the mounting ([`PlantStepper::accelerations`]), and [`MountLog`] evaluates each sample
+//! through it too.
 
 use super::SimulationError;
 use super::observe::{Flow, Observer, RECORD_LIMIT_BYTES};
@@ -113,6 +113,19 @@ where
                 Ok(())
             }
         }
+    }
+
+    /// Through the mounting: the support's pull added to `f_d`, or the arm on the deck's
+    /// given motion.
+    fn accelerations(
+        &self,
+        plant: &M,
+        t: f64,
+        x: &State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+    ) -> Accelerations<N, P> {
+        self.mounting.accelerations(plant, t, x, tau, f_d)
     }
 }
 

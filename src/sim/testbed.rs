@@ -291,8 +291,8 @@ where
         let t = k as f64 * period;
         let force = f_d(t);
         let measured = sensors.measure::<N, PT, PC>(&x, || {
-            plant
-                .forward_dynamics(&x, &actuators.applied(), &force)
+            stepper
+                .accelerations(plant, t, &x, &actuators.applied(), &force)
                 .xbdd
         });
         let reference = trajectory.at(t);

@@ -502,3 +502,28 @@ fn a_non_finite_support_is_named_and_a_nan_deck_stops_the_step() {
         }
     }
 }
+
+/// The closed form's mount force equals the general chain's for Table 1 (another code path:
+/// the chain's blocks against Appendix A's closed-form terms), at states off equilibrium.
+#[test]
+fn the_closed_forms_mount_force_equals_the_general_chains() {
+    let paper = basedamp::model::SeedPaper::default();
+    let (closed, chain) = (paper.closed_form().unwrap(), paper.build().unwrap());
+    for (q, xb, qd, xbd) in [
+        ([0.4, 0.6], 0.01, [0.5, -0.3], 0.1),
+        ([-1.2, 2.0], -0.02, [-2.0, 1.5], -0.3),
+    ] {
+        let s = State {
+            q: SVector::from(q),
+            xb: SVector::from([xb]),
+            qd: SVector::from(qd),
+            xbd: SVector::from([xbd]),
+        };
+        let acc = Accelerations {
+            qdd: SVector::from([1.3, -0.7]),
+            xbdd: SVector::from([0.9]),
+        };
+        let (a, b) = (closed.mount_force(&s, &acc), chain.mount_force(&s, &acc));
+        assert!(relative(&a, &b) < 1e-12, "{a} vs {b}");
+    }
+}

@@ -272,3 +272,66 @@ fn support_steps_and_mount_logging_allocate_nothing() {
         assert_eq!(log.loads().len(), 100);
     }
 }
+
+/// [`HoldPd`] keeping every base acceleration its accelerometer reads.
+struct Reading<'a, M> {
+    hold: HoldPd<'a, M>,
+    read: Vec<(f64, SVector<f64, 6>)>,
+}
+
+impl<M: BaseManipulator<3, 6>> Controller<3, 6> for Reading<'_, M> {
+    type Diagnostics = ();
+
+    fn control(
+        &mut self,
+        t: f64,
+        m: &Measurement<3, 6>,
+        r: &Reference<3>,
+    ) -> Result<Command<3>, ControlError> {
+        self.read.push((t, m.xbdd.expect("an accelerometer")));
+        self.hold.control(t, m, r)
+    }
+}
+
+/// A base accelerometer on a moving support reads the base's acceleration through the
+/// mounting: on a rigid deck, the deck's own (in closed form), not the free plant's.
+#[test]
+fn an_accelerometer_on_a_rigid_deck_reads_the_decks_acceleration() {
+    let model = random_model::<3, 6>(17, true, false);
+    let deck = heave::<6>(2, 0.4, 2.5);
+    let q = SVector::from([0.3, -0.5, 0.4]);
+    let mut reading = Reading {
+        hold: HoldPd {
+            model: &model,
+            kp: 4000.0,
+            kd: 150.0,
+        },
+        read: Vec::new(),
+    };
+    let bed = Testbed {
+        sensors: basedamp::sim::Sensors {
+            accelerometer: Some(0.0),
+            base_rate: Some(0.0),
+            ..Default::default()
+        },
+        ..testbed::<3, 6>(2.0)
+    };
+    simulate(
+        &model,
+        &mut SupportStepper::new(Mounting::Rigid(&deck)),
+        &mut reading,
+        &Reference::hold(q),
+        deck.at(0.0).carrying(&q, &SVector::zeros()),
+        &bed,
+    )
+    .unwrap();
+    let peak = 0.4 * (TAU / 2.5).powi(2);
+    assert_eq!(reading.read.len(), 2001);
+    for (t, xbdd) in &reading.read {
+        let want = deck.at(*t).acceleration;
+        assert!(
+            (xbdd - want).amax() <= 1e-9 * peak,
+            "t = {t}: {xbdd} vs {want}"
+        );
+    }
+}
