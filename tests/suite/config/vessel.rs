@@ -2,6 +2,7 @@
 //! built-in case and gives the same run bit for bit; every refusal names the key and its
 //! line.
 
+use super::line_of;
 use basedamp::config::{ConfigError, VesselDesign};
 use basedamp::experiments::vessel::{SeaDeck, VesselCase, supply_vessel_rao};
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
@@ -13,13 +14,6 @@ const PLANTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/plants");
 fn file(duration: f64) -> String {
     let text = std::fs::read_to_string(Path::new(PLANTS).join("vessel_ur5.toml")).unwrap();
     text.replace("duration = 40.0", &format!("duration = {duration:?}"))
-}
-
-fn line_of(text: &str, start: &str) -> usize {
-    text.lines()
-        .position(|l| l.trim_start().starts_with(start))
-        .unwrap()
-        + 1
 }
 
 fn refusal(text: &str) -> ConfigError {
