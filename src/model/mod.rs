@@ -23,7 +23,7 @@ mod paper;
 mod planar;
 pub mod spatial;
 mod spring;
-pub mod support;
+mod support;
 mod tip;
 mod validate;
 
