@@ -228,7 +228,7 @@ pub fn modes_of(
     first.view_mut((0, p), (p, p)).fill_with_identity();
     first.view_mut((p, 0), (p, p)).copy_from(&(-&m_inv * &ks));
     first.view_mut((p, p), (p, p)).copy_from(&(-&m_inv * c));
-    let eig = first.complex_eigenvalues();
+    let eig = crate::linalg::eigenvalues(&first);
     // One (ω_n, ζ) per pair: complex pairs from their upper member, real ones paired in
     // order of magnitude.
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-300);

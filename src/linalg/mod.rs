@@ -156,15 +156,25 @@ fn unit_scaled(m: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
     (m / s, s)
 }
 
-/// The eigenvalues of `m`, overflow-safe; NaN for a non-finite `m` (never passed to
-/// nalgebra).
+/// The eigenvalues of `m`, overflow-safe and bounded in time; NaN for a non-finite `m`
+/// (never passed to nalgebra) and for one whose QR iteration does not converge within
+/// [`SCHUR_ITERATIONS`] sweeps (nalgebra's own `complex_eigenvalues` iterates without bound,
+/// and a rare matrix never converges).
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Vec<nalgebra::Complex<f64>> {
+    let nan = || vec![nalgebra::Complex::new(f64::NAN, f64::NAN); m.nrows()];
     if first_non_finite(m).is_some() {
-        return vec![nalgebra::Complex::new(f64::NAN, f64::NAN); m.nrows()];
+        return nan();
     }
     let (u, s) = unit_scaled(m);
-    u.complex_eigenvalues().iter().map(|l| l * s).collect()
+    match nalgebra::linalg::Schur::try_new(u, f64::EPSILON, SCHUR_ITERATIONS) {
+        Some(schur) => schur.complex_eigenvalues().iter().map(|l| l * s).collect(),
+        None => nan(),
+    }
 }
+
+/// The bound on the QR sweeps of [`eigenvalues`]: converging matrices of the sizes the crate
+/// meets take tens.
+pub(crate) const SCHUR_ITERATIONS: usize = 10_000;
 
 /// The symmetric eigendecomposition of the finite symmetric `m` (its lower triangle),
 /// overflow-safe: `(eigenvalues, eigenvectors)`; NaN eigenvalues for a non-finite `m`.

@@ -192,8 +192,16 @@ proptest! {
         h.view_mut((0, 4), (4, 4)).copy_from(&(-(&b * b.transpose())));
         h.view_mut((4, 0), (4, 4)).copy_from(&(-&q));
         h.view_mut((4, 4), (4, 4)).copy_from(&(-a.transpose()));
-        let mut stable: Vec<f64> = h.complex_eigenvalues().iter().filter(|l| l.re < 0.0).map(|l| l.re).collect();
-        let mut closed: Vec<f64> = (&a - &b * &k).complex_eigenvalues().iter().map(|l| l.re).collect();
+        // nalgebra's complex_eigenvalues iterates without bound (a rare draw never
+        // converges): bounded here, and a draw it cannot decompose is skipped.
+        let eigen = |m: DMatrix<f64>| {
+            nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000).map(|s| s.complex_eigenvalues())
+        };
+        let (Some(eh), Some(ecl)) = (eigen(h), eigen(&a - &b * &k)) else {
+            return Err(proptest::test_runner::TestCaseError::reject("no Schur form within the bound"));
+        };
+        let mut stable: Vec<f64> = eh.iter().filter(|l| l.re < 0.0).map(|l| l.re).collect();
+        let mut closed: Vec<f64> = ecl.iter().map(|l| l.re).collect();
         stable.sort_by(f64::total_cmp);
         closed.sort_by(f64::total_cmp);
         prop_assert_eq!(stable.len(), 4);
@@ -202,9 +210,7 @@ proptest! {
         }
         prop_assert!((&x - x.transpose()).amax() < 1e-10 * x.amax());
         prop_assert!(x.clone().symmetric_eigenvalues().min() > -1e-9);
-        let acl = &a - &b * &k;
-        let eig = acl.complex_eigenvalues();
-        prop_assert!(eig.iter().all(|l| l.re < 0.0), "closed loop {eig}");
+        prop_assert!(ecl.iter().all(|l| l.re < 0.0), "closed loop {ecl}");
     }
 }
 
