@@ -29,6 +29,7 @@ mod layering;
 mod linalg;
 mod model;
 mod perturbation;
+mod reference;
 mod robustness;
 mod sim;
 #[cfg(feature = "study")]

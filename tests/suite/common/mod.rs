@@ -142,3 +142,12 @@ pub fn fuzz_cases(base: u32) -> u32 {
     });
     base * scale
 }
+
+/// The eigenvalues of `m`, or `None` where its QR iteration does not converge within 10⁴
+/// sweeps: nalgebra's `complex_eigenvalues` iterates without bound, and a rare random draw
+/// never converges, so a property test on random matrices must bound it (and reject that
+/// draw) rather than hang.
+pub fn bounded_eigenvalues(m: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000)
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+}

@@ -2,6 +2,8 @@ mod baseline;
 #[cfg(feature = "urdf")]
 mod compensation;
 mod do_no_harm;
+mod lqr;
 mod peers;
 mod peers_rns;
+mod rns_damping;
 mod stabilizer;

@@ -2,6 +2,8 @@
 
 use basedamp::linalg::{RiccatiError, care, care_residual, lqr};
 use nalgebra::DMatrix;
+
+use crate::common::bounded_eigenvalues;
 use proptest::prelude::*;
 
 #[test]
@@ -192,12 +194,7 @@ proptest! {
         h.view_mut((0, 4), (4, 4)).copy_from(&(-(&b * b.transpose())));
         h.view_mut((4, 0), (4, 4)).copy_from(&(-&q));
         h.view_mut((4, 4), (4, 4)).copy_from(&(-a.transpose()));
-        // nalgebra's complex_eigenvalues iterates without bound (a rare draw never
-        // converges): bounded here, and a draw it cannot decompose is skipped.
-        let eigen = |m: DMatrix<f64>| {
-            nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000).map(|s| s.complex_eigenvalues())
-        };
-        let (Some(eh), Some(ecl)) = (eigen(h), eigen(&a - &b * &k)) else {
+        let (Some(eh), Some(ecl)) = (bounded_eigenvalues(h), bounded_eigenvalues(&a - &b * &k)) else {
             return Err(proptest::test_runner::TestCaseError::reject("no Schur form within the bound"));
         };
         let mut stable: Vec<f64> = eh.iter().filter(|l| l.re < 0.0).map(|l| l.re).collect();
@@ -210,7 +207,7 @@ proptest! {
         }
         prop_assert!((&x - x.transpose()).amax() < 1e-10 * x.amax());
         prop_assert!(x.clone().symmetric_eigenvalues().min() > -1e-9);
-        prop_assert!(ecl.iter().all(|l| l.re < 0.0), "closed loop {ecl}");
+        prop_assert!(ecl.iter().all(|l| l.re < 0.0), "closed loop {ecl:?}");
     }
 }
 

@@ -9,6 +9,8 @@ use basedamp::linalg::{
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix};
 use proptest::prelude::*;
 
+use crate::common::bounded_eigenvalues;
+
 fn m(r: usize, c: usize, v: &[f64]) -> DMatrix<f64> {
     DMatrix::from_row_slice(r, c, v)
 }
@@ -17,11 +19,9 @@ fn s(v: f64) -> DMatrix<f64> {
     DMatrix::from_element(1, 1, v)
 }
 
-fn spectral_radius(a: &DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max)
+/// `None` where the QR iteration does not converge (see `bounded_eigenvalues`).
+fn spectral_radius(a: &DMatrix<f64>) -> Option<f64> {
+    bounded_eigenvalues(a.clone()).map(|e| e.iter().map(|l| l.norm()).fold(0.0, f64::max))
 }
 
 /// The Riccati difference equation iterated from `X = 0` to its fixed point: an independent
@@ -71,6 +71,25 @@ fn scalar_dare_matches_closed_form() {
 }
 
 #[test]
+fn scalar_dare_with_its_closed_loop_pole_next_to_plus_or_minus_one() {
+    // A marginal a = ±1 barely weighted: the pole sits 1e-6 inside the unit circle, next to
+    // where one of the two Cayley transforms of the pencil is singular, so the solver must
+    // invert the other one (the better conditioned).
+    for a in [1.0, -1.0] {
+        let q = 1e-12;
+        let x = dare(&s(a), &s(1.0), &s(q), &s(1.0)).unwrap()[0];
+        let exact = (q + (q * q + 4.0 * q).sqrt()) / 2.0;
+        assert!((x - exact).abs() <= 1e-9 * exact, "a = {a}: {x} vs {exact}");
+        let (k, _) = dlqr(&s(a), &s(1.0), &s(q), &s(1.0)).unwrap();
+        let pole = a - k[0];
+        assert!(
+            pole.abs() < 1.0 && pole.abs() > 1.0 - 1e-5,
+            "a = {a}: pole {pole}"
+        );
+    }
+}
+
+#[test]
 fn unseen_unstable_mode_is_mirrored_by_hand() {
     // a = 2, q = 0: x = r (a² − 1) / b² = 3, K = 1.5, closed loop 1/a = 0.5.
     let (k, x) = dlqr(&s(2.0), &s(1.0), &s(0.0), &s(1.0)).unwrap();
@@ -105,7 +124,7 @@ fn discretized_double_integrator_matches_value_iteration() {
         "{x} vs {reference}"
     );
     assert!(dare_residual(&a, &b, &q, &r, &x).amax() <= 1e-12 * x.amax());
-    let rho = spectral_radius(&(&a - &b * &k));
+    let rho = spectral_radius(&(&a - &b * &k)).unwrap();
     assert!(rho < 1.0 && rho > 0.5, "closed-loop radius {rho}");
 }
 
@@ -144,7 +163,7 @@ fn steady_state_kalman_filter_from_the_dual_dare() {
         pk = &phi * &pk * phi.transpose() + &w - &g * &h * &pk * phi.transpose();
     }
     assert!((&p - &pk).amax() <= 1e-9 * p.amax(), "{p} vs {pk}");
-    assert!(spectral_radius(&(&phi - &l * &h)) < 1.0);
+    assert!(spectral_radius(&(&phi - &l * &h)).unwrap() < 1.0);
 }
 
 #[test]
@@ -240,7 +259,9 @@ proptest! {
         let q = DMatrix::from_diagonal(&DVector::from_vec(qd));
         let r = DMatrix::from_diagonal(&DVector::from_vec(rd));
         let (k, x) = dlqr(&a, &b, &q, &r).unwrap();
-        let rho = spectral_radius(&(&a - &b * &k));
+        let Some(rho) = spectral_radius(&(&a - &b * &k)) else {
+            return Err(TestCaseError::reject("no Schur form within the bound"));
+        };
         prop_assert!(rho < 1.0, "closed-loop radius {rho}");
         let res = dare_residual(&a, &b, &q, &r, &x);
         prop_assert!(res.amax() <= 1e-11 * x.amax(), "residual {}", res.amax());
@@ -529,12 +550,18 @@ proptest! {
         let q = DMatrix::identity(10, 10);
         let r = DMatrix::identity(3, 3) * 0.5;
         let (k, x) = dlqr(&a, &b, &q, &r).unwrap();
-        prop_assert!(spectral_radius(&(&a - &b * &k)) < 1.0);
+        let Some(rho) = spectral_radius(&(&a - &b * &k)) else {
+            return Err(TestCaseError::reject("no Schur form within the bound"));
+        };
+        prop_assert!(rho < 1.0, "closed-loop radius {rho}");
         prop_assert!(dare_residual(&a, &b, &q, &r, &x).amax() <= 1e-11 * x.amax());
         let reference = value_iteration(&a, &b, &q, &r);
         prop_assert!((&x - &reference).amax() <= 1e-8 * x.amax());
         let (kc, xc) = basedamp::linalg::lqr(&a, &b, &q, &r).unwrap();
         prop_assert!(basedamp::linalg::care_residual(&a, &b, &q, &r, &xc).amax() <= 1e-10 * xc.amax().powi(2).max(1.0));
-        prop_assert!((&a - &b * &kc).complex_eigenvalues().iter().all(|l| l.re < 0.0));
+        let Some(closed) = bounded_eigenvalues(&a - &b * &kc) else {
+            return Err(TestCaseError::reject("no Schur form within the bound"));
+        };
+        prop_assert!(closed.iter().all(|l| l.re < 0.0));
     }
 }
