@@ -121,30 +121,50 @@ where
         )?;
         let mut tuned = Vec::new();
         for t in Tunable::for_plant(study.truth(), &posture)? {
-            if tuning.families.contains(&t.kind()) {
-                tuned.push(tune(&objective, &t, &tuning.options)?);
+            if !tuning.families.contains(&t.kind()) {
+                continue;
+            }
+            // A family that cannot act on this plant is named, with the reason, and left out.
+            match t.check_on(study) {
+                Ok(()) => tuned.push(tune(&objective, &t, &tuning.options)?),
+                Err(e) => println!("{}: not tuned: {}", t.name(), common::causes(&e)),
             }
         }
         tuned
     };
     println!(
-        "tuned gains per family (Nelder–Mead on the log of the gains over the tuning set; ratios \
-         to the undamped run, mean over the scenarios, peak torque the worst):"
+        "tuned gains per family (Nelder–Mead on the log of the gains over the tuning set; every \
+         family tracks at {} rad/s; ratios to the undamped run, mean over the scenarios, peak \
+         torque the worst; the least damping ratio achieved over the runs, and the runs whose \
+         request exceeded it):",
+        study.tracking_omega
     );
     println!(
-        "{:<12} {:<44} {:>9} {:>10} {:>9} {:>11} {:>6} {:>9}",
-        "family", "gains", "base", "joint err", "tip err", "peak torque", "evals", "feasible"
+        "{:<11} {:<58} {:>7} {:>9} {:>8} {:>11} {:>8} {:>6} {:>5} {:>8}",
+        "family",
+        "gains",
+        "base",
+        "joint err",
+        "tip err",
+        "peak torque",
+        "least ζ",
+        "warned",
+        "evals",
+        "feasible"
     );
     for t in &tuned {
         let b = &t.best;
         println!(
-            "{:<12} {:<44} {:>9.4} {:>10.4} {:>9.4} {:>11.4} {:>6} {:>9}",
+            "{:<11} {:<58} {:>7.4} {:>9.4} {:>8.4} {:>11.4} {:>8} {:>6} {:>5} {:>8}",
             t.tunable.name(),
             t.tunable.describe(&b.gains),
             b.base_ratio,
             b.joint_ratio,
             b.tip_ratio,
             b.torque_ratio,
+            b.achieved_damping
+                .map_or("—".to_string(), |z| format!("{z:.4}")),
+            b.unachievable,
             t.evaluations.len(),
             if b.feasible(&tuning.budgets) {
                 "yes"

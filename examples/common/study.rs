@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use basedamp::study::{
-    Experiment, Levels, Results, RunTable, ScenarioSpace, StudyError, StudyOptions, box_plot,
-    heat_map, run_study, summarize, summary_csv,
+    DAMPING_METRICS, Experiment, Levels, Results, RunTable, ScenarioSpace, Statistics,
+    StudyError, StudyOptions, box_plot, heat_map, run_study, summarize, summary_csv,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::error::Error;
@@ -45,8 +45,11 @@ pub fn ranking_metric(table: &RunTable) -> Result<(RunTable, String), StudyError
         return Ok((table.clone(), base));
     }
     let mut t = table.clone();
+    // The achieved damping has no undamped partner (the undamped run has none): no ratio.
     for m in table.metrics().to_vec() {
-        t = t.relative_to(&m, "controller", "undamped")?;
+        if !DAMPING_METRICS.contains(&m.as_str()) {
+            t = t.relative_to(&m, "controller", "undamped")?;
+        }
     }
     Ok((t, format!("{base} / undamped")))
 }
@@ -145,13 +148,23 @@ pub fn write_outputs(
 }
 
 /// The robust comparison: per controller, the runs, divergences, and the ranking metric's
-/// mean, 95th percentile and worst; then the recommendation, the controller of the lowest
+/// mean, 95th percentile and worst, the joint error's 95th percentile, the least damping
+/// ratio achieved over the runs and the runs whose request exceeded it (`—` for a
+/// controller without base damping); then the recommendation, the controller of the lowest
 /// 95th percentile among those that never diverged (the undamped reference excluded), and
 /// that percentile.
 pub fn comparison(w: &Written) -> Result<(String, Option<(String, f64)>), StudyError> {
     let mut s = format!(
-        "{:<20} {:>6} {:>9} {:>12} {:>12} {:>12} {:>14}\n",
-        "controller", "runs", "diverged", "mean", "p95", "worst", "joint err p95"
+        "{:<20} {:>6} {:>9} {:>12} {:>12} {:>12} {:>14} {:>10} {:>7}\n",
+        "controller",
+        "runs",
+        "diverged",
+        "mean",
+        "p95",
+        "worst",
+        "joint err p95",
+        "least ζ",
+        "warned"
     );
     let joint = w
         .table
@@ -159,30 +172,36 @@ pub fn comparison(w: &Written) -> Result<(String, Option<(String, f64)>), StudyE
         .iter()
         .find(|m| m.starts_with("joint_error_rms") && !m.contains('/'))
         .cloned();
+    // A metric's statistics for one controller, where the table has the metric.
+    let of = |metric: Option<&str>, g: &[String]| -> Result<Option<Statistics>, StudyError> {
+        let Some(m) = metric.filter(|m| w.table.column(m).is_ok()) else {
+            return Ok(None);
+        };
+        Ok(w.table
+            .groups(m, &["controller"])?
+            .into_iter()
+            .find(|x| x.levels == g)
+            .and_then(|x| Statistics::of(&x.values)))
+    };
     let mut best: Option<(f64, String)> = None;
     for group in w.table.groups(&w.ranking, &["controller"])? {
         let (g, runs, diverged) = (&group.levels, group.runs, group.diverged);
-        let st = basedamp::study::Statistics::of(&group.values);
-        let j = match &joint {
-            Some(j) => w
-                .table
-                .groups(j, &["controller"])?
-                .into_iter()
-                .find(|x| &x.levels == g)
-                .and_then(|x| basedamp::study::Statistics::of(&x.values))
-                .map(|s| s.percentiles[4]),
-            None => None,
-        };
+        let st = Statistics::of(&group.values);
+        let j = of(joint.as_deref(), g)?.map(|s| s.percentiles[4]);
+        let achieved = of(Some(DAMPING_METRICS[0]), g)?;
+        let warned = of(Some(DAMPING_METRICS[3]), g)?;
         let f = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.3e}"));
         s += &format!(
-            "{:<20} {:>6} {:>9} {:>12} {:>12} {:>12} {:>14}\n",
+            "{:<20} {:>6} {:>9} {:>12} {:>12} {:>12} {:>14} {:>10} {:>7}\n",
             g[0],
             runs,
             diverged,
             f(st.map(|s| s.mean)),
             f(st.map(|s| s.percentiles[4])),
             f(st.map(|s| s.max)),
-            f(j)
+            f(j),
+            achieved.map_or("—".to_string(), |a| format!("{:.4}", a.min)),
+            warned.map_or("—".to_string(), |a| format!("{}", (a.mean * a.n as f64).round())),
         );
         if let Some(st) = st
             && diverged == 0

@@ -654,17 +654,13 @@ fn tuning(tune: Option<&schema::Tune>, l: &Lines<'_>) -> Result<Tuning, ConfigEr
     if let Some(f) = &t.families {
         let mut families = Vec::new();
         for name in f.get_ref() {
-            let kind = match name.as_str() {
-                "stabilizer" => TunableKind::Stabilizer,
-                "addon" => TunableKind::AddOn,
-                "lqr" => TunableKind::Lqr,
-                other => {
-                    return Err(l.invalid(
-                        "tune.families",
-                        f,
-                        format!("'{other}' is not one of stabilizer, addon, lqr"),
-                    ));
-                }
+            let Some(kind) = TunableKind::from_name(name) else {
+                let known: Vec<&str> = TunableKind::ALL.iter().map(|k| k.name()).collect();
+                return Err(l.invalid(
+                    "tune.families",
+                    f,
+                    format!("'{name}' is not one of {}", known.join(", ")),
+                ));
             };
             if families.contains(&kind) {
                 return Err(l.invalid("tune.families", f, format!("'{name}' is repeated")));

@@ -187,7 +187,8 @@ pub enum Values {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tune {
-    /// "stabilizer", "addon", "lqr".
+    /// By `TunableKind::name`: "stabilizer", "addon", "lqr", "shaper_zv", "shaper_zvd",
+    /// "shaper_ei", "world", "rns".
     pub families: Option<Spanned<Vec<String>>>,
     pub seeds: Option<Spanned<i64>>,
     pub base_seed: Option<Spanned<i64>>,

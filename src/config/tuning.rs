@@ -6,7 +6,9 @@ use crate::tune::{Budgets, TunableKind, TuneOptions};
 /// What `design` tunes and how: every key of `[tune]` is optional.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {
-    /// The families (`families`: "stabilizer", "addon", "lqr"; default all three).
+    /// The families (`families`, by [`TunableKind::name`]: "stabilizer", "addon", "lqr",
+    /// "shaper_zv", "shaper_zvd", "shaper_ei", "world", "rns"; default all of them, those
+    /// that cannot act on the plant left out with the reason).
     pub families: Vec<TunableKind>,
     /// Seeds per grid point of the tuning set (`seeds`, default 2), over the study's axes
     /// but the controller.
@@ -24,11 +26,7 @@ pub struct Tuning {
 impl Default for Tuning {
     fn default() -> Self {
         Self {
-            families: vec![
-                TunableKind::Stabilizer,
-                TunableKind::AddOn,
-                TunableKind::Lqr,
-            ],
+            families: TunableKind::ALL.to_vec(),
             seeds: 2,
             base_seed: 1001,
             budgets: Budgets::default(),

@@ -72,6 +72,13 @@ pub enum StudyError {
     },
     /// The rayon thread pool could not be built.
     ThreadPool(String),
+    /// A controller family cannot act on the study's plant.
+    Unsupported {
+        /// The family.
+        family: &'static str,
+        /// Why not.
+        reason: &'static str,
+    },
 }
 
 impl fmt::Display for StudyError {
@@ -102,6 +109,9 @@ impl fmt::Display for StudyError {
             Self::Csv { line: 0, reason } => write!(f, "CSV: {reason}"),
             Self::Csv { line, reason } => write!(f, "CSV line {line}: {reason}"),
             Self::ThreadPool(e) => write!(f, "the thread pool could not be built: {e}"),
+            Self::Unsupported { family, reason } => {
+                write!(f, "{family} cannot act on this plant: {reason}")
+            }
         }
     }
 }

@@ -5,8 +5,10 @@ use super::{Scenario, StudyError};
 /// How one run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// It ran its whole duration: its metrics, in [`Experiment::metrics`]'s order.
-    Completed(Vec<f64>),
+    /// It ran its whole duration: its metrics, in [`Experiment::metrics`]'s order; `None`
+    /// for a metric the run has no value of (the achieved damping of a controller without
+    /// base damping), which is not a divergence.
+    Completed(Vec<Option<f64>>),
     /// Its state stopped being finite at this time (s); it has no metrics.
     Diverged {
         /// The time of divergence (s).

@@ -21,6 +21,7 @@
 
 mod error;
 mod experiment;
+mod first_dof;
 mod plot;
 mod runner;
 mod space;
@@ -35,7 +36,7 @@ pub use runner::{Limits, Results, StudyOptions, run_study};
 pub use space::{Axis, Levels, Scenario, ScenarioSpace, Shard};
 pub use stats::{Statistics, student_t_quantile};
 pub use step::{
-    AXES, BaseRateSource, ControllerFamily, ControllerSpec, Mismatch, PlanarPlant, PlantFamily,
-    SeaState, SpatialPlant, StepMetrics, StepStudy,
+    AXES, BaseRateSource, ControllerFamily, ControllerSpec, DAMPING_METRICS, Mismatch, PlanarPlant,
+    PlanarTip, PlantFamily, SeaState, SpatialPlant, StepMetrics, StepStudy,
 };
 pub use table::{Group, RunTable, SummaryRow, merge_csv, summarize, summary_csv};

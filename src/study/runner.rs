@@ -204,11 +204,12 @@ impl Results<'_> {
                 Outcome::Completed(values) => {
                     s.push_str(",completed,");
                     for v in values {
-                        // A metric that is not defined (NaN) is an empty field.
-                        if v.is_nan() {
-                            s.push(',');
-                        } else {
-                            let _ = write!(s, ",{v}");
+                        // A metric without a value (or not defined, NaN) is an empty field.
+                        match v {
+                            Some(v) if !v.is_nan() => {
+                                let _ = write!(s, ",{v}");
+                            }
+                            _ => s.push(','),
                         }
                     }
                 }

@@ -2,19 +2,22 @@
 //! pulse about a posture, under a sea state, the controller on its own (mismatched) model,
 //! each run's metrics streamed by an observer (no samples kept).
 
+use super::first_dof::FirstBaseDof;
 use super::{Experiment, Levels, Outcome, Scenario, ScenarioSpace, StudyError};
-use crate::control::Acceleration;
 use crate::control::{
-    AddOnController, CompositeController, Controller, Erased, Estimated, FilteredDifference,
-    FullStateLqr, FullStateWeights, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
+    Acceleration, AddOnController, CompositeController, Controller, DampedLeastSquares,
+    DampingReport, DampingWarning, Erased, Estimated, FilteredDifference, FullStateLqr,
+    FullStateWeights, KalmanOptions, NullSpaceDamping, NullSpaceLaw, Pd, ReactionNullSpace,
+    RnsOptions, Stabilizer, SteadyStateKalman, WorldTipTracking,
 };
 use crate::error::{ParameterError, check};
 use crate::integrate::IntegrationError;
 use crate::model::spatial::{SpatialArm, SpatialArmOnBase, SpatialBase};
 use crate::model::{
-    BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State, TipPosition,
+    BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State, TipKinematics,
+    TipPosition,
 };
-use crate::reference::{StepPulse, Trajectory};
+use crate::reference::{ShapedTrajectory, Shaper, ShaperKind, StepPulse, Trajectory};
 use crate::sim::{
     Excitation, Flow, Observer, Rk4Stepper, Sample, SimulationError, Spectrum, Testbed,
     simulate_with,
@@ -52,6 +55,18 @@ impl Mismatch {
     }
 }
 
+/// A model with a planar tip's kinematics (position and velocity in the arm's plane): what
+/// the controllers that track the tip in the world frame need.
+pub trait PlanarTip<const N: usize, const P: usize>:
+    BaseManipulator<N, P> + TipKinematics<N, P>
+{
+}
+
+impl<T, const N: usize, const P: usize> PlanarTip<N, P> for T where
+    T: BaseManipulator<N, P> + TipKinematics<N, P> + ?Sized
+{
+}
+
 /// A plant that a study can build with a mismatch: the truth plant (no mismatch) and the
 /// controller's models.
 pub trait PlantFamily<const N: usize, const P: usize>: Sync {
@@ -64,6 +79,14 @@ pub trait PlantFamily<const N: usize, const P: usize>: Sync {
 
     /// The posture the runs start from and the step pulse is centred on (rad).
     fn posture(&self) -> SVector<f64, N>;
+
+    /// `plant` with its planar tip kinematics, for the world-frame tip tracking and the
+    /// reaction-null-space families; `None` (the default) for a plant without them (a
+    /// spatial arm), which refuses those families.
+    fn planar_tip(plant: &Self::Plant) -> Option<&dyn PlanarTip<N, P>> {
+        let _ = plant;
+        None
+    }
 }
 
 /// A planar arm on a planar base.
@@ -101,6 +124,10 @@ impl<const N: usize, const P: usize> PlantFamily<N, P> for PlanarPlant<N, P> {
 
     fn posture(&self) -> SVector<f64, N> {
         self.posture
+    }
+
+    fn planar_tip(plant: &Self::Plant) -> Option<&dyn PlanarTip<N, P>> {
+        Some(plant)
     }
 }
 
@@ -171,9 +198,9 @@ pub enum BaseRateSource {
     Kalman(f64),
 }
 
-/// A controller family and its gains. Every family tracks with the same PD
-/// ([`StepStudy::tracking_omega`], critically damped), so that they differ only in how they
-/// treat the base.
+/// A controller family and its gains. Every family tracks at the same bandwidth
+/// ([`StepStudy::tracking_omega`], critically damped: the joint PD, or the tip task of the
+/// reaction null space), so that they differ only in how they treat the base.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ControllerFamily {
     /// The composite controller without stabilizer: the undamped reference.
@@ -212,6 +239,56 @@ pub enum ControllerFamily {
         /// Weight on the base rate.
         base_rate: f64,
     },
+    /// The undamped composite controller on the step pulse convolved with an input shaper
+    /// of `kind` designed for a mode of frequency `omega` and damping ratio `zeta`
+    /// ([`Shaper::design`]): no base damping, the arm's own excitation of that mode
+    /// cancelled. Its tracking errors are measured against the unshaped pulse, like every
+    /// family's (the shaper's delay is part of its cost).
+    Shaped {
+        /// The shaper.
+        kind: ShaperKind,
+        /// The design mode's natural frequency (rad/s).
+        omega: f64,
+        /// The design mode's damping ratio (`0 ≤ ζ < 1`).
+        zeta: f64,
+    },
+    /// World-frame tip tracking ([`WorldTipTracking`]): the joint reference corrected for
+    /// the measured base so that the tip holds its world-frame path, the correction bounded
+    /// by `correction_budget`, and the stabilizer (safe variant) at damping ratio `zeta` (an
+    /// axis `zeta` overrides it). Needs a planar tip ([`PlantFamily::planar_tip`]).
+    WorldTip {
+        /// Requested damping ratio of the base modes.
+        zeta: f64,
+        /// The largest joint correction `‖q_r − q_d‖∞` (rad).
+        correction_budget: f64,
+    },
+    /// Reaction-null-space control ([`ReactionNullSpace`]): the tip tracked in the world
+    /// frame at the tracking bandwidth, the null space damping the first base DOF at ratio
+    /// `base_zeta` (an axis `zeta` overrides it) and bringing the arm's mass shift back at
+    /// `return_omega`. Needs a redundant planar arm (`N ≥ 3`) on a translating base; the
+    /// controller models the first base DOF (the others locked).
+    NullSpace {
+        /// The base pair's damping ratio `ζ_b`.
+        base_zeta: f64,
+        /// The return pair's natural frequency `ω_r` (rad/s).
+        return_omega: f64,
+    },
+}
+
+impl ControllerFamily {
+    /// The family's name, as errors name it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Undamped => "undamped",
+            Self::Stabilizer { .. } => "stabilizer",
+            Self::PolePlacement { .. } => "pole placement",
+            Self::AddOn { .. } => "add-on",
+            Self::Lqr { .. } => "full-state LQR",
+            Self::Shaped { .. } => "input shaper",
+            Self::WorldTip { .. } => "world-frame tip tracking",
+            Self::NullSpace { .. } => "reaction null space",
+        }
+    }
 }
 
 /// A named controller of a study (the levels of its `controller` axis).
@@ -273,7 +350,7 @@ pub const AXES: &[(&str, &str, &str)] = &[
     (
         "zeta",
         "1",
-        "the stabilizer families' requested damping ratio",
+        "the requested damping ratio of the stabilizer, add-on, world-frame and null-space families",
     ),
     ("lqr_base", "1/m²", "the LQR family's base weight"),
 ];
@@ -282,7 +359,8 @@ pub const AXES: &[(&str, &str, &str)] = &[
 /// a step pulse, the truth plant stepped by RK4 under a sea state, each run's metrics
 /// streamed ([`StepMetrics`]): per base DOF the rms displacement, the rms joint error
 /// (over all joints) and the rms world-frame tip error, all from [`settle`](Self::settle)
-/// on, and the peak applied torque.
+/// on, and the peak applied torque; then what the controller's base damping achieved
+/// ([`DAMPING_METRICS`], empty for a controller without base damping).
 pub struct StepStudy<F: PlantFamily<N, P>, const N: usize, const P: usize> {
     /// The plant.
     pub plant: F,
@@ -418,34 +496,46 @@ impl<F: PlantFamily<N, P>, const N: usize, const P: usize> StepStudy<F, N, P> {
         })
     }
 
-    /// Run `controller` (fed by the base-rate source) on the truth plant in `testbed`.
-    fn simulate(
+    /// Run `controller` (fed by the base-rate source; it models the first `PC` base DOF on
+    /// `model`) on the truth plant in `testbed` along `trajectory`, the metrics taken
+    /// against the unshaped step pulse, and the damping the controller reports.
+    fn simulate<MC, const PC: usize>(
         &self,
-        controller: &mut dyn Controller<N, P, Diagnostics = Acceleration<N>>,
-        model: &F::Plant,
+        controller: &mut dyn Controller<N, PC, Diagnostics = Acceleration<N>>,
+        model: &MC,
         testbed: &Testbed<N, P>,
-    ) -> Result<Outcome, StudyError> {
-        let reference = self.reference();
+        trajectory: &dyn Trajectory<N>,
+    ) -> Result<Outcome, StudyError>
+    where
+        MC: BaseManipulator<N, PC>,
+    {
         let x0 = State::at_rest(self.plant.posture(), SVector::zeros());
         let mut metrics = StepMetrics::new(self.settle);
+        let pulse = self.reference();
+        let mut observer = AgainstIntended {
+            metrics: &mut metrics,
+            plant: &self.truth,
+            intended: &pulse,
+            desired: None,
+        };
         let run = match self.base_rate {
             BaseRateSource::Measured => simulate_with(
                 &self.truth,
                 &mut Rk4Stepper,
                 controller,
-                &reference,
+                trajectory,
                 x0,
                 testbed,
-                &mut metrics,
+                &mut observer,
             ),
             BaseRateSource::FilteredDifference(cutoff) => simulate_with(
                 &self.truth,
                 &mut Rk4Stepper,
                 &mut Estimated::new(controller, FilteredDifference::new(cutoff)?),
-                &reference,
+                trajectory,
                 x0,
                 testbed,
-                &mut metrics,
+                &mut observer,
             ),
             BaseRateSource::Kalman(process_noise) => {
                 let options = KalmanOptions {
@@ -458,20 +548,95 @@ impl<F: PlantFamily<N, P>, const N: usize, const P: usize> StepStudy<F, N, P> {
                     &self.truth,
                     &mut Rk4Stepper,
                     &mut Estimated::new(controller, kalman),
-                    &reference,
+                    trajectory,
                     x0,
                     testbed,
-                    &mut metrics,
+                    &mut observer,
                 )
             }
         };
         match run {
-            Ok(_) => Ok(Outcome::Completed(metrics.values())),
+            Ok(end) => Ok(Outcome::Completed(
+                metrics
+                    .values()
+                    .into_iter()
+                    .map(Some)
+                    .chain(damping_fields(end.damping.as_ref()))
+                    .collect(),
+            )),
             Err(SimulationError::Integration(IntegrationError::Diverged { time, .. })) => {
                 Ok(Outcome::Diverged { time })
             }
             Err(e) => Err(e.into()),
         }
+    }
+}
+
+/// The columns of what a run's base-damping controller achieved
+/// ([`Controller::damping_report`], the same report the experiments and the test bed give),
+/// after [`StepMetrics`]' in every run of a [`StepStudy`]: the least damping ratio the law
+/// gives the base modes over the run; the ratio asked for (a law given by gains or weights
+/// asks none); the mean share of the command its bounds let through; 1 where the request
+/// exceeds what the run could give ([`DampingWarning::Unachievable`]), else 0. Empty fields
+/// (`None`) for a controller without base damping.
+pub const DAMPING_METRICS: [&str; 4] = [
+    "achieved_damping (1)",
+    "requested_damping (1)",
+    "command_share (1)",
+    "damping_unachievable (1 if warned)",
+];
+
+/// A run's [`DAMPING_METRICS`] from its controller's report.
+fn damping_fields(report: Option<&DampingReport>) -> [Option<f64>; 4] {
+    let Some(r) = report else {
+        return [None; 4];
+    };
+    let unachievable = r
+        .warnings()
+        .any(|w| matches!(w, DampingWarning::Unachievable { .. }));
+    [
+        Some(r.achieved),
+        r.requested,
+        Some(r.share),
+        Some(if unachievable { 1.0 } else { 0.0 }),
+    ]
+}
+
+/// The step metrics of each sample against the intended reference (the unshaped step
+/// pulse) rather than the one the controller was given: the same for every family but the
+/// shaped one, whose delay then counts as tracking error. The desired tip is redone only
+/// when the intended angles change, as the loop does.
+struct AgainstIntended<'a, M, const N: usize, const P: usize> {
+    metrics: &'a mut StepMetrics<N, P>,
+    plant: &'a M,
+    intended: &'a StepPulse<N>,
+    desired: Option<(SVector<f64, N>, Vector3<f64>)>,
+}
+
+impl<M, D: Copy, const N: usize, const P: usize> Observer<N, P, D>
+    for AgainstIntended<'_, M, N, P>
+where
+    M: TipPosition<N, P>,
+{
+    fn start(&mut self, samples: usize) -> Result<(), SimulationError> {
+        self.desired = None;
+        Observer::<N, P, D>::start(&mut *self.metrics, samples)
+    }
+
+    fn observe(&mut self, s: &Sample<N, P, D>) -> Flow {
+        let q_d = self.intended.at(s.t).q;
+        let tip_d = match self.desired {
+            Some((q, tip)) if crate::linalg::same_bits(&q, &q_d) => tip,
+            _ => {
+                let tip = self
+                    .plant
+                    .tip_position(&State::at_rest(q_d, SVector::zeros()));
+                self.desired = Some((q_d, tip));
+                tip
+            }
+        };
+        let sample = Sample { q_d, tip_d, ..*s };
+        self.metrics.observe(&sample)
     }
 }
 
@@ -515,7 +680,9 @@ where
     F::Plant: Sync,
 {
     fn metrics(&self) -> Vec<String> {
-        StepMetrics::<N, P>::names()
+        let mut names = StepMetrics::<N, P>::names();
+        names.extend(DAMPING_METRICS.iter().map(|m| m.to_string()));
+        names
     }
 
     fn check_space(&self, space: &ScenarioSpace) -> Result<(), StudyError> {
@@ -640,8 +807,10 @@ where
         };
         let model = model.as_ref().unwrap_or(&self.truth);
         let pd = Pd::from_poles(self.tracking_omega, 1.0);
+        let pulse = self.reference();
+        let zeta_of = |zeta: f64| s.number("zeta").unwrap_or(zeta);
         let stabilizer = |zeta: f64, relative_rate: bool| -> Result<Stabilizer<N, P>, StudyError> {
-            let zeta = s.number("zeta").unwrap_or(zeta);
+            let zeta = zeta_of(zeta);
             // The rate relative to the slow manifold is the safe default; without it, the
             // paper's exact law (no motion budget, no authority fade).
             let st = Stabilizer::try_damping(zeta)?;
@@ -651,32 +820,25 @@ where
                 Stabilizer::paper_damping(zeta)
             })
         };
+        let composite = |st| Erased(CompositeController::new(model, pd, st));
         match *family {
-            ControllerFamily::Undamped => self.simulate(
-                &mut Erased(CompositeController::new(model, pd, Stabilizer::off())),
-                model,
-                &testbed,
-            ),
+            ControllerFamily::Undamped => {
+                self.simulate(&mut composite(Stabilizer::off()), model, &testbed, &pulse)
+            }
             ControllerFamily::Stabilizer {
                 zeta,
                 relative_rate,
             } => self.simulate(
-                &mut Erased(CompositeController::new(
-                    model,
-                    pd,
-                    stabilizer(zeta, relative_rate)?,
-                )),
+                &mut composite(stabilizer(zeta, relative_rate)?),
                 model,
                 &testbed,
+                &pulse,
             ),
             ControllerFamily::PolePlacement { omega, zeta } => self.simulate(
-                &mut Erased(CompositeController::new(
-                    model,
-                    pd,
-                    Stabilizer::try_pole_placement(omega, s.number("zeta").unwrap_or(zeta))?,
-                )),
+                &mut composite(Stabilizer::try_pole_placement(omega, zeta_of(zeta))?),
                 model,
                 &testbed,
+                &pulse,
             ),
             ControllerFamily::AddOn {
                 zeta,
@@ -689,6 +851,7 @@ where
                 )),
                 model,
                 &testbed,
+                &pulse,
             ),
             ControllerFamily::Lqr { base, base_rate } => {
                 let weights = FullStateWeights::new(
@@ -696,15 +859,136 @@ where
                     s.number("lqr_base").unwrap_or(base),
                     base_rate,
                 )?;
-                let reference = self.reference();
-                let postures = [reference.at(0.0).q, reference.at(self.half_period).q];
+                let postures = [pulse.at(0.0).q, pulse.at(self.half_period).q];
                 let lqr = FullStateLqr::discrete(model, weights, 1.0 / testbed.timing.sample_rate)?
                     .with_schedule(&postures)?;
-                self.simulate(&mut Erased(lqr), model, &testbed)
+                self.simulate(&mut Erased(lqr), model, &testbed, &pulse)
+            }
+            ControllerFamily::Shaped { kind, omega, zeta } => {
+                let shaped = self.shaped(kind, omega, zeta)?;
+                self.simulate(&mut composite(Stabilizer::off()), model, &testbed, &shaped)
+            }
+            ControllerFamily::WorldTip {
+                zeta,
+                correction_budget,
+            } => {
+                let world = self.world_tip(model, zeta_of(zeta), correction_budget)?;
+                self.simulate(&mut Erased(world), model, &testbed, &pulse)
+            }
+            ControllerFamily::NullSpace {
+                base_zeta,
+                return_omega,
+            } => {
+                let rns = self.null_space(model, zeta_of(base_zeta), return_omega)?;
+                let view = rns.model;
+                self.simulate(&mut Erased(rns), &view, &testbed, &pulse)
             }
         }
     }
+
+    /// Whether `family` can run on this study's plant, before any run: the world-frame
+    /// and null-space families need a planar tip (and the null space a redundant arm on a
+    /// translating base), the shaper a valid design. Errors name the family and why
+    /// ([`StudyError::Unsupported`], or the controller's own refusal).
+    pub fn check_family(&self, family: &ControllerFamily) -> Result<(), StudyError> {
+        match *family {
+            ControllerFamily::Shaped { kind, omega, zeta } => {
+                self.shaped(kind, omega, zeta)?;
+            }
+            ControllerFamily::WorldTip {
+                zeta,
+                correction_budget,
+            } => {
+                self.world_tip(&self.truth, zeta, correction_budget)?;
+            }
+            ControllerFamily::NullSpace {
+                base_zeta,
+                return_omega,
+            } => {
+                self.null_space(&self.truth, base_zeta, return_omega)?;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// The step pulse through the shaper `kind` designed for `(omega, zeta)`, from rest at
+    /// the posture.
+    fn shaped(
+        &self,
+        kind: ShaperKind,
+        omega: f64,
+        zeta: f64,
+    ) -> Result<ShapedTrajectory<StepPulse<N>, N>, StudyError> {
+        Ok(ShapedTrajectory::new(
+            self.reference(),
+            Shaper::design(kind, omega, zeta)?,
+            self.plant.posture(),
+        ))
+    }
+
+    /// `model` with its planar tip, or the refusal of `family`, which needs it.
+    fn planar<'m>(
+        model: &'m F::Plant,
+        family: &'static str,
+    ) -> Result<&'m dyn PlanarTip<N, P>, StudyError> {
+        F::planar_tip(model).ok_or(StudyError::Unsupported {
+            family,
+            reason: "it needs a planar tip's kinematics (the plant is not a planar arm)",
+        })
+    }
+
+    /// World-frame tip tracking on `model` at the tracking bandwidth, its stabilizer at
+    /// `zeta` (the safe variant), its correction bounded by `budget` (rad).
+    fn world_tip<'m>(
+        &self,
+        model: &'m F::Plant,
+        zeta: f64,
+        budget: f64,
+    ) -> Result<WorldTip<'m, N, P>, StudyError> {
+        let tip = Self::planar(model, "world-frame tip tracking")?;
+        Ok(WorldTipTracking::new(
+            tip,
+            Pd::from_poles(self.tracking_omega, 1.0),
+            Stabilizer::try_damping(zeta)?,
+            DampedLeastSquares::default(),
+        )?
+        .with_correction_budget(budget)?)
+    }
+
+    /// Reaction-null-space control on `model`'s first base DOF: the tip task at the
+    /// tracking bandwidth, the base pair at ratio `base_zeta` (its own frequency), the
+    /// return pair at `return_omega` (critically damped).
+    fn null_space<'m>(
+        &self,
+        model: &'m F::Plant,
+        base_zeta: f64,
+        return_omega: f64,
+    ) -> Result<ReactionNullSpace<FirstBaseDof<&'m dyn PlanarTip<N, P>, P>, N>, StudyError> {
+        let family = "reaction null space";
+        let tip = Self::planar(model, family)?;
+        if !tip.base_translational() {
+            return Err(StudyError::Unsupported {
+                family,
+                reason: "it needs a translating base (the plant's base rotates)",
+            });
+        }
+        let options = RnsOptions {
+            task_omega: self.tracking_omega,
+            null_space: NullSpaceLaw::Damping(NullSpaceDamping {
+                base_zeta,
+                return_omega,
+                ..NullSpaceDamping::default()
+            }),
+            ..RnsOptions::default()
+        };
+        Ok(ReactionNullSpace::new(FirstBaseDof::new(tip), options)?)
+    }
 }
+
+/// The world-frame tip tracking the study builds.
+type WorldTip<'m, const N: usize, const P: usize> =
+    WorldTipTracking<&'m dyn PlanarTip<N, P>, Pd<N>, N, P>;
 
 /// The step study's metrics of one run, accumulated sample by sample (nothing kept): from
 /// `settle` on, the rms of each base coordinate, of the joint-error norm and of the

@@ -23,4 +23,4 @@ pub use error::TuneError;
 pub use frontier::{frontier_csv, frontier_svg, pareto};
 pub use objective::{BARRIER, Budgets, Evaluation, Objective, PENALTY, Scenarios};
 pub use search::{TuneOptions, Tuned, grid, tune};
-pub use tunable::{Gain, Tunable, TunableKind};
+pub use tunable::{EI_TOLERANCE, Gain, ShaperType, Tunable, TunableKind};

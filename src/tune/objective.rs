@@ -3,8 +3,8 @@
 use super::TuneError;
 use crate::error::check;
 use crate::study::{
-    Axis, ControllerFamily, Experiment, Outcome, PlantFamily, Scenario, ScenarioSpace, StepStudy,
-    StudyError, StudyOptions, run_study,
+    Axis, ControllerFamily, DAMPING_METRICS, Experiment, Outcome, PlantFamily, Scenario,
+    ScenarioSpace, StepMetrics, StepStudy, StudyError, StudyOptions, run_study,
 };
 
 /// The cost of a candidate any of whose runs diverged, plus the number of divergences
@@ -106,6 +106,13 @@ pub struct Evaluation {
     pub torque_ratio: f64,
     /// The runs that diverged.
     pub diverged: usize,
+    /// The least damping ratio the controller achieved on the base modes over the runs
+    /// ([`DAMPING_METRICS`]); `None` for a family without base damping (a shaper) or if a
+    /// run diverged.
+    pub achieved_damping: Option<f64>,
+    /// The runs whose request exceeded what they could achieve (the
+    /// [`DampingWarning::Unachievable`](crate::control::DampingWarning) warning).
+    pub unachievable: usize,
 }
 
 impl Evaluation {
@@ -189,13 +196,17 @@ where
         {
             match outcome {
                 Outcome::Completed(m) => {
-                    if let Some(k) = m.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+                    let pooled = &m[..pooled_metrics::<N, P>()];
+                    if let Some(k) = pooled
+                        .iter()
+                        .position(|v| !v.is_some_and(|v| v.is_finite() && v > 0.0))
+                    {
                         return Err(TuneError::UndampedDegenerate {
                             run,
                             metric: names[k].clone(),
                         });
                     }
-                    objective.undamped.push(m);
+                    objective.undamped.push(pooled.iter().flatten().copied().collect());
                 }
                 Outcome::Diverged { time } => {
                     return Err(TuneError::UndampedDiverged { run, time });
@@ -220,7 +231,8 @@ where
         self.study
     }
 
-    /// The undamped reference's metrics per scenario (the study's metric order).
+    /// The undamped reference's pooled metrics per scenario (the study's order: the base
+    /// rms per DOF, the joint and tip errors, the peak torque).
     pub fn undamped(&self) -> &[Vec<f64>] {
         &self.undamped
     }
@@ -247,15 +259,21 @@ where
 
     /// Pool the outcomes of one candidate against the undamped reference.
     fn pool(&self, gains: &[f64], outcomes: &[Outcome]) -> Evaluation {
-        // A completed run whose metrics are not finite counts as diverged: no NaN reaches
-        // the optimizer.
-        let diverged = outcomes
+        // The pooled metrics of each completed run, if all present and finite: a run
+        // without them counts as diverged, so that no NaN reaches the optimizer. The
+        // achieved damping is not pooled: its absence (no base damping) is no divergence.
+        let k = pooled_metrics::<N, P>();
+        let pooled: Vec<Option<Vec<f64>>> = outcomes
             .iter()
-            .filter(|o| match o {
-                Outcome::Diverged { .. } => true,
-                Outcome::Completed(m) => m.iter().any(|v| !v.is_finite()),
+            .map(|o| match o {
+                Outcome::Completed(m) => m[..k]
+                    .iter()
+                    .map(|v| v.filter(|v| v.is_finite()))
+                    .collect(),
+                Outcome::Diverged { .. } => None,
             })
-            .count();
+            .collect();
+        let diverged = pooled.iter().filter(|p| p.is_none()).count();
         if diverged > 0 {
             return Evaluation {
                 gains: gains.to_vec(),
@@ -265,13 +283,14 @@ where
                 tip_ratio: f64::INFINITY,
                 torque_ratio: f64::INFINITY,
                 diverged,
+                achieved_damping: None,
+                unachievable: 0,
             };
         }
         let (joint, tip, torque) = (P, P + 1, P + 2);
         let runs = outcomes.len() as f64;
         let (mut base, mut joint_ratio, mut tip_ratio, mut torque_ratio) = (0.0, 0.0, 0.0, 0.0f64);
-        for (o, u) in outcomes.iter().zip(&self.undamped) {
-            let Outcome::Completed(m) = o else { continue };
+        for (m, u) in pooled.iter().flatten().zip(&self.undamped) {
             base += (0..P).map(|i| m[i] / u[i]).sum::<f64>() / P as f64;
             joint_ratio += m[joint] / u[joint];
             tip_ratio += m[tip] / u[tip];
@@ -285,6 +304,12 @@ where
                 * (excess(joint_ratio, b.joint_error)
                     + excess(tip_ratio, b.tip_error)
                     + excess(torque_ratio, b.peak_torque));
+        let damping = |i: usize| {
+            outcomes.iter().filter_map(move |o| match o {
+                Outcome::Completed(m) => m[k + i],
+                Outcome::Diverged { .. } => None,
+            })
+        };
         Evaluation {
             gains: gains.to_vec(),
             cost,
@@ -293,6 +318,16 @@ where
             tip_ratio,
             torque_ratio,
             diverged: 0,
+            achieved_damping: damping(0).reduce(f64::min),
+            unachievable: damping(DAMPING_METRICS.len() - 1)
+                .filter(|w| *w == 1.0)
+                .count(),
         }
     }
+}
+
+/// The step study's metrics the objective pools (the base rms per DOF, the joint and tip
+/// errors, the peak torque), ahead of its [`DAMPING_METRICS`].
+fn pooled_metrics<const N: usize, const P: usize>() -> usize {
+    StepMetrics::<N, P>::names().len()
 }

@@ -3,7 +3,8 @@
 use super::TuneError;
 use crate::analysis::fast_subsystem_modes;
 use crate::model::BaseManipulator;
-use crate::study::ControllerFamily;
+use crate::reference::ShaperKind;
+use crate::study::{ControllerFamily, PlantFamily, StepStudy};
 use nalgebra::SVector;
 
 /// One gain and its search range `[low, high]`, searched on its logarithm (gains act by
@@ -59,6 +60,77 @@ pub enum TunableKind {
     /// The full-state discrete LQR: its base and base-rate weights
     /// ([`ControllerFamily::Lqr`]).
     Lqr,
+    /// An input shaper of one type (the discrete choice: each type is tuned on its own):
+    /// the frequency and damping ratio of the mode it is designed for
+    /// ([`ControllerFamily::Shaped`]).
+    Shaper(ShaperType),
+    /// World-frame tip tracking: the stabilizer's ζ and the correction budget
+    /// ([`ControllerFamily::WorldTip`]).
+    WorldTip,
+    /// Reaction-null-space control: the base pair's ζ and the return frequency
+    /// ([`ControllerFamily::NullSpace`]).
+    NullSpace,
+}
+
+/// The shaper types a tuner chooses among.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShaperType {
+    /// Zero vibration.
+    Zv,
+    /// Zero vibration and derivative.
+    Zvd,
+    /// Extra insensitive, with the usual vibration tolerance [`EI_TOLERANCE`].
+    Ei,
+}
+
+/// The EI shaper's vibration tolerance the tuner uses (the usual 5%).
+pub const EI_TOLERANCE: f64 = 0.05;
+
+impl ShaperType {
+    /// The shaper it designs.
+    pub fn kind(self) -> ShaperKind {
+        match self {
+            Self::Zv => ShaperKind::Zv,
+            Self::Zvd => ShaperKind::Zvd,
+            Self::Ei => ShaperKind::Ei {
+                tolerance: EI_TOLERANCE,
+            },
+        }
+    }
+}
+
+impl TunableKind {
+    /// Every family, in the order [`Tunable::defaults`] gives them.
+    pub const ALL: [Self; 8] = [
+        Self::Stabilizer,
+        Self::AddOn,
+        Self::Lqr,
+        Self::Shaper(ShaperType::Zv),
+        Self::Shaper(ShaperType::Zvd),
+        Self::Shaper(ShaperType::Ei),
+        Self::WorldTip,
+        Self::NullSpace,
+    ];
+
+    /// The family's name, as the TOML file's `[tune] families` spell it: `stabilizer`,
+    /// `addon`, `lqr`, `shaper_zv`, `shaper_zvd`, `shaper_ei`, `world`, `rns`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Stabilizer => "stabilizer",
+            Self::AddOn => "addon",
+            Self::Lqr => "lqr",
+            Self::Shaper(ShaperType::Zv) => "shaper_zv",
+            Self::Shaper(ShaperType::Zvd) => "shaper_zvd",
+            Self::Shaper(ShaperType::Ei) => "shaper_ei",
+            Self::WorldTip => "world",
+            Self::NullSpace => "rns",
+        }
+    }
+
+    /// The family of this [`name`](Self::name).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
 }
 
 /// A controller family and the ranges of the gains a tuner varies.
@@ -94,22 +166,62 @@ impl Tunable {
         }
     }
 
-    /// Each family over its default ranges for a plant whose base modes lie between
-    /// `lowest` and `highest` (rad/s, with the joints held): ζ in [0.02, 1.5], ω over
-    /// `[lowest/2, 2·highest]`, the LQR base weight in [10², 10⁸] and its rate weight in
-    /// [10⁻¹, 10⁵] (wide enough to hold the weights `compare` sweeps). Errors: the
-    /// frequencies are not positive and ordered.
+    /// An input shaper of type `shaper` designed for the mode of frequency `omega` (rad/s)
+    /// and damping ratio `zeta` (whose range must lie below 1).
+    pub fn shaper(shaper: ShaperType, omega: Gain, zeta: Gain) -> Self {
+        Self {
+            kind: TunableKind::Shaper(shaper),
+            gains: vec![omega, zeta],
+        }
+    }
+
+    /// World-frame tip tracking with its stabilizer at `zeta` and its correction bounded by
+    /// `correction_budget` (rad).
+    pub fn world_tip(zeta: Gain, correction_budget: Gain) -> Self {
+        Self {
+            kind: TunableKind::WorldTip,
+            gains: vec![zeta, correction_budget],
+        }
+    }
+
+    /// Reaction-null-space control with the base pair at `base_zeta` and the return pair
+    /// at `return_omega` (rad/s).
+    pub fn null_space(base_zeta: Gain, return_omega: Gain) -> Self {
+        Self {
+            kind: TunableKind::NullSpace,
+            gains: vec![base_zeta, return_omega],
+        }
+    }
+
+    /// Each family ([`TunableKind::ALL`]) over its default ranges for a plant whose base
+    /// modes lie between `lowest` and `highest` (rad/s, with the joints held): ζ in
+    /// [0.02, 1.5], ω over `[lowest/2, 2·highest]`, the LQR base weight in [10², 10⁸] and
+    /// its rate weight in [10⁻¹, 10⁵] (wide enough to hold the weights `compare` sweeps);
+    /// each shaper type designed for ω over the same band and ζ in [0.005, 0.5]; the world-frame
+    /// correction budget in [0.01, 1] rad; the null space's return frequency in [0.3, 30]
+    /// rad/s. Errors: the frequencies are not positive and ordered.
     pub fn defaults(lowest: f64, highest: f64) -> Result<Vec<Self>, TuneError> {
+        let zeta = || Gain::new("zeta", 0.02, 1.5);
+        let omega = |name| Gain::new(name, 0.5 * lowest, 2.0 * highest);
+        let shaper = |t| -> Result<Self, TuneError> {
+            Ok(Self::shaper(
+                t,
+                omega("design omega (rad/s)")?,
+                Gain::new("design zeta", 0.005, 0.5)?,
+            ))
+        };
         Ok(vec![
-            Self::stabilizer(
-                Gain::new("zeta", 0.02, 1.5)?,
-                Gain::new("omega (rad/s)", 0.5 * lowest, 2.0 * highest)?,
-            ),
-            Self::add_on(Gain::new("zeta", 0.02, 1.5)?),
+            Self::stabilizer(zeta()?, omega("omega (rad/s)")?),
+            Self::add_on(zeta()?),
             Self::lqr(
                 Gain::new("lqr_base", 1e2, 1e8)?,
                 Gain::new("lqr_base_rate", 1e-1, 1e5)?,
             ),
+            shaper(ShaperType::Zv)?,
+            shaper(ShaperType::Zvd)?,
+            shaper(ShaperType::Ei)?,
+            Self::world_tip(zeta()?, Gain::new("correction_budget (rad)", 0.01, 1.0)?),
+            Self::null_space(zeta()?, Gain::new("return_omega (rad/s)", 0.3, 30.0)?),
         ])
     }
 
@@ -134,13 +246,9 @@ impl Tunable {
         self.kind
     }
 
-    /// The family's name: `stabilizer`, `addon` or `lqr` (as the TOML file's families).
+    /// The family's name ([`TunableKind::name`]).
     pub fn name(&self) -> &'static str {
-        match self.kind {
-            TunableKind::Stabilizer => "stabilizer",
-            TunableKind::AddOn => "addon",
-            TunableKind::Lqr => "lqr",
-        }
+        self.kind.name()
     }
 
     /// The gains and their ranges.
@@ -163,7 +271,34 @@ impl Tunable {
                 base: g[0],
                 base_rate: g[1],
             },
+            TunableKind::Shaper(t) => ControllerFamily::Shaped {
+                kind: t.kind(),
+                omega: g[0],
+                zeta: g[1],
+            },
+            TunableKind::WorldTip => ControllerFamily::WorldTip {
+                zeta: g[0],
+                correction_budget: g[1],
+            },
+            TunableKind::NullSpace => ControllerFamily::NullSpace {
+                base_zeta: g[0],
+                return_omega: g[1],
+            },
         }
+    }
+
+    /// Whether the family can act on `study`'s plant ([`StepStudy::check_family`] at the
+    /// centre of the ranges): the world-frame and null-space families need a planar tip,
+    /// the null space a redundant arm on a translating base.
+    pub fn check_on<F: PlantFamily<N, P>, const N: usize, const P: usize>(
+        &self,
+        study: &StepStudy<F, N, P>,
+    ) -> Result<(), TuneError>
+    where
+        F::Plant: Sync,
+    {
+        let centre: Vec<f64> = self.gains.iter().map(|g| (g.low * g.high).sqrt()).collect();
+        Ok(study.check_family(&self.family(&centre))?)
     }
 
     /// The gains `g` as `name = value` pairs.

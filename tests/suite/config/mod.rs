@@ -11,6 +11,9 @@ use std::path::Path;
 
 const PLANTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/plants");
 
+/// Table 1's `[tune] families` line.
+const FAMILIES: &str = "families = [\"stabilizer\", \"addon\", \"lqr\", \"shaper_zv\", \"shaper_zvd\", \"shaper_ei\", \"world\", \"rns\"]";
+
 /// A shipped file, its study cut to one seed of 0.3 s runs (metrics from 0.1 s).
 fn tiny(name: &str) -> String {
     let text = std::fs::read_to_string(Path::new(PLANTS).join(name)).unwrap();
@@ -210,14 +213,8 @@ fn the_tune_section_is_read_and_its_keys_are_checked_with_their_lines() {
     let base = tiny("table1.toml");
     let d = Design::parse(&base, Path::new(PLANTS)).unwrap();
     let t = &d.tuning;
-    assert_eq!(
-        t.families,
-        [
-            TunableKind::Stabilizer,
-            TunableKind::AddOn,
-            TunableKind::Lqr
-        ]
-    );
+    // The file lists every family, in the order of `TunableKind::ALL`.
+    assert_eq!(t.families, TunableKind::ALL);
     // `tiny` sets every `seeds =` to 1, the study's and the tuning's.
     assert_eq!((t.seeds, t.base_seed), (1, 1001));
     assert_eq!(
@@ -250,17 +247,17 @@ fn the_tune_section_is_read_and_its_keys_are_checked_with_their_lines() {
             "tune.peak_torque_budget",
         ),
         (
-            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            FAMILIES,
             "families = [\"stabilizer\", \"pid\"]",
             "tune.families",
         ),
         (
-            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            FAMILIES,
             "families = [\"lqr\", \"lqr\"]",
             "tune.families",
         ),
         (
-            "families = [\"stabilizer\", \"addon\", \"lqr\"]",
+            FAMILIES,
             "families = []",
             "tune.families",
         ),

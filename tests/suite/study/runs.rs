@@ -217,7 +217,7 @@ impl Experiment for Toy {
         Ok(if s.seed_index % 2 == 1 {
             Outcome::Diverged { time: a }
         } else {
-            Outcome::Completed(vec![a * s.seed_index as f64, f64::NAN])
+            Outcome::Completed(vec![Some(a * s.seed_index as f64), None])
         })
     }
 }

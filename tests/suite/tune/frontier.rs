@@ -41,6 +41,8 @@ fn point(joint: f64, base: f64, diverged: usize) -> Evaluation {
         tip_ratio: 1.0,
         torque_ratio: 1.0,
         diverged,
+        achieved_damping: None,
+        unachievable: 0,
     }
 }
 

@@ -57,7 +57,10 @@ fn tuned_stabilizer_and_lqr_match_a_200_point_grid_and_hold_on_100_new_seeds() {
     assert_eq!(seeds(&fresh).len(), 50);
     assert!(seeds(&fresh).is_disjoint(&seeds(&objective)));
     let families = Tunable::for_plant(study.truth(), &study.plant.posture).unwrap();
-    for t in families.iter().filter(|t| t.kind() != TunableKind::AddOn) {
+    for t in families
+        .iter()
+        .filter(|t| matches!(t.kind(), TunableKind::Stabilizer | TunableKind::Lqr))
+    {
         let g = grid(&objective, t, &[20, 10]).unwrap();
         assert_eq!(g.len(), 200);
         let grid_best = least(&g).clone();
