@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use basedamp::study::{
-    DAMPING_METRICS, Experiment, Levels, Results, RunTable, ScenarioSpace, Statistics,
-    StudyError, StudyOptions, box_plot, heat_map, run_study, summarize, summary_csv,
+    DAMPING_METRICS, Experiment, Levels, Results, RunTable, ScenarioSpace, Statistics, StudyError,
+    StudyOptions, box_plot, heat_map, run_study, summarize, summary_csv,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::error::Error;
@@ -201,7 +201,10 @@ pub fn comparison(w: &Written) -> Result<(String, Option<(String, f64)>), StudyE
             f(st.map(|s| s.max)),
             f(j),
             achieved.map_or("—".to_string(), |a| format!("{:.4}", a.min)),
-            warned.map_or("—".to_string(), |a| format!("{}", (a.mean * a.n as f64).round())),
+            warned.map_or("—".to_string(), |a| format!(
+                "{}",
+                (a.mean * a.n as f64).round()
+            )),
         );
         if let Some(st) = st
             && diverged == 0

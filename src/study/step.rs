@@ -275,22 +275,6 @@ pub enum ControllerFamily {
     },
 }
 
-impl ControllerFamily {
-    /// The family's name, as errors name it.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Undamped => "undamped",
-            Self::Stabilizer { .. } => "stabilizer",
-            Self::PolePlacement { .. } => "pole placement",
-            Self::AddOn { .. } => "add-on",
-            Self::Lqr { .. } => "full-state LQR",
-            Self::Shaped { .. } => "input shaper",
-            Self::WorldTip { .. } => "world-frame tip tracking",
-            Self::NullSpace { .. } => "reaction null space",
-        }
-    }
-}
-
 /// A named controller of a study (the levels of its `controller` axis).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
@@ -613,8 +597,7 @@ struct AgainstIntended<'a, M, const N: usize, const P: usize> {
     desired: Option<(SVector<f64, N>, Vector3<f64>)>,
 }
 
-impl<M, D: Copy, const N: usize, const P: usize> Observer<N, P, D>
-    for AgainstIntended<'_, M, N, P>
+impl<M, D: Copy, const N: usize, const P: usize> Observer<N, P, D> for AgainstIntended<'_, M, N, P>
 where
     M: TipPosition<N, P>,
 {

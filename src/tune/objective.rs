@@ -206,7 +206,9 @@ where
                             metric: names[k].clone(),
                         });
                     }
-                    objective.undamped.push(pooled.iter().flatten().copied().collect());
+                    objective
+                        .undamped
+                        .push(pooled.iter().flatten().copied().collect());
                 }
                 Outcome::Diverged { time } => {
                     return Err(TuneError::UndampedDiverged { run, time });
@@ -266,10 +268,9 @@ where
         let pooled: Vec<Option<Vec<f64>>> = outcomes
             .iter()
             .map(|o| match o {
-                Outcome::Completed(m) => m[..k]
-                    .iter()
-                    .map(|v| v.filter(|v| v.is_finite()))
-                    .collect(),
+                Outcome::Completed(m) => {
+                    m[..k].iter().map(|v| v.filter(|v| v.is_finite())).collect()
+                }
                 Outcome::Diverged { .. } => None,
             })
             .collect();

@@ -251,16 +251,8 @@ fn the_tune_section_is_read_and_its_keys_are_checked_with_their_lines() {
             "families = [\"stabilizer\", \"pid\"]",
             "tune.families",
         ),
-        (
-            FAMILIES,
-            "families = [\"lqr\", \"lqr\"]",
-            "tune.families",
-        ),
-        (
-            FAMILIES,
-            "families = []",
-            "tune.families",
-        ),
+        (FAMILIES, "families = [\"lqr\", \"lqr\"]", "tune.families"),
+        (FAMILIES, "families = []", "tune.families"),
         ("start_points = 3", "start_points = 1", "tune.start_points"),
         ("base_seed = 1001", "base_seed = -1", "tune.base_seed"),
     ] {

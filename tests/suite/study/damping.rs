@@ -73,9 +73,17 @@ fn the_achieved_damping_column_is_the_runs_own_report_and_empty_without_base_dam
     assert_eq!(Some(read(DAMPING_METRICS[1])), report.requested);
     assert_eq!(read(DAMPING_METRICS[2]), report.share);
     assert_eq!(read(DAMPING_METRICS[3]), 0.0, "{report}");
-    assert!(report.achieved > 0.0 && report.achieved <= 0.3 + 1e-9, "{report}");
+    assert!(
+        report.achieved > 0.0 && report.achieved <= 0.3 + 1e-9,
+        "{report}"
+    );
     // The LQR: an achieved damping, no request (its law is given by weights).
-    assert!(field(&table, "lqr", DAMPING_METRICS[0]).parse::<f64>().unwrap() > 0.0);
+    assert!(
+        field(&table, "lqr", DAMPING_METRICS[0])
+            .parse::<f64>()
+            .unwrap()
+            > 0.0
+    );
     assert_eq!(field(&table, "lqr", DAMPING_METRICS[1]), "");
 }
 

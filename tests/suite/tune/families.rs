@@ -7,8 +7,7 @@ use super::grid::{scenarios, study};
 use basedamp::presets::{DeckArm, RedundantArm};
 use basedamp::study::{Outcome, PlanarPlant, PlantFamily, StepStudy, StudyError};
 use basedamp::tune::{
-    Budgets, Evaluation, Objective, Tunable, TunableKind, TuneError, TuneOptions, Tuned, grid,
-    tune,
+    Budgets, Evaluation, Objective, Tunable, TunableKind, TuneError, TuneOptions, Tuned, grid, tune,
 };
 use nalgebra::{SVector, Vector2};
 
@@ -93,7 +92,10 @@ fn shapers_and_world_tip_tracking_match_a_grid_on_table1_and_hold_on_new_seeds()
             TunableKind::NullSpace => {
                 // Table 1's arm has two links: no null space for a planar tip.
                 let e = t.check_on(&study).unwrap_err();
-                assert!(format!("{e:?}").contains("ReactionNullSpace joints N"), "{e:?}");
+                assert!(
+                    format!("{e:?}").contains("ReactionNullSpace joints N"),
+                    "{e:?}"
+                );
             }
             _ => {}
         }
