@@ -74,10 +74,12 @@ fn the_base_feedback_acts_on_the_offset_from_the_slow_manifold() {
         xb,
         xbd: Vector1::zeros(),
     };
-    // On the manifold and at rest there, the base needs no fast correction.
+    // On the reference the slow control is its feedforward; on the manifold and at rest
+    // there, the base needs no fast correction.
     let on = c
         .control(0.0, &Measurement::exact(&at(manifold)), &reference)
         .unwrap();
+    assert_eq!(on.diagnostics.u_bar, reference.qdd);
     assert_eq!(on.diagnostics.eta, Vector1::zeros());
     assert_eq!(on.diagnostics.u_f, Vector3::zeros());
     // Off it by δ, the offset fed back is δ, and the correction is the base gain's.
