@@ -8,7 +8,7 @@
 
 mod support;
 
-use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::control::{CompositeController, FastGain, Pd, Stabilizer};
 use basedamp::model::{BaseManipulator, SeedPaper};
 use basedamp::reference::Reference;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -25,7 +25,8 @@ fn bench_pd<M: BaseManipulator<N, P>, const N: usize, const P: usize>(
 ) {
     let s = moving_state::<N, P>();
     let r = Reference::hold(SVector::<f64, N>::repeat(0.5));
-    let st = Stabilizer::damping(0.7);
+    // The paper's law, which the literal steps compute (no relative rate, no budget).
+    let st = Stabilizer::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
     let pd = Pd::from_poles(5.0, 1.0);
     let ctrl = CompositeController::new(model, pd, st);
     c.bench_with_input(BenchmarkId::new("composite_pd", label), &s, |b, s| {
@@ -52,7 +53,8 @@ fn controller(c: &mut Criterion) {
     bench_pd(c, "table1", &plant);
     let s = moving_state::<2, 1>();
     let r = Reference::hold(SVector::<f64, 2>::repeat(0.5));
-    let st = Stabilizer::damping(0.7);
+    // The paper's law, which the literal steps compute (no relative rate, no budget).
+    let st = Stabilizer::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
     let pd = Pd::from_poles(5.0, 1.0);
     c.bench_function("literal_pd/table1", |b| {
         b.iter(|| literal_step_3x3(&plant, &pd, &st, black_box(&s), black_box(&r)))
@@ -76,14 +78,7 @@ fn controller(c: &mut Criterion) {
     c.bench_function("literal_naive_fuzzy/table1", |b| {
         b.iter(|| literal_step_3x3(&plant, &naive, &st, black_box(&s), black_box(&r)))
     });
-    let rel = CompositeController::new(
-        &plant,
-        &fuzzy,
-        Stabilizer {
-            relative_rate: true,
-            ..st
-        },
-    );
+    let rel = CompositeController::new(&plant, &fuzzy, st.with_relative_rate(true));
     c.bench_function("composite_fuzzy_relative_rate/table1", |b| {
         b.iter(|| rel.step(black_box(&s), black_box(&r)))
     });

@@ -199,7 +199,11 @@ fn bench_ur5(c: &mut Criterion) {
     });
     // The paper's composite controller on the 12-DOF system: PD slow part, the damping
     // stabilizer on all six deck DOF.
-    let ctrl = CompositeController::new(&m, Pd::from_poles(6.0, 1.0), Stabilizer::damping(0.3));
+    let ctrl = CompositeController::new(
+        &m,
+        Pd::from_poles(6.0, 1.0),
+        Stabilizer::damping(0.3).unwrap(),
+    );
     let r = Reference::hold(SVector::<f64, 6>::repeat(0.3));
     per_call(c, label, "composite_step", &xs, |s| ctrl.step(s, &r));
 }

@@ -16,7 +16,7 @@ mod common;
 use basedamp::analysis::fast_subsystem_modes;
 use basedamp::control::{
     Acceleration, AddOnController, CompositeController, Controller, DampedLeastSquares, Erased,
-    Estimated, FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd,
+    Estimated, FastGain, FilteredDifference, FullStateLqr, FullStateWeights, Measurement, Pd,
     ReactionNullSpace, RnsOptions, Stabilizer, WorldTipTracking,
 };
 use basedamp::experiments::metrics::{
@@ -311,10 +311,10 @@ fn run(cli: Cli) -> Res<()> {
     let pd = || Pd::from_poles(BANDWIDTH, 1.0);
     // The paper's law with the relative rate, as configured before the safe default
     // (issue 23): the committed comparison keeps its numbers.
-    let stab = |z: f64| Stabilizer {
-        relative_rate: true,
-        ..Stabilizer::paper_damping(z)
+    let stab = |z: f64| -> Result<Stabilizer<2, 1>, basedamp::error::ParameterError> {
+        Ok(Stabilizer::paper(FastGain::Damping { zeta: z })?.with_relative_rate(true))
     };
+    let stab_03 = stab(0.3)?;
     let dt = 1.0 / setting.e.timing.sample_rate;
     let mut rows: Vec<Row> = Vec::new();
     let radius = setting.e.plant.a1 + setting.e.plant.a2;
@@ -346,16 +346,16 @@ fn run(cli: Cli) -> Res<()> {
     };
     let step_set: Vec<(&str, Make, &dyn Trajectory<2>)> = vec![
         ("no damping", composite(Stabilizer::off()), &step),
-        ("composite, stabilizer ζ 0.3", composite(stab(0.3)), &step),
+        ("composite, stabilizer ζ 0.3", composite(stab_03), &step),
         (
             "add-on, stabilizer ζ 0.3",
-            Box::new(move || Ok(Box::new(Erased(AddOnController::new(m, pd(), stab(0.3)))))),
+            Box::new(move || Ok(Box::new(Erased(AddOnController::new(m, pd(), stab_03))))),
             &step,
         ),
         ("ZVD shaper alone", composite(Stabilizer::off()), &zvd_traj),
         (
             "ZVD shaper + stabilizer ζ 0.3",
-            composite(stab(0.3)),
+            composite(stab_03),
             &zvd_traj,
         ),
         (
@@ -424,13 +424,7 @@ fn run(cli: Cli) -> Res<()> {
         ),
         (
             "joint space, stabilizer ζ 0.3",
-            Box::new(move || {
-                Ok(Box::new(Erased(CompositeController::new(
-                    m,
-                    pd(),
-                    stab(0.3),
-                ))))
-            }),
+            Box::new(move || Ok(Box::new(Erased(CompositeController::new(m, pd(), stab_03))))),
         ),
         (
             "world-frame tip tracking (DLS)",
@@ -690,7 +684,7 @@ fn run(cli: Cli) -> Res<()> {
         };
     let mut stab_pts = Vec::new();
     for zeta in [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7] {
-        let mut c = Erased(CompositeController::new(m, pd(), stab(zeta)));
+        let mut c = Erased(CompositeController::new(m, pd(), stab(zeta)?));
         stab_pts.extend(sweep_point(format!("stabilizer ζ {zeta}"), &mut c, &step));
     }
     let lqr_weights = [(1e5, 0.0), (1e6, 0.0), (1e7, 1e4), (1e8, 1e5), (1e9, 1e6)];

@@ -123,7 +123,7 @@ fn run(out: &std::path::Path, columns: Columns) -> Result<(), Box<dyn Error>> {
         )?)
     };
     let without = run(Stabilizer::off())?;
-    let with = run(Stabilizer::damping(0.3))?;
+    let with = run(Stabilizer::damping(0.3)?)?;
 
     // 4. The measures: base motion over the run, joint tracking after the first second.
     let base = |r: &[Sample<3, 2, ControlOutput<3, 2>>], dof: usize| {

@@ -191,7 +191,7 @@ fn run(
     };
     let started = std::time::Instant::now();
     let without = run(Stabilizer::off())?;
-    let with = run(Stabilizer::damping(0.3))?;
+    let with = run(Stabilizer::damping(0.3)?)?;
     let elapsed = started.elapsed();
 
     let base = |r: &[Sample<6, 3, ControlOutput<6, 3>>], dof: usize| {

@@ -43,8 +43,8 @@
 //! // 3. The boundary-layer stabilizer (eq. 28): damping ratio 0.3 on the base mode. The
 //! //    resonant force below moves the base by millimetres, which takes more joint motion
 //! //    than the default budget of 0.05 rad allows (past it the damping degrades gracefully,
-//! //    `Stabilizer::motion_budget`): allow 0.2 rad.
-//! let stabilizer = Stabilizer { motion_budget: 0.2, ..Stabilizer::try_damping(0.3)? };
+//! //    `Stabilizer::with_motion_budget`): allow 0.2 rad.
+//! let stabilizer = Stabilizer::damping(0.3)?.with_motion_budget(0.2)?;
 //! assert!((stabilizer.achieved_damping_ratios(&sf)[0] - 0.3).abs() < 1e-6);
 //!
 //! // 4. The composite controller (eq. 19 through eq. 9): a PD slow part and the

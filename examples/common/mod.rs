@@ -430,31 +430,28 @@ impl ExperimentArgs {
         };
         let zeta = a.zeta.unwrap_or(ZETA);
         let gain = match a.stabilizer {
-            // The paper's law (the experiments' configuration; the relative rate below).
-            StabilizerKind::Damping => Stabilizer::paper_damping(zeta),
+            StabilizerKind::Damping => FastGain::Damping { zeta },
             StabilizerKind::Pole => {
                 let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
-                Stabilizer::paper(FastGain::PolePlacement {
+                FastGain::PolePlacement {
                     omega: a.omega.unwrap_or(base_omega),
                     zeta,
-                })
+                }
             }
-            StabilizerKind::Off => Stabilizer::off(),
+            StabilizerKind::Off => FastGain::Off,
         };
-        e.stabilizer = Stabilizer {
-            relative_rate: !a.paper_rate,
-            ..gain
-        };
-        // The experiment's own check leaves the stabilizer to the controller's constructor,
-        // which runs after training: check it here.
-        e.stabilizer.validate().map_err(|err| {
-            let flag = if err.name.ends_with("omega") {
-                "--omega"
-            } else {
-                "--zeta"
-            };
-            invalid(flag, &err)
-        })?;
+        // The paper's law (the experiments' configuration) with the rate chosen; its
+        // constructor checks the gain, named by the option that set it.
+        e.stabilizer = Stabilizer::paper(gain)
+            .map_err(|err| {
+                let flag = if err.name.ends_with("omega") {
+                    "--omega"
+                } else {
+                    "--zeta"
+                };
+                invalid(flag, &err)
+            })?
+            .with_relative_rate(!a.paper_rate);
         // The excitation's own refusals (above the plant step's Nyquist rate) name the
         // option that set it.
         let excitation_flag = if a.sine.is_some() { "--sine" } else { "--sea" };
@@ -736,7 +733,7 @@ pub fn run(
     println!(
         "{title}, Table 1 plant, {:?} structure, {:?}\ntruth plant: {}",
         cli.experiment.structure,
-        cli.experiment.stabilizer.gain,
+        cli.experiment.stabilizer.gain(),
         cli.experiment.truth_description()
     );
     print!("{}", report.table());

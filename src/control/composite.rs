@@ -125,7 +125,7 @@ pub(crate) struct TwoTimeScaleParts<const N: usize, const P: usize> {
     pub eta: SVector<f64, P>,
     /// The fast control `u_f`.
     pub u_f: SVector<f64, N>,
-    /// The authority the stabilizer's pseudo-inverse kept ([`super::FastCommand`]).
+    /// The authority the stabilizer's pseudo-inverse kept (`FastCommand`).
     pub authority: f64,
     /// The share of the stabilizer's command its bounds let through.
     pub share: f64,
@@ -162,11 +162,9 @@ where
 {
     state.check()?;
     reference.check()?;
-    stabilizer.validate().map_err(ControlError::Parameter)?;
     let e = reference.q - state.q;
     let e_dot = reference.qd - state.qd;
-    let relative = stabilizer.relative_rate && !matches!(stabilizer.gain, super::FastGain::Off);
-    let (u_bar, u_rate) = if relative {
+    let (u_bar, u_rate) = if stabilizer.relative_rate() {
         let (u, rate) = tracking.slow_control_with_rate(&e, &e_dot, reference);
         (u, Some(rate))
     } else {
@@ -227,7 +225,7 @@ where
     }
 }
 
-/// The slow manifold's rate `dx̄_b/dt` for [`Stabilizer::relative_rate`]: a forward
+/// The slow manifold's rate `dx̄_b/dt` for [`Stabilizer::with_relative_rate`]: a forward
 /// difference over `δ = 1e-4 s` along the predicted slow motion (`q̈ = ū`, and `ū` moving
 /// at `dū/dt` from [`TrackingController::slow_control_with_rate`]).
 fn manifold_rate<M, const N: usize, const P: usize>(

@@ -113,7 +113,7 @@ pub struct FullStateLqr<M, const N: usize, const P: usize> {
     schedule: Vec<(SVector<f64, N>, FullStateGain<N, P>)>,
     scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
     /// The joint-motion budget on the base feedback `u_f` (rad), as
-    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget).
+    /// [`Stabilizer::with_motion_budget`](super::Stabilizer::with_motion_budget).
     motion_budget: f64,
     /// The sum of the base feedback's shares let through, and the samples.
     share_sum: f64,
@@ -138,7 +138,7 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
 
     /// The same controller with joint-motion budget `budget` (rad) on its base feedback
     /// `v_η = −(K_η η + K_η̇ η̇)`, scaled down as a whole to at most `ω₁² · budget` (why: see
-    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget)); the default is
+    /// [`Stabilizer::with_motion_budget`](super::Stabilizer::with_motion_budget)); the default is
     /// [`DEFAULT_MOTION_BUDGET`](super::DEFAULT_MOTION_BUDGET), `+∞` gives the plain LQR.
     /// Errors name a budget that is not positive.
     pub fn with_motion_budget(mut self, budget: f64) -> Result<Self, ParameterError> {

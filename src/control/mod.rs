@@ -28,7 +28,7 @@ pub use predict::{DeckPredictor, PredictionError, PredictorOptions};
 pub use report::{DampingReport, DampingWarning};
 pub use rns::{NullSpaceDamping, NullSpaceLaw, ReactionNullSpace, RnsOptions, RnsOutput};
 pub use stabilizer::{
-    DEFAULT_AUTHORITY_FLOOR, DEFAULT_MOTION_BUDGET, FastCommand, FastGain, LqrWeights, Stabilizer,
+    DEFAULT_AUTHORITY_FLOOR, DEFAULT_MOTION_BUDGET, FastGain, LqrWeights, Stabilizer,
 };
 pub use world::{
     DEFAULT_CORRECTION_BUDGET, DampedInverse, DampedLeastSquares, WorldTipTracking, tip_jacobian,
@@ -300,7 +300,7 @@ pub trait TrackingController<const N: usize> {
 
     /// `ū` and its rate `dū/dt` along the slow subsystem's own motion: the joints follow
     /// `q̈ = ū` (so `ë = q̈_d − ū`) and the reference moves with constant `q̈_d`. The
-    /// stabilizer's relative rate ([`Stabilizer::relative_rate`]) needs it for the slow
+    /// stabilizer's relative rate ([`Stabilizer::with_relative_rate`]) needs it for the slow
     /// manifold's rate.
     ///
     /// The default differences [`slow_control`](Self::slow_control) forward along that

@@ -122,7 +122,7 @@ impl<const N: usize, const P: usize> DampingMonitor<N, P> {
 
     /// The report for `stabilizer` (`None` without one or before any sample).
     pub fn report(&self, stabilizer: &Stabilizer<N, P>) -> Option<DampingReport> {
-        if matches!(stabilizer.gain, super::FastGain::Off) {
+        if matches!(stabilizer.gain(), super::FastGain::Off) {
             return None;
         }
         let (authority, sf) = self.weakest?;

@@ -52,103 +52,90 @@ pub enum FastGain<const N: usize, const P: usize> {
     },
 }
 
-/// The boundary-layer stabilizer.
+/// The boundary-layer stabilizer: a gain law and the settings that make it safe where the
+/// arm cannot give the damping asked.
+///
+/// Its settings are private and checked once, by the constructors and the `with_…`
+/// builders, so that every stabilizer a controller holds is valid and the loop checks
+/// nothing per sample:
+///
+/// ```
+/// use basedamp::control::Stabilizer;
+/// let st = Stabilizer::<2, 1>::damping(0.3)?.with_motion_budget(0.2)?;
+/// assert_eq!(st.motion_budget(), 0.2);
+/// assert!(Stabilizer::<2, 1>::damping(-0.3).is_err());
+/// # Ok::<(), basedamp::error::ParameterError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stabilizer<const N: usize, const P: usize> {
     /// The gain law.
-    pub gain: FastGain<N, P>,
-    /// Relative damping `ρ` of the damped pseudo-inverse `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by
-    /// the rescheduled gains, with a damping factor `λ` that depends on the posture through
-    /// `σ = σ_min(H̄^a)` (damped least squares with a variable damping factor). With
-    /// `λ_max = ρ · SlowFast::authority_scale` (the largest `‖H̄^a‖` the inertias allow):
-    /// `λ = λ_max` for `σ ≤ λ_max`, `λ² = σ (2λ_max − σ)` up to `σ = 2λ_max`, and `λ = 0`
-    /// beyond ([`damping_factor`](Self::damping_factor)).
-    ///
-    /// Why this profile: where the arm loses authority over the base (`σ → 0`: `N < P`, or a
-    /// posture where `M_rb` loses rank, such as the paper's arm pointing straight up or
-    /// down) the command stays bounded by `|v| / 2λ_max`, the bound of a constant `λ_max`;
-    /// it is the smallest damping that keeps that bound (the gain `σ/(σ² + λ²)` equals
-    /// `1/2λ_max` on the transition), and wherever `σ ≥ 2λ_max` the requested poles are met
-    /// exactly. A constant `λ` would instead cost a fraction `≈ (λ/σ)²` of the damping at
-    /// every posture. `0` gives the plain pseudo-inverse. Default 0.05: on the Table 1 plant
-    /// (`σ/authority_scale` up to 0.35) exact wherever `σ ≥ 0.1 · authority_scale`, that is
-    /// away from about ±16° of the vertical with the arm straight.
-    pub regularization: f64,
-    /// Bound on `‖u_f‖∞` (rad/s²); the command is scaled down to meet it.
-    pub max_command: f64,
-    /// Feed back the base rate relative to the slow manifold's own rate, `η̇ = ẋ_b − dx̄_b/dt`,
-    /// instead of the paper's `ζ₂ = ε ξ̇` (which neglects `dξ̄/dt`, exact only as `ε → 0`).
-    /// With it the stabilizer stops reacting to the quasi-static deflection that the slow
-    /// control itself causes, which otherwise closes a loop through the joints whose gain is
-    /// about `2ζ ω_slow / ω_fast`. `dx̄_b/dt` is a forward difference of the slow manifold
-    /// along the predicted slow motion (`q̈ = ū`, with `ū` moving at the rate
-    /// [`TrackingController::slow_control_with_rate`](super::TrackingController::slow_control_with_rate)
-    /// gives), costing one more evaluation of the model's terms per step.
-    pub relative_rate: bool,
-    /// Joint-motion budget (rad): the command is scaled down (every joint by the same
-    /// factor, so that its direction is kept) to at most `ω₁² · motion_budget`, `ω₁` the
-    /// base's lowest fast frequency (`ω₁²` bounded below by `1/‖K̄^cl⁻¹‖`): the joint
-    /// motion of amplitude `|u_f|/ω²` the damping may cause at the base's frequencies.
-    ///
-    /// Why: a damping law asks for joint motion in proportion to the base's motion, which an
-    /// excitation can make as large as it likes; past a few hundredths of a radian the arm's
-    /// own nonlinear dynamics and the slow tracking law are driven by the damping command
-    /// rather than the other way round, and large sea states then diverge or raise the base
-    /// motion (issue 23). With the budget the damping degrades gracefully to what the budget
-    /// allows (reported as the command's share in [`DampingReport`](super::DampingReport)).
-    /// The law is linear, and exact, below it. `+∞` for none (the paper's law).
-    pub motion_budget: f64,
-    /// Authority-aware gain scheduling: where the regularized pseudo-inverse keeps less than
-    /// this share of the law on the arm's weakest direction (`σ²/(σ² + λ²)`,
-    /// [`FastCommand::authority`]), the command fades linearly, to zero at half of it.
-    ///
-    /// Why: there the arm cannot give the damping asked, and the bounded command mostly
-    /// moves the joints; for `P > 1` the regularized realization `G v` (`G = HHᵀ(HHᵀ+λ²I)⁻¹`)
-    /// of the virtual damping `v = −2ζ√K̄^cl η̇` is moreover not passive (`M̄_bb G √K̄^cl` need
-    /// not be positive definite), and on a 200 kg platform under a 6 kg arm it raised the
-    /// roll it could not damp (issue 23). Such a request is reported
-    /// ([`DampingWarning::Unachievable`](super::DampingWarning)), not clamped silently. `0`
-    /// for none (the paper's law).
-    pub authority_floor: f64,
+    gain: FastGain<N, P>,
+    /// Relative damping `ρ` of the damped pseudo-inverse ([`with_regularization`](Self::with_regularization)).
+    regularization: f64,
+    /// Bound on `‖u_f‖∞` (rad/s²) ([`with_max_command`](Self::with_max_command)).
+    max_command: f64,
+    /// The rate relative to the slow manifold ([`with_relative_rate`](Self::with_relative_rate)).
+    relative_rate: bool,
+    /// Joint-motion budget (rad) ([`with_motion_budget`](Self::with_motion_budget)).
+    motion_budget: f64,
+    /// Authority below which the command fades ([`with_authority_floor`](Self::with_authority_floor)).
+    authority_floor: f64,
 }
 
 impl<const N: usize, const P: usize> Stabilizer<N, P> {
     /// No stabilizer.
     pub fn off() -> Self {
-        Self::with_gain(FastGain::Off)
+        Self::safe(FastGain::Off)
     }
 
     /// Active damping with ratio `zeta` at the base's own frequencies, in the safe variant
-    /// ([`with_gain`](Self::with_gain)).
-    pub fn damping(zeta: f64) -> Self {
+    /// ([`with_gain`](Self::with_gain)). Errors if `zeta` is negative or not finite.
+    pub fn damping(zeta: f64) -> Result<Self, ParameterError> {
         Self::with_gain(FastGain::Damping { zeta })
     }
 
     /// Pole placement at `omega` (rad/s) with damping ratio `zeta`, in the safe variant.
-    pub fn pole_placement(omega: f64, zeta: f64) -> Self {
+    /// Errors if `omega` is not positive or `zeta` is negative (or either is not finite).
+    pub fn pole_placement(omega: f64, zeta: f64) -> Result<Self, ParameterError> {
         Self::with_gain(FastGain::PolePlacement { omega, zeta })
     }
 
     /// A gain in the safe variant that does no harm when the base moves more than the arm
     /// can counter (issue 23): the rate relative to the slow manifold
-    /// ([`relative_rate`](Self::relative_rate)), the joint-motion budget
-    /// [`DEFAULT_MOTION_BUDGET`] ([`motion_budget`](Self::motion_budget)), the default
-    /// regularization (0.05, see [`regularization`](Self::regularization)) and no other
-    /// command bound. [`paper`](Self::paper) gives the paper's exact law.
-    pub fn with_gain(gain: FastGain<N, P>) -> Self {
+    /// ([`with_relative_rate`](Self::with_relative_rate)), the joint-motion budget
+    /// [`DEFAULT_MOTION_BUDGET`] ([`with_motion_budget`](Self::with_motion_budget)), the
+    /// authority floor [`DEFAULT_AUTHORITY_FLOOR`]
+    /// ([`with_authority_floor`](Self::with_authority_floor)), the default regularization
+    /// (0.05, see [`with_regularization`](Self::with_regularization)) and no other command
+    /// bound. [`paper`](Self::paper) gives the paper's exact law. Errors name the gain's
+    /// first invalid parameter: damping ratios finite and `≥ 0` (a negative one
+    /// destabilizes), the pole-placement frequency finite and `> 0`, fixed gains finite.
+    pub fn with_gain(gain: FastGain<N, P>) -> Result<Self, ParameterError> {
+        check_gain(&gain)?;
+        Ok(Self::safe(gain))
+    }
+
+    /// The paper's law exactly (eq. 28): the paper's rate `ζ₂ = ε ξ̇`, no joint-motion
+    /// budget, no authority floor, no command bound, the default regularization. It can
+    /// raise the base's motion and diverge under large excitations (issue 23);
+    /// [`with_gain`](Self::with_gain) is the safe variant. Errors as `with_gain`'s.
+    pub fn paper(gain: FastGain<N, P>) -> Result<Self, ParameterError> {
+        check_gain(&gain)?;
+        Ok(Self::paper_law(gain))
+    }
+
+    /// [`with_gain`](Self::with_gain) for a gain known to be valid.
+    fn safe(gain: FastGain<N, P>) -> Self {
         Self {
             relative_rate: true,
             motion_budget: DEFAULT_MOTION_BUDGET,
             authority_floor: DEFAULT_AUTHORITY_FLOOR,
-            ..Self::paper(gain)
+            ..Self::paper_law(gain)
         }
     }
 
-    /// The paper's law exactly (eq. 28): the paper's rate `ζ₂ = ε ξ̇`, no joint-motion
-    /// budget, no command bound, the default regularization. It can raise the base's motion
-    /// and diverge under large excitations (issue 23); [`with_gain`](Self::with_gain) is the
-    /// safe variant.
-    pub fn paper(gain: FastGain<N, P>) -> Self {
+    /// [`paper`](Self::paper) for a gain known to be valid (the crate's own defaults).
+    pub(crate) fn paper_law(gain: FastGain<N, P>) -> Self {
         Self {
             gain,
             regularization: DEFAULT_REGULARIZATION,
@@ -159,65 +146,125 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         }
     }
 
-    /// [`paper`](Self::paper) with active damping of ratio `zeta`.
-    pub fn paper_damping(zeta: f64) -> Self {
-        Self::paper(FastGain::Damping { zeta })
+    /// The same law with relative damping `rho` of the damped pseudo-inverse
+    /// `H⁺ = Hᵀ(HHᵀ + λ²I)⁻¹` used by the rescheduled gains, with a damping factor `λ` that
+    /// depends on the posture through `σ = σ_min(H̄^a)` (damped least squares with a
+    /// variable damping factor). With `λ_max = ρ · SlowFast::authority_scale` (the largest
+    /// `‖H̄^a‖` the inertias allow): `λ = λ_max` for `σ ≤ λ_max`, `λ² = σ (2λ_max − σ)` up to
+    /// `σ = 2λ_max`, and `λ = 0` beyond ([`damping_factor`](Self::damping_factor)).
+    ///
+    /// Why this profile: where the arm loses authority over the base (`σ → 0`: `N < P`, or a
+    /// posture where `M_rb` loses rank, such as the paper's arm pointing straight up or
+    /// down) the command stays bounded by `|v| / 2λ_max`, the bound of a constant `λ_max`;
+    /// it is the smallest damping that keeps that bound (the gain `σ/(σ² + λ²)` equals
+    /// `1/2λ_max` on the transition), and wherever `σ ≥ 2λ_max` the requested poles are met
+    /// exactly. A constant `λ` would instead cost a fraction `≈ (λ/σ)²` of the damping at
+    /// every posture. `0` gives the plain pseudo-inverse. Default 0.05: on the Table 1 plant
+    /// (`σ/authority_scale` up to 0.35) exact wherever `σ ≥ 0.1 · authority_scale`, that is
+    /// away from about ±16° of the vertical with the arm straight. Errors if `rho` is
+    /// negative or not finite (NaN would silently zero the command).
+    pub fn with_regularization(self, rho: f64) -> Result<Self, ParameterError> {
+        check::non_negative("Stabilizer::regularization", rho)?;
+        Ok(Self {
+            regularization: rho,
+            ..self
+        })
     }
 
-    /// [`paper`](Self::paper) with pole placement at `omega` (rad/s) and ratio `zeta`.
-    pub fn paper_pole_placement(omega: f64, zeta: f64) -> Self {
-        Self::paper(FastGain::PolePlacement { omega, zeta })
+    /// The same law with its command `‖u_f‖∞` bounded by `bound` (rad/s²; `+∞` for none,
+    /// the default): the command is scaled down to meet it. Errors unless `bound > 0` (a
+    /// negative one would flip the command's sign).
+    pub fn with_max_command(self, bound: f64) -> Result<Self, ParameterError> {
+        check::positive_or_infinite("Stabilizer::max_command", bound)?;
+        Ok(Self {
+            max_command: bound,
+            ..self
+        })
     }
 
-    /// [`damping`](Self::damping), validated ([`validate`](Self::validate)).
-    pub fn try_damping(zeta: f64) -> Result<Self, ParameterError> {
-        Self::try_with_gain(FastGain::Damping { zeta })
-    }
-
-    /// [`pole_placement`](Self::pole_placement), validated.
-    pub fn try_pole_placement(omega: f64, zeta: f64) -> Result<Self, ParameterError> {
-        Self::try_with_gain(FastGain::PolePlacement { omega, zeta })
-    }
-
-    /// [`with_gain`](Self::with_gain), validated.
-    pub fn try_with_gain(gain: FastGain<N, P>) -> Result<Self, ParameterError> {
-        let s = Self::with_gain(gain);
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// Check every setting, naming the first invalid one: damping ratios finite and `≥ 0`
-    /// (a negative one destabilizes), the pole-placement frequency finite and `> 0`, fixed
-    /// gains finite, the regularization finite and `≥ 0` (NaN would silently zero the
-    /// command), the command bound `> 0` or `+∞` (a negative one flips the command's sign).
-    /// Fields are public, so a stabilizer assembled by hand should be checked with this
-    /// before use; the infallible constructors do not check their arguments.
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        match self.gain {
-            FastGain::Off => {}
-            FastGain::Damping { zeta } => {
-                check::non_negative("FastGain::Damping::zeta", zeta)?;
-            }
-            FastGain::PolePlacement { omega, zeta } => {
-                check::positive("FastGain::PolePlacement::omega", omega)?;
-                check::non_negative("FastGain::PolePlacement::zeta", zeta)?;
-            }
-            FastGain::Fixed { kp, kd } => {
-                check::all_finite("FastGain::Fixed::kp", kp.iter())?;
-                check::all_finite("FastGain::Fixed::kd", kd.iter())?;
-            }
+    /// The same law feeding back (`true`) the base rate relative to the slow manifold's own
+    /// rate, `η̇ = ẋ_b − dx̄_b/dt`, or (`false`) the paper's `ζ₂ = ε ξ̇` (which neglects
+    /// `dξ̄/dt`, exact only as `ε → 0`). With it the stabilizer stops reacting to the
+    /// quasi-static deflection that the slow control itself causes, which otherwise closes a
+    /// loop through the joints whose gain is about `2ζ ω_slow / ω_fast`. `dx̄_b/dt` is a
+    /// forward difference of the slow manifold along the predicted slow motion (`q̈ = ū`,
+    /// with `ū` moving at the rate
+    /// [`TrackingController::slow_control_with_rate`](super::TrackingController::slow_control_with_rate)
+    /// gives), costing one more evaluation of the model's terms per step.
+    #[must_use]
+    pub fn with_relative_rate(self, relative: bool) -> Self {
+        Self {
+            relative_rate: relative,
+            ..self
         }
-        check::non_negative("Stabilizer::regularization", self.regularization)?;
-        check::positive_or_infinite("Stabilizer::max_command", self.max_command)?;
-        check::positive_or_infinite("Stabilizer::motion_budget (rad)", self.motion_budget)?;
-        if !(0.0..=1.0).contains(&self.authority_floor) {
+    }
+
+    /// The same law with joint-motion budget `budget` (rad; `+∞` for none, the paper's
+    /// law): the command is scaled down (every joint by the same factor, so that its
+    /// direction is kept) to at most `ω₁² · budget`, `ω₁` the base's lowest fast frequency
+    /// (`ω₁²` bounded below by `1/‖K̄^cl⁻¹‖`): the joint motion of amplitude `|u_f|/ω²` the
+    /// damping may cause at the base's frequencies. Errors unless `budget > 0`.
+    ///
+    /// Why: a damping law asks for joint motion in proportion to the base's motion, which an
+    /// excitation can make as large as it likes; past a few hundredths of a radian the arm's
+    /// own nonlinear dynamics and the slow tracking law are driven by the damping command
+    /// rather than the other way round, and large sea states then diverge or raise the base
+    /// motion (issue 23). With the budget the damping degrades gracefully to what the budget
+    /// allows (reported as the command's share in [`DampingReport`](super::DampingReport)).
+    /// The law is linear, and exact, below it.
+    pub fn with_motion_budget(self, budget: f64) -> Result<Self, ParameterError> {
+        check::positive_or_infinite("Stabilizer::motion_budget (rad)", budget)?;
+        Ok(Self {
+            motion_budget: budget,
+            ..self
+        })
+    }
+
+    /// The same law with authority-aware gain scheduling: where the regularized
+    /// pseudo-inverse keeps less than the share `floor` of the law on the arm's weakest
+    /// direction (`σ²/(σ² + λ²)`), the command fades linearly, to zero at half of it. `0`
+    /// for none (the paper's law). Errors unless `floor` is between 0 and 1.
+    ///
+    /// Why: there the arm cannot give the damping asked, and the bounded command mostly
+    /// moves the joints; for `P > 1` the regularized realization `G v` (`G = HHᵀ(HHᵀ+λ²I)⁻¹`)
+    /// of the virtual damping `v = −2ζ√K̄^cl η̇` is moreover not passive (`M̄_bb G √K̄^cl` need
+    /// not be positive definite), and on a 200 kg platform under a 6 kg arm it raised the
+    /// roll it could not damp (issue 23). Such a request is reported
+    /// ([`DampingWarning::Unachievable`](super::DampingWarning)), not clamped silently.
+    pub fn with_authority_floor(self, floor: f64) -> Result<Self, ParameterError> {
+        if !(0.0..=1.0).contains(&floor) {
             return Err(ParameterError {
                 name: "Stabilizer::authority_floor",
-                value: self.authority_floor,
+                value: floor,
                 expected: "between 0 and 1",
             });
         }
-        Ok(())
+        Ok(Self {
+            authority_floor: floor,
+            ..self
+        })
+    }
+
+    /// The gain law.
+    pub fn gain(&self) -> FastGain<N, P> {
+        self.gain
+    }
+
+    /// The relative damping `ρ` of the pseudo-inverse
+    /// ([`with_regularization`](Self::with_regularization)).
+    pub fn regularization(&self) -> f64 {
+        self.regularization
+    }
+
+    /// The joint-motion budget (rad; [`with_motion_budget`](Self::with_motion_budget)).
+    pub fn motion_budget(&self) -> f64 {
+        self.motion_budget
+    }
+
+    /// Whether the rate fed back is relative to the slow manifold's
+    /// ([`with_relative_rate`](Self::with_relative_rate)); never for no gain.
+    pub(crate) fn relative_rate(&self) -> bool {
+        self.relative_rate && !matches!(self.gain, FastGain::Off)
     }
 
     /// An LQR gain on the fast subsystem of `sf` (physical time) with `weights`.
@@ -249,7 +296,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         }
         let kp = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, j)]);
         let kd = SMatrix::<f64, N, P>::from_fn(|i, j| k[(i, P + j)]);
-        Ok(Self::with_gain(FastGain::Fixed { kp, kd }))
+        Ok(Self::safe(FastGain::Fixed { kp, kd }))
     }
 
     /// The fast control `u_f` for the base's offset `eta` from the slow manifold and rate
@@ -268,7 +315,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     /// regularized pseudo-inverse keeps at this posture and the share the bounds let
     /// through. Allocates nothing.
     #[must_use]
-    pub fn command_with_share(
+    pub(crate) fn command_with_share(
         &self,
         sf: &SlowFast<N, P>,
         eta: &SVector<f64, P>,
@@ -285,10 +332,10 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
         }
     }
 
-    /// The gain schedule on the authority kept ([`authority_floor`](Self::authority_floor)):
+    /// The gain schedule on the authority kept ([`with_authority_floor`](Self::with_authority_floor)):
     /// 1 above the floor, 0 below half of it, linear between.
     #[must_use]
-    pub fn fade(&self, authority: f64) -> f64 {
+    pub(crate) fn fade(&self, authority: f64) -> f64 {
         let floor = self.authority_floor;
         if floor == 0.0 {
             1.0
@@ -325,7 +372,7 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     }
 
     /// The damping factor `λ` of the pseudo-inverse at `sf`'s posture (see
-    /// [`regularization`](Self::regularization)). Allocates nothing.
+    /// [`with_regularization`](Self::with_regularization)). Allocates nothing.
     #[must_use]
     pub fn damping_factor(&self, sf: &SlowFast<N, P>) -> f64 {
         let hht = sf.h_a * sf.h_a.transpose();
@@ -416,12 +463,32 @@ impl<const N: usize, const P: usize> Stabilizer<N, P> {
     }
 
     /// The damping ratio the law asks for (`None` for a fixed gain or none).
-    pub fn requested_damping(&self) -> Option<f64> {
+    pub(crate) fn requested_damping(&self) -> Option<f64> {
         match self.gain {
             FastGain::Damping { zeta } | FastGain::PolePlacement { zeta, .. } => Some(zeta),
             FastGain::Off | FastGain::Fixed { .. } => None,
         }
     }
+}
+
+/// Check a gain law's parameters, naming the first invalid one: damping ratios finite and
+/// `≥ 0`, the pole-placement frequency finite and `> 0`, fixed gains finite.
+fn check_gain<const N: usize, const P: usize>(gain: &FastGain<N, P>) -> Result<(), ParameterError> {
+    match *gain {
+        FastGain::Off => {}
+        FastGain::Damping { zeta } => {
+            check::non_negative("FastGain::Damping::zeta", zeta)?;
+        }
+        FastGain::PolePlacement { omega, zeta } => {
+            check::positive("FastGain::PolePlacement::omega", omega)?;
+            check::non_negative("FastGain::PolePlacement::zeta", zeta)?;
+        }
+        FastGain::Fixed { kp, kd } => {
+            check::all_finite("FastGain::Fixed::kp", kp.iter())?;
+            check::all_finite("FastGain::Fixed::kd", kd.iter())?;
+        }
+    }
+    Ok(())
 }
 
 /// The largest joint acceleration `‖u‖∞` a joint-motion budget `budget` (rad) allows on a
@@ -439,14 +506,14 @@ pub(crate) fn motion_bound<const P: usize>(k_cl: &SMatrix<f64, P, P>, budget: f6
 
 /// The stabilizer's command at one sample and what it delivers of its law.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FastCommand<const N: usize> {
+pub(crate) struct FastCommand<const N: usize> {
     /// The fast control `u_f` (rad/s²).
     pub command: SVector<f64, N>,
     /// The authority the regularized pseudo-inverse keeps on the weakest direction at this
     /// posture, `σ²/(σ² + λ²)` (1 where the poles are met exactly).
     pub authority: f64,
     /// The share of the linear command the bounds let through (1 when neither
-    /// [`Stabilizer::max_command`] nor [`Stabilizer::motion_budget`] acts).
+    /// [`Stabilizer::with_max_command`] nor [`Stabilizer::with_motion_budget`] acts).
     pub share: f64,
 }
 

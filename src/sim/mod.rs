@@ -38,7 +38,6 @@ pub use deck::{DeckLoop, DeckSample, simulate_on_deck};
 pub use error::SimulationError;
 pub use excitation::{Excitation, ExcitationFn, MAX_COMPONENTS, Sine, Spectrum};
 pub use mru::{MAX_MRU_LATENCY, Mru, MruReader};
-pub use observe::{Flow, Observer, Record};
 pub use plant::{ClosedLoop, DrivenPlant, no_excitation};
 pub use run::{DefaultStepper, run};
 pub use sample::{Sample, Seen};

@@ -6,13 +6,15 @@
 use super::SimulationError;
 use super::sample::Sample;
 use crate::control::Diagnostics;
-pub use crate::integrate::Flow;
+use crate::integrate::Flow;
 use std::io::{self, Write};
 
 /// Sees every controller sample of a run, in order, and may stop the run early.
 ///
 /// ```
-/// use basedamp::sim::{Flow, Observer, Sample};
+/// use basedamp::integrate::Flow;
+/// use basedamp::sim::Sample;
+/// use basedamp::sim::observe::Observer;
 /// // Any closure over a sample is an observer: here, stop once the base leaves ±1 cm.
 /// let mut bound = |s: &Sample<2, 1>| {
 ///     if s.state.xb[0].abs() > 0.01 { Flow::Stop } else { Flow::Continue }

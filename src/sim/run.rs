@@ -66,7 +66,7 @@ impl<const N: usize, const P: usize> DefaultStepper<N, P> for SpatialArmOnBase<N
 ///
 /// let plant = SeedPaper::default().closed_form()?;
 /// let mut controller =
-///     CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::try_damping(0.3)?);
+///     CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3)?);
 /// let testbed = Testbed::ideal(LoopOptions { duration: 0.5, ..LoopOptions::default() });
 /// let samples = run(&plant, &mut controller, &Reference::hold(Vector2::new(0.4, 0.6)), &testbed)?;
 /// assert_eq!(samples.len(), 501);

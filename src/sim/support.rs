@@ -10,9 +10,10 @@
 //! through it too.
 
 use super::SimulationError;
-use super::observe::{Flow, Observer, RECORD_LIMIT_BYTES};
+use super::observe::{Observer, RECORD_LIMIT_BYTES};
 use super::sample::Sample;
 use super::stepper::{NonFiniteStep, PlantStepper, Rk4Stepper};
+use crate::integrate::Flow;
 use crate::integrate::{OdeState, Rk4, System};
 use crate::model::spatial::{MountWrench, SpatialArmOnBase};
 use crate::model::{Accelerations, BaseManipulator, MountLoad, Mounting, State, SupportMotion};
@@ -130,7 +131,7 @@ where
 }
 
 /// Records the load at the arm's mount at every sample of a run, `(t, load)`, reserved once
-/// before the run (refused, as [`Record`](super::Record) is, beyond its limit in bytes):
+/// before the run (refused, as [`Record`](super::observe::Record) is, beyond its limit in bytes):
 /// the generalized force [`MountLoad::mount_force`] ([`generalized`](Self::generalized)) or
 /// a spatial arm's wrench in the mount frame ([`wrench`](Self::wrench)). The accelerations
 /// come from the mounting at the sample's time, state, applied torque and base force, so

@@ -5,13 +5,14 @@
 
 use super::actuator::{ActuatorState, Actuators};
 use super::excitation::Excitation;
-use super::observe::{Flow, Observer, Record};
+use super::observe::{Observer, Record};
 use super::sample::{Sample, Seen};
 use super::sensor::{SensorState, Sensors};
 use super::stepper::{NonFiniteStep, PlantStepper};
 use super::synthesis::SineSynthesis;
 use crate::control::{Controller, DampingReport};
 use crate::error::{ParameterError, check};
+use crate::integrate::Flow;
 use crate::integrate::{IntegrationError, MAX_STEPS, OdeState};
 use crate::model::{BaseManipulator, State, TipPosition};
 use crate::reference::Trajectory;

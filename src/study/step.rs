@@ -5,19 +5,21 @@
 use super::{Experiment, Levels, Outcome, Scenario, ScenarioSpace, StudyError};
 use crate::control::Acceleration;
 use crate::control::{
-    AddOnController, CompositeController, Controller, Erased, Estimated, FilteredDifference,
-    FullStateLqr, FullStateWeights, KalmanOptions, Pd, Stabilizer, SteadyStateKalman,
+    AddOnController, CompositeController, Controller, Erased, Estimated, FastGain,
+    FilteredDifference, FullStateLqr, FullStateWeights, KalmanOptions, Pd, Stabilizer,
+    SteadyStateKalman,
 };
 use crate::error::{ParameterError, check};
+use crate::integrate::Flow;
 use crate::integrate::IntegrationError;
 use crate::model::spatial::{SpatialArm, SpatialArmOnBase, SpatialBase};
 use crate::model::{
     BaseManipulator, BaseOrigin, Link, PlanarArmOnBase, PlanarBase, State, TipPosition,
 };
 use crate::reference::{StepPulse, Trajectory};
+use crate::sim::observe::Observer;
 use crate::sim::{
-    Excitation, Flow, Observer, Rk4Stepper, Sample, SimulationError, Spectrum, Testbed,
-    simulate_with,
+    Excitation, Rk4Stepper, Sample, SimulationError, Spectrum, Testbed, simulate_with,
 };
 use nalgebra::{SVector, Vector2, Vector3};
 
@@ -188,7 +190,7 @@ pub enum ControllerFamily {
         relative_rate: bool,
     },
     /// The composite controller with the stabilizer placing every base mode at frequency
-    /// `omega` with damping ratio `zeta` ([`Stabilizer::try_pole_placement`], the safe
+    /// `omega` with damping ratio `zeta` ([`Stabilizer::pole_placement`], the safe
     /// variant: the rate relative to the slow manifold, the joint-motion budget).
     PolePlacement {
         /// Closed-loop base frequency (rad/s).
@@ -644,11 +646,10 @@ where
             let zeta = s.number("zeta").unwrap_or(zeta);
             // The rate relative to the slow manifold is the safe default; without it, the
             // paper's exact law (no motion budget, no authority fade).
-            let st = Stabilizer::try_damping(zeta)?;
             Ok(if relative_rate {
-                st
+                Stabilizer::damping(zeta)?
             } else {
-                Stabilizer::paper_damping(zeta)
+                Stabilizer::paper(FastGain::Damping { zeta })?
             })
         };
         match *family {
@@ -673,7 +674,7 @@ where
                 &mut Erased(CompositeController::new(
                     model,
                     pd,
-                    Stabilizer::try_pole_placement(omega, s.number("zeta").unwrap_or(zeta))?,
+                    Stabilizer::pole_placement(omega, s.number("zeta").unwrap_or(zeta))?,
                 )),
                 model,
                 &testbed,

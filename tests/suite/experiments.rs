@@ -139,8 +139,11 @@ fn addon_stabilizer_also_lowers_the_link2_tracking_error() {
 #[test]
 fn runs_are_reproducible_and_options_are_checked() {
     let plant = SeedPaper::default().build().unwrap();
-    let mut ctrl =
-        CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl = CompositeController::new(
+        &plant,
+        Pd::from_poles(5.0, 1.0),
+        Stabilizer::damping(0.5).unwrap(),
+    );
     let traj = StepPulse::paper(SVector::zeros());
     let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
     let noisy = Testbed {
@@ -196,8 +199,11 @@ fn recorded_tips_are_the_plants_tips() {
     // be the plant's tip at those angles, through the step's switches and along a sweep
     // whose desired angles change every sample.
     let plant = SeedPaper::default().closed_form().unwrap();
-    let mut ctrl =
-        CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl = CompositeController::new(
+        &plant,
+        Pd::from_poles(5.0, 1.0),
+        Stabilizer::damping(0.5).unwrap(),
+    );
     let x0 = State::at_rest(Vector2::zeros(), Vector1::zeros());
     let options = Testbed::ideal(LoopOptions {
         duration: 2.5,

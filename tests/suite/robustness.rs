@@ -28,7 +28,11 @@ fn state() -> State<2, 1> {
 #[test]
 fn non_finite_readings_and_references_are_errors_not_nan_torques() {
     let plant = SeedPaper::default().closed_form().unwrap();
-    let ctrl = CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+    let ctrl = CompositeController::new(
+        &plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::damping(0.3).unwrap(),
+    );
     let r = Reference::hold(Vector2::new(0.5, 0.5));
     let cases = [
         (
@@ -78,36 +82,6 @@ fn non_finite_readings_and_references_are_errors_not_nan_torques() {
             ..
         }))
     ));
-}
-
-#[test]
-fn invalid_stabilizer_settings_are_errors_naming_them() {
-    let plant = SeedPaper::default().closed_form().unwrap();
-    let r = Reference::hold(Vector2::new(0.5, 0.5));
-    let cases = [
-        (Stabilizer::damping(f64::NAN), "FastGain::Damping::zeta"),
-        (
-            Stabilizer {
-                max_command: -1.0,
-                ..Stabilizer::damping(0.3)
-            },
-            "Stabilizer::max_command",
-        ),
-        (
-            Stabilizer {
-                regularization: f64::NAN,
-                ..Stabilizer::damping(0.3)
-            },
-            "Stabilizer::regularization",
-        ),
-    ];
-    for (st, name) in cases {
-        let ctrl = CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), st);
-        match ctrl.step(&state(), &r) {
-            Err(ControlError::Parameter(e)) => assert_eq!(e.name, name),
-            other => panic!("{name}: {other:?}"),
-        }
-    }
 }
 
 #[test]
@@ -293,8 +267,11 @@ fn svg_of_degenerate_series_finishes_with_finite_coordinates() {
 #[test]
 fn a_one_sample_run_records_and_plots() {
     let plant = SeedPaper::default().closed_form().unwrap();
-    let mut ctrl =
-        CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+    let mut ctrl = CompositeController::new(
+        &plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::damping(0.3).unwrap(),
+    );
     let testbed = Testbed::ideal(LoopOptions {
         duration: 1e-3,
         ..LoopOptions::default()
@@ -405,7 +382,7 @@ proptest! {
         };
         if testbed.validate().is_ok() {
             let plant = SeedPaper::default().closed_form().unwrap();
-            let mut ctrl = CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+            let mut ctrl = CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3).unwrap());
             let r = Reference::hold(Vector2::new(0.3, 0.4));
             let x0 = State::at_rest(Vector2::new(0.3, 0.4), Vector1::zeros());
             let short = testbed.timing.plan().map(|(n, s, _)| n * s < 200_000).unwrap_or(false);

@@ -12,7 +12,7 @@ pub use report::{MetricRow, Report, RockingRuns, RockingSample};
 
 use report::rocking_runs;
 
-use crate::control::{ControlOutput, Stabilizer};
+use crate::control::{ControlOutput, FastGain, Stabilizer};
 use crate::error::{ParameterError, check};
 use crate::experiments::ExperimentError;
 use crate::experiments::metrics::{
@@ -65,7 +65,7 @@ pub enum BaseRate {
 /// controllers learn an 8 rad/s PD law (the pulses switch every second, so the joints must
 /// settle within it, while the base's 15 rad/s leaves little room above), and the
 /// stabilizer adds damping ratio 0.3 with the base rate taken relative to the slow
-/// manifold ([`Stabilizer::relative_rate`]); see the README for why.
+/// manifold ([`Stabilizer::with_relative_rate`]); see the README for why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaperExperiment {
     /// The plant (Table 1).
@@ -108,10 +108,8 @@ impl Default for PaperExperiment {
             anfis_epochs: 50,
             // The paper's law with the relative rate (not the safe variant's joint-motion
             // budget): the paper's experiments as configured (issue 23).
-            stabilizer: Stabilizer {
-                relative_rate: true,
-                ..Stabilizer::paper_damping(0.3)
-            },
+            stabilizer: Stabilizer::paper_law(FastGain::Damping { zeta: 0.3 })
+                .with_relative_rate(true),
             structure: Structure::Composite,
             timing: LoopOptions::default(),
             excitation: Excitation::None,

@@ -39,10 +39,9 @@ fn forced<const N: usize, const P: usize>(
     omega: f64,
     force: SVector<f64, P>,
 ) -> (Vec<f64>, Vec<[f64; 4]>) {
-    let stab = Stabilizer {
-        regularization: 0.0,
-        ..Stabilizer::damping(dz)
-    };
+    let stab = Stabilizer::damping(dz)
+        .and_then(|s| s.with_regularization(0.0))
+        .unwrap();
     // State: η, η̇, q, q̇.
     type X<const N: usize, const P: usize> = (
         SVector<f64, P>,

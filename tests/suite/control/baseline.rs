@@ -5,7 +5,7 @@
 
 use crate::support;
 
-use basedamp::control::{CompositeController, Pd, Stabilizer, TrackingController};
+use basedamp::control::{CompositeController, FastGain, Pd, Stabilizer, TrackingController};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use basedamp::reference::Reference;
 use nalgebra::SVector;
@@ -92,10 +92,17 @@ fn literal_steps_equal_the_fast_step_on_table1_with_a_moving_base() {
     let pd = Pd::from_poles(5.0, 1.0);
     let fuzzy = support::fuzzy_pair();
     for (name, st) in [
-        ("damping", Stabilizer::paper_damping(0.7)),
+        (
+            "damping",
+            Stabilizer::paper(FastGain::Damping { zeta: 0.7 }).unwrap(),
+        ),
         (
             "pole placement",
-            Stabilizer::paper_pole_placement(40.0, 0.7),
+            Stabilizer::paper(FastGain::PolePlacement {
+                omega: 40.0,
+                zeta: 0.7,
+            })
+            .unwrap(),
         ),
     ] {
         let (w, share) = compare(
@@ -135,7 +142,7 @@ fn blockwise_literal_step_equals_the_fast_step_on_chains() {
     fn check<const N: usize, const P: usize>() {
         let model = support::chain::<N, P>();
         let pd = Pd::from_poles(5.0, 1.0);
-        let st = Stabilizer::paper_damping(0.7);
+        let st = Stabilizer::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
         let (w, share) = compare(
             &model,
             &pd,

@@ -15,9 +15,9 @@ use basedamp::control::{DampingReport, DampingWarning};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics};
 use basedamp::presets::DeckArm;
 use basedamp::reference::StepPulse;
+use basedamp::sim::observe::Record;
 use basedamp::sim::{
-    Actuators, Excitation, LoopOptions, Record, Rk4Stepper, Sensors, Spectrum, Testbed,
-    simulate_with,
+    Actuators, Excitation, LoopOptions, Rk4Stepper, Sensors, Spectrum, Testbed, simulate_with,
 };
 use nalgebra::{SVector, Vector2, Vector3};
 use std::f64::consts::TAU;
@@ -164,7 +164,7 @@ where
             FullStateLqr::new(m.clone(), FullStateWeights::new(8.0, base, rate).unwrap()).unwrap(),
         )
     };
-    let on = Stabilizer::damping(0.3);
+    let on = Stabilizer::damping(0.3).unwrap();
     let off = Stabilizer::off();
     vec![
         Pair {
@@ -389,8 +389,11 @@ fn asking_for_more_damping_than_achievable_is_a_typed_warning() {
     );
     let plant = SeedPaper::default().closed_form().unwrap();
     let bed = testbed::<2, 1>(&s, SVector::repeat(200.0), 1.2);
-    let mut c =
-        CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.1));
+    let mut c = CompositeController::new(
+        &plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::damping(0.1).unwrap(),
+    );
     let hold = basedamp::reference::Reference::hold(Vector2::new(0.4, 0.6));
     let end = simulate_with(
         &plant,

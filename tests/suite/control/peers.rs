@@ -29,7 +29,7 @@ fn controller_steps_allocate_nothing_after_the_first() {
     let mut world = WorldTipTracking::new(
         plant,
         Pd::from_poles(8.0, 1.0),
-        Stabilizer::damping(0.3),
+        Stabilizer::damping(0.3).unwrap(),
         DampedLeastSquares::default(),
     )
     .unwrap();
@@ -561,7 +561,11 @@ mod lqr {
             &step,
         );
         let stab = run(
-            CompositeController::new(&plant, pd(), Stabilizer::paper_damping(0.3)),
+            CompositeController::new(
+                &plant,
+                pd(),
+                Stabilizer::paper(basedamp::control::FastGain::Damping { zeta: 0.3 }).unwrap(),
+            ),
             &step,
         );
         let peak = base_peak(&off, 0);

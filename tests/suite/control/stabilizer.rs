@@ -54,57 +54,87 @@ fn lqr_at_the_hanging_posture_is_an_error() {
 
 #[test]
 fn invalid_settings_are_named() {
-    let name = |r: Result<(), basedamp::error::ParameterError>| r.unwrap_err().name;
+    let name = |r: Result<Stabilizer<2, 1>, basedamp::error::ParameterError>| r.unwrap_err().name;
+    let paper = |gain| Stabilizer::<2, 1>::paper(gain);
     assert_eq!(
-        name(Stabilizer::<2, 1>::paper_damping(f64::NAN).validate()),
+        name(paper(FastGain::Damping { zeta: f64::NAN })),
         "FastGain::Damping::zeta"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::paper_damping(-0.1).validate()),
+        name(paper(FastGain::Damping { zeta: -0.1 })),
         "FastGain::Damping::zeta"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::paper_pole_placement(f64::NAN, 0.7).validate()),
+        name(paper(FastGain::PolePlacement {
+            omega: f64::NAN,
+            zeta: 0.7
+        })),
         "FastGain::PolePlacement::omega"
     );
     assert_eq!(
-        name(Stabilizer::<2, 1>::paper_pole_placement(20.0, f64::INFINITY).validate()),
+        name(paper(FastGain::PolePlacement {
+            omega: 20.0,
+            zeta: f64::INFINITY
+        })),
         "FastGain::PolePlacement::zeta"
     );
-    let st = Stabilizer::<2, 1> {
-        max_command: -1.0,
-        ..Stabilizer::paper_damping(0.3)
-    };
-    assert_eq!(name(st.validate()), "Stabilizer::max_command");
-    let st = Stabilizer::<2, 1> {
-        regularization: f64::NAN,
-        ..Stabilizer::paper_damping(0.3)
-    };
-    assert_eq!(name(st.validate()), "Stabilizer::regularization");
+    let st = Stabilizer::<2, 1>::damping(0.3).unwrap();
+    assert_eq!(name(st.with_max_command(-1.0)), "Stabilizer::max_command");
+    assert_eq!(
+        name(st.with_max_command(f64::NAN)),
+        "Stabilizer::max_command"
+    );
+    assert_eq!(
+        name(st.with_regularization(f64::NAN)),
+        "Stabilizer::regularization"
+    );
+    assert_eq!(
+        name(st.with_regularization(-0.1)),
+        "Stabilizer::regularization"
+    );
+    assert_eq!(
+        name(st.with_motion_budget(0.0)),
+        "Stabilizer::motion_budget (rad)"
+    );
+    assert_eq!(
+        name(st.with_authority_floor(1.5)),
+        "Stabilizer::authority_floor"
+    );
+    assert_eq!(
+        name(st.with_authority_floor(f64::NAN)),
+        "Stabilizer::authority_floor"
+    );
     let mut kp = SMatrix::<f64, 2, 1>::zeros();
     kp[1] = f64::INFINITY;
-    let st = Stabilizer::with_gain(FastGain::Fixed {
+    let fixed = FastGain::Fixed {
         kp,
         kd: SMatrix::zeros(),
-    });
-    assert_eq!(name(st.validate()), "FastGain::Fixed::kp");
-    // The fallible constructors check; valid settings pass, with the bound +∞ allowed.
-    assert!(Stabilizer::<2, 1>::try_damping(f64::NAN).is_err());
-    assert!(Stabilizer::<2, 1>::try_pole_placement(0.0, 0.7).is_err());
-    assert!(Stabilizer::<2, 1>::try_damping(0.7).is_ok());
-    assert!(Stabilizer::<2, 1>::off().validate().is_ok());
-    let st = Stabilizer::<2, 1> {
-        max_command: 50.0,
-        regularization: 0.0,
-        ..Stabilizer::paper_pole_placement(20.0, 0.7)
     };
-    assert!(st.validate().is_ok());
+    assert_eq!(name(Stabilizer::with_gain(fixed)), "FastGain::Fixed::kp");
+    assert_eq!(name(paper(fixed)), "FastGain::Fixed::kp");
+    // Every constructor checks; valid settings pass, with the bounds +∞ allowed.
+    assert!(Stabilizer::<2, 1>::damping(f64::NAN).is_err());
+    assert!(Stabilizer::<2, 1>::pole_placement(0.0, 0.7).is_err());
+    assert!(Stabilizer::<2, 1>::damping(0.7).is_ok());
+    let st = paper(FastGain::PolePlacement {
+        omega: 20.0,
+        zeta: 0.7,
+    })
+    .and_then(|s| s.with_max_command(50.0))
+    .and_then(|s| s.with_regularization(0.0))
+    .and_then(|s| s.with_motion_budget(f64::INFINITY))
+    .and_then(|s| s.with_authority_floor(1.0))
+    .unwrap();
+    assert_eq!(
+        (st.regularization(), st.motion_budget()),
+        (0.0, f64::INFINITY)
+    );
 }
 
 #[test]
 fn requested_damping_is_met_at_ordinary_postures() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::paper_damping(0.7);
+    let st = Stabilizer::<2, 1>::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
     // The step's two postures, and others well away from the vertical.
     for q in [
         Vector2::new(0.0, 0.0),
@@ -116,7 +146,7 @@ fn requested_damping_is_met_at_ordinary_postures() {
         let sf = at_rest(&plant, &q);
         // Ordinary means σ_min(H̄^a) above the threshold 2 ρ · authority scale.
         assert!(
-            sigma_min(&sf) >= 2.0 * st.regularization * sf.authority_scale(),
+            sigma_min(&sf) >= 2.0 * st.regularization() * sf.authority_scale(),
             "{q}"
         );
         assert_eq!(st.damping_factor(&sf), 0.0);
@@ -132,12 +162,16 @@ fn requested_damping_is_met_at_ordinary_postures() {
             );
         }
         // A constant damping factor λ_max would have cost damping there.
-        let constant = st.regularization * sf.authority_scale();
+        let constant = st.regularization() * sf.authority_scale();
         let s = sigma_min(&sf);
         assert!(0.7 * s * s / (s * s + constant * constant) < 0.7 - 1e-3);
     }
     // Pole placement too: |λ| = ω, ζ as asked.
-    let st = Stabilizer::<2, 1>::paper_pole_placement(30.0, 0.7);
+    let st = Stabilizer::<2, 1>::paper(FastGain::PolePlacement {
+        omega: 30.0,
+        zeta: 0.7,
+    })
+    .unwrap();
     let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
     for l in st.fast_poles(&sf) {
         assert!(
@@ -151,11 +185,11 @@ fn requested_damping_is_met_at_ordinary_postures() {
 fn requested_damping_is_met_with_several_base_dof() {
     // (6, 3): P = 3 goes through the LDLᵀ test of σ_min ≥ 2λ_max or the Jacobi eigenvalues.
     let m = mixed_model::<6, 3>();
-    let st = Stabilizer::<6, 3>::paper_damping(0.7);
+    let st = Stabilizer::<6, 3>::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
     // At q = 0.4 the arm is close to losing authority (σ below λ_max): full damping factor,
     // which needs σ_min from the eigenvalues (the LDLᵀ test only says it is below 2λ_max).
     let sf = at_rest(&m, &SVector::<f64, 6>::repeat(0.4));
-    let lambda_max = st.regularization * sf.authority_scale();
+    let lambda_max = st.regularization() * sf.authority_scale();
     assert!(sigma_min(&sf) < lambda_max);
     assert!((st.damping_factor(&sf) - lambda_max).abs() < 1e-15 * lambda_max);
     let z = st.achieved_damping_ratios(&sf);
@@ -166,7 +200,7 @@ fn requested_damping_is_met_with_several_base_dof() {
         let q = SVector::<f64, 6>::from_fn(|i, _| (1.3 * (k * 6 + i) as f64).sin() * 1.5);
         let sf = at_rest(&m, &q);
         let s = sigma_min(&sf);
-        let lambda_max = st.regularization * sf.authority_scale();
+        let lambda_max = st.regularization() * sf.authority_scale();
         let lambda = st.damping_factor(&sf);
         let expected = if s <= lambda_max {
             lambda_max
@@ -189,14 +223,14 @@ fn requested_damping_is_met_with_several_base_dof() {
     // N < P: no authority in some direction, so the full damping factor.
     let m = mixed_model::<1, 2>();
     let sf = at_rest(&m, &SVector::<f64, 1>::new(0.4));
-    let st = Stabilizer::<1, 2>::paper_damping(0.7);
-    assert!((st.damping_factor(&sf) - st.regularization * sf.authority_scale()).abs() < 1e-15);
+    let st = Stabilizer::<1, 2>::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
+    assert!((st.damping_factor(&sf) - st.regularization() * sf.authority_scale()).abs() < 1e-15);
 }
 
 #[test]
 fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::paper_damping(0.7);
+    let st = Stabilizer::<2, 1>::paper(FastGain::Damping { zeta: 0.7 }).unwrap();
     let eta = Vector1::new(0.01);
     let eta_d = Vector1::new(0.2);
     let mut last: Option<(f64, f64)> = None;
@@ -205,7 +239,7 @@ fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     for k in -3000..=3000 {
         let q = Vector2::new(-std::f64::consts::FRAC_PI_2 + k as f64 * 2e-4, 0.0);
         let sf = at_rest(&plant, &q);
-        let lambda_max = st.regularization * sf.authority_scale();
+        let lambda_max = st.regularization() * sf.authority_scale();
         let v = (sf.k_cl.map(f64::sqrt) * eta_d * 1.4).amax();
         let u = st.command(&sf, &eta, &eta_d);
         assert!(u.iter().all(|x| x.is_finite()));
@@ -235,7 +269,7 @@ fn command_stays_bounded_and_continuous_near_the_singular_posture() {
     let sf = at_rest(&plant, &SeedPaper::hanging());
     assert_eq!(
         st.damping_factor(&sf),
-        st.regularization * sf.authority_scale()
+        st.regularization() * sf.authority_scale()
     );
     assert!(st.command(&sf, &eta, &eta_d).norm() < 1e-9);
 }

@@ -80,8 +80,8 @@ fn spatial_hot_paths_allocate_nothing() {
     // The composite controller on the 12-DOF system (both stabilizer laws).
     let r = basedamp::reference::Reference::hold(SVector::<f64, 6>::repeat(0.4));
     for st in [
-        basedamp::control::Stabilizer::damping(0.3),
-        basedamp::control::Stabilizer::pole_placement(10.0, 0.7),
+        basedamp::control::Stabilizer::damping(0.3).unwrap(),
+        basedamp::control::Stabilizer::pole_placement(10.0, 0.7).unwrap(),
     ] {
         let ctrl = basedamp::control::CompositeController::new(
             &m,

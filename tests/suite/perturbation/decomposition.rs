@@ -2,7 +2,7 @@
 
 use crate::common;
 
-use basedamp::control::{LqrWeights, Stabilizer};
+use basedamp::control::{FastGain, LqrWeights, Stabilizer};
 use basedamp::inverse::FeedbackLinearization;
 use basedamp::model::{BaseJoint, BaseManipulator, PlanarArmOnBase, PlanarBase, SeedPaper, State};
 use basedamp::perturbation::{SlowFast, TimeScale};
@@ -163,18 +163,16 @@ fn pole_placement_puts_the_fast_poles_where_asked() {
     let (omega, zeta) = (30.0, 0.7);
     let plant = SeedPaper::default().build().unwrap();
     let sf = at_rest(&plant, &Vector2::new(0.3, 0.5));
-    let st = Stabilizer::<2, 1> {
-        regularization: 0.0,
-        ..Stabilizer::paper_pole_placement(omega, zeta)
-    };
+    let st = Stabilizer::<2, 1>::paper(FastGain::PolePlacement { omega, zeta })
+        .and_then(|s| s.with_regularization(0.0))
+        .unwrap();
     check_poles(&closed_loop_fast(&sf, &st), omega, zeta);
     let m = xy_model();
     let q = SVector::<f64, 3>::new(0.2, -0.5, 1.0);
     let sf = at_rest(&m, &q);
-    let st = Stabilizer::<3, 2> {
-        regularization: 0.0,
-        ..Stabilizer::paper_pole_placement(omega, zeta)
-    };
+    let st = Stabilizer::<3, 2>::paper(FastGain::PolePlacement { omega, zeta })
+        .and_then(|s| s.with_regularization(0.0))
+        .unwrap();
     check_poles(&closed_loop_fast(&sf, &st), omega, zeta);
 }
 
@@ -188,7 +186,11 @@ fn check_poles(acl: &DMatrix<f64>, omega: f64, zeta: f64) {
 #[test]
 fn stabilizer_command_stays_bounded_where_authority_is_lost() {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer::<2, 1>::paper_pole_placement(15.0, 0.7);
+    let st = Stabilizer::<2, 1>::paper(FastGain::PolePlacement {
+        omega: 15.0,
+        zeta: 0.7,
+    })
+    .unwrap();
     let eta = Vector1::new(0.01);
     let eta_d = Vector1::new(0.2);
     let mut worst: f64 = 0.0;
@@ -199,15 +201,12 @@ fn stabilizer_command_stays_bounded_where_authority_is_lost() {
         let v = (sf.k_cl * eta - eta * 225.0 - eta_d * 21.0).amax();
         let u = st.command(&sf, &eta, &eta_d);
         assert!(u.iter().all(|x| x.is_finite()));
-        assert!(u.norm() <= v / (2.0 * st.regularization * sf.authority_scale()) * (1.0 + 1e-12));
+        assert!(u.norm() <= v / (2.0 * st.regularization() * sf.authority_scale()) * (1.0 + 1e-12));
         worst = worst.max(u.norm());
     }
     assert!(worst.is_finite());
     // And an explicit bound is honoured.
-    let st = Stabilizer {
-        max_command: 50.0,
-        ..st
-    };
+    let st = st.with_max_command(50.0).unwrap();
     let sf = at_rest(&plant, &Vector2::new(-1.5, 0.0));
     assert!(st.command(&sf, &eta, &eta_d).amax() <= 50.0 + 1e-12);
 }
@@ -219,8 +218,9 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let st = Stabilizer::paper(
         Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
             .unwrap()
-            .gain,
-    );
+            .gain(),
+    )
+    .unwrap();
     let acl = closed_loop_fast(&sf, &st);
     let z = damping_ratios(&acl);
     println!("P = 1 damping ratios {z:?}");
@@ -235,8 +235,9 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let st = Stabilizer::paper(
         Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
             .unwrap()
-            .gain,
-    );
+            .gain(),
+    )
+    .unwrap();
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(3,2) damping ratios {z:?}");
     assert!(z.iter().all(|z| *z > 0.5 && *z < 0.9));
@@ -246,8 +247,9 @@ fn default_lqr_weights_give_a_well_damped_fast_mode() {
     let st = Stabilizer::paper(
         Stabilizer::lqr(&sf, &LqrWeights::damping(&sf, 0.7))
             .unwrap()
-            .gain,
-    );
+            .gain(),
+    )
+    .unwrap();
     let z = damping_ratios(&closed_loop_fast(&sf, &st));
     println!("(6,3) damping ratios {z:?}");
     assert!(z.iter().all(|z| *z > 0.5 && *z < 0.9));
@@ -258,10 +260,9 @@ fn damping_gain_keeps_frequencies_and_sets_the_damping_ratio() {
     let m = mixed_model::<6, 3>();
     let q = SVector::<f64, 6>::repeat(0.4);
     let sf = at_rest(&m, &q);
-    let st = Stabilizer::<6, 3> {
-        regularization: 0.0,
-        ..Stabilizer::paper_damping(0.7)
-    };
+    let st = Stabilizer::<6, 3>::paper(FastGain::Damping { zeta: 0.7 })
+        .and_then(|s| s.with_regularization(0.0))
+        .unwrap();
     let acl = closed_loop_fast(&sf, &st);
     let open = DMatrix::from_column_slice(3, 3, sf.k_cl.as_slice()).complex_eigenvalues();
     let mut freqs: Vec<f64> = open.iter().map(|l| l.re.sqrt()).collect();

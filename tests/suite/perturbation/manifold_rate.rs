@@ -5,7 +5,7 @@
 //! `q̇ δ`, its rate `ū δ`, the slow control's rate `dū/dt δ`) carries a term of `dx̄_b/dt`
 //! that is a sizeable share of it at these states, so flipping one fails the comparison.
 
-use basedamp::control::{CompositeController, Pd, Stabilizer, TrackingController};
+use basedamp::control::{CompositeController, FastGain, Pd, Stabilizer, TrackingController};
 use basedamp::model::{BaseManipulator, SeedPaper, State};
 use basedamp::perturbation::SlowFast;
 use basedamp::reference::Reference;
@@ -138,7 +138,7 @@ impl TrackingController<2> for PlainPd {
     }
 }
 
-/// At a grid of moving states: the controller's `u_f` with `relative_rate` equals the
+/// At a grid of moving states: the controller's `u_f` with the relative rate equals the
 /// command on `η̇ = ẋ_b − dx̄_b/dt` with the independent rate, up to the controller's own
 /// forward-difference error. Its difference over `δ = 1e-4 s` along a prediction exact to
 /// first order in `ū` is off by `½ δ d²x̄_b/dt²` plus terms of the same order (the
@@ -148,19 +148,11 @@ impl TrackingController<2> for PlainPd {
 /// not small (above 10% of `u_f`) at nine states in ten or more is asserted too.
 fn check<T: TrackingController<2>>(tracking: &T, label: &str) {
     let plant = SeedPaper::default().build().unwrap();
-    let st = Stabilizer {
-        relative_rate: true,
-        ..Stabilizer::paper_damping(0.7)
-    };
+    let st = Stabilizer::paper(FastGain::Damping { zeta: 0.7 })
+        .unwrap()
+        .with_relative_rate(true);
     let relative = CompositeController::new(&plant, tracking, st);
-    let paper = CompositeController::new(
-        &plant,
-        tracking,
-        Stabilizer {
-            relative_rate: false,
-            ..st
-        },
-    );
+    let paper = CompositeController::new(&plant, tracking, st.with_relative_rate(false));
     let ramp = ramp();
     let mut worst: f64 = 0.0;
     let mut cases = 0;
@@ -226,10 +218,9 @@ fn relative_rate_has_exactly_its_predictions_first_order_error() {
     const DELTA: f64 = 1e-4;
     let plant = SeedPaper::default().build().unwrap();
     let pd = Pd::from_poles(5.0, 1.0);
-    let st = Stabilizer {
-        relative_rate: true,
-        ..Stabilizer::paper_damping(0.7)
-    };
+    let st = Stabilizer::paper(FastGain::Damping { zeta: 0.7 })
+        .unwrap()
+        .with_relative_rate(true);
     let ctrl = CompositeController::new(&plant, &pd, st);
     let ramp = ramp();
     let mut worst: f64 = 0.0;

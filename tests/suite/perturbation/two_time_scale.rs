@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use basedamp::control::{CompositeController, Pd, Stabilizer};
+use basedamp::control::{CompositeController, FastGain, Pd, Stabilizer};
 use basedamp::integrate::{Flow, integrate};
 use basedamp::model::{BaseManipulator, PlanarArmOnBase, PlanarBase, SeedPaper, State};
 use basedamp::perturbation::TimeScale;
@@ -44,7 +44,11 @@ fn tikhonov_run(k: i32, stabilized: bool) -> Run {
     let pd = Pd::from_poles(5.0, 1.0);
     // Fast gains scaled with 1/ε so the fast damping ratio stays 0.7.
     let stabilizer = if stabilized {
-        Stabilizer::paper_pole_placement(ts.kappa().sqrt(), 0.7)
+        Stabilizer::paper(FastGain::PolePlacement {
+            omega: ts.kappa().sqrt(),
+            zeta: 0.7,
+        })
+        .unwrap()
     } else {
         Stabilizer::off()
     };
@@ -187,7 +191,11 @@ fn stabilizer_makes_the_base_settle_five_times_faster() {
     let (off, _) = step_response(&plant, Stabilizer::off(), q0, 1.0, 3.0, 15.0);
     let (on, err) = step_response(
         &plant,
-        Stabilizer::paper_pole_placement(ts.kappa().sqrt(), 0.7),
+        Stabilizer::paper(FastGain::PolePlacement {
+            omega: ts.kappa().sqrt(),
+            zeta: 0.7,
+        })
+        .unwrap(),
         q0,
         1.0,
         3.0,
@@ -229,7 +237,14 @@ fn multi_dof<const N: usize, const P: usize>() {
     let q0 = SVector::<f64, N>::from_fn(|i, _| 0.3 + 0.2 * i as f64);
     let ts = TimeScale::of(&plant, &q0).unwrap();
     let (off, _) = step_response(&plant, Stabilizer::off(), q0, 0.5, 5.0, 4.0);
-    let (on, err) = step_response(&plant, Stabilizer::paper_damping(0.7), q0, 0.5, 5.0, 4.0);
+    let (on, err) = step_response(
+        &plant,
+        Stabilizer::paper(FastGain::Damping { zeta: 0.7 }).unwrap(),
+        q0,
+        0.5,
+        5.0,
+        4.0,
+    );
     let (r_off, r_on) = (rms(&off, 2.0), rms(&on, 2.0));
     println!(
         "({N},{P}) lowest base frequency {:.1} rad/s; base rms over 2–4 s: {r_off:.3e} without, {r_on:.3e} with; tracking error {err:.1e}",

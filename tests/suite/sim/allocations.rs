@@ -2,7 +2,7 @@
 //! allocations per controller step (PD and fuzzy slow parts, both stabilizer laws, the
 //! add-on structure), per RK4 plant step, and per forward-dynamics and fuzzy evaluation.
 
-use basedamp::control::{AddOnController, CompositeController, Pd, Stabilizer};
+use basedamp::control::{AddOnController, CompositeController, FastGain, Pd, Stabilizer};
 use basedamp::fuzzy::{FuzzyTracking, MembershipFn, Tsk};
 use basedamp::integrate::Rk4;
 use basedamp::model::{BaseManipulator, SeedPaper, State};
@@ -44,12 +44,10 @@ fn hot_paths_allocate_nothing() {
     };
     let closed = SeedPaper::default().closed_form().unwrap();
     let stabilizers = [
-        Stabilizer::damping(0.7),
-        Stabilizer::pole_placement(20.0, 0.7),
-        Stabilizer {
-            relative_rate: true,
-            ..Stabilizer::damping(0.3)
-        },
+        Stabilizer::damping(0.7).unwrap(),
+        Stabilizer::pole_placement(20.0, 0.7).unwrap(),
+        // The paper's law: the rate without the slow manifold's.
+        Stabilizer::paper(FastGain::Damping { zeta: 0.3 }).unwrap(),
     ];
     for st in stabilizers {
         let pd = CompositeController::new(&plant, Pd::from_poles(5.0, 1.0), st);
@@ -68,9 +66,10 @@ fn hot_paths_allocate_nothing() {
             }
         });
         assert_eq!(
-            n, 0,
+            n,
+            0,
             "controller steps allocated {n} times with {:?}",
-            st.gain
+            st.gain()
         );
     }
     let sys = DrivenPlant::unexcited(&plant, Vector2::new(0.1, 0.2));
@@ -145,7 +144,11 @@ fn a_test_bed_loop_step_allocates_nothing() {
     let x0 = State::<2, 2>::at_rest(Vector2::zeros(), SVector::zeros());
     let count = |duration| {
         let mut ctrl = Estimated::new(
-            CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3)),
+            CompositeController::new(
+                &model,
+                Pd::from_poles(8.0, 1.0),
+                Stabilizer::damping(0.3).unwrap(),
+            ),
             FilteredDifference::<1>::new(60.0).unwrap(),
         );
         let tb = testbed(duration);

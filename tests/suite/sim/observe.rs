@@ -8,12 +8,13 @@ use basedamp::control::{
     CompositeController, ControlOutput, Estimated, FilteredDifference, Pd, Stabilizer,
 };
 use basedamp::experiments::output::csv;
+use basedamp::integrate::Flow;
 use basedamp::model::{AppendixA, SeedPaper, State};
 use basedamp::reference::StepPulse;
-use basedamp::sim::observe::{Columns, CsvLog, Every, Progress};
+use basedamp::sim::observe::{Columns, CsvLog, Every, Observer, Progress, Record};
 use basedamp::sim::{
-    CarriedTrigRk4, Excitation, Flow, LoopOptions, Observer, Record, RunEnd, Sample, Seen, Sensors,
-    SimulationError, Testbed, simulate, simulate_with,
+    CarriedTrigRk4, Excitation, LoopOptions, RunEnd, Sample, Seen, Sensors, SimulationError,
+    Testbed, simulate, simulate_with,
 };
 use nalgebra::{Vector1, Vector2};
 
@@ -26,7 +27,7 @@ fn composite(plant: &AppendixA) -> CompositeController<&AppendixA, Pd<2>, 2, 1> 
     CompositeController::new(
         plant,
         Pd::from_poles(8.0, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
+        Stabilizer::damping(0.3).unwrap(),
     )
 }
 

@@ -21,7 +21,7 @@ fn testbed() -> Testbed<2, 1> {
 }
 
 fn stabilizer() -> Stabilizer<2, 1> {
-    Stabilizer::try_damping(0.3).unwrap()
+    Stabilizer::damping(0.3).unwrap()
 }
 
 #[test]

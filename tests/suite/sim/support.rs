@@ -10,9 +10,10 @@ use basedamp::control::{Command, ControlError, Controller, Measurement};
 use basedamp::experiments::metrics::load_summary;
 use basedamp::model::{BaseManipulator, Mounting, State, SupportMotion, SupportState};
 use basedamp::reference::Reference;
+use basedamp::sim::observe::{Observer, Record};
 use basedamp::sim::{
-    Excitation, LoopOptions, MountLog, Observer, PlantStepper, Record, Rk4Stepper, Sample, Seen,
-    SupportStepper, Testbed, no_excitation, simulate, simulate_with,
+    Excitation, LoopOptions, MountLog, PlantStepper, Rk4Stepper, Sample, Seen, SupportStepper,
+    Testbed, no_excitation, simulate, simulate_with,
 };
 use nalgebra::SVector;
 use std::f64::consts::TAU;

@@ -184,8 +184,11 @@ fn a_run_under_a_streamed_sea_is_the_run_under_the_direct_sum() {
             excitation,
             ..Testbed::default()
         };
-        let mut ctrl =
-            CompositeController::new(&model, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+        let mut ctrl = CompositeController::new(
+            &model,
+            Pd::from_poles(8.0, 1.0),
+            Stabilizer::damping(0.3).unwrap(),
+        );
         simulate(
             &model,
             &mut CarriedTrigRk4::new(),

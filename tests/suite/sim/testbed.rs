@@ -4,7 +4,7 @@
 
 use basedamp::control::FilteredDifference;
 use basedamp::control::{
-    BaseEstimator, Command, CompositeController, ControlError, ControlOutput, Controller,
+    BaseEstimator, Command, CompositeController, ControlError, ControlOutput, Controller, FastGain,
     Measurement, Pd, Stabilizer,
 };
 use basedamp::experiments::PaperExperiment;
@@ -182,7 +182,7 @@ fn a_constant_base_force_deflects_the_base_by_force_over_stiffness() {
     let mut ctrl = CompositeController::new(
         &model,
         Pd::from_poles(8.0, 1.0),
-        Stabilizer::paper_damping(0.5),
+        Stabilizer::paper(FastGain::Damping { zeta: 0.5 }).unwrap(),
     );
     let run = run_held(&plant, &mut ctrl, &testbed).unwrap();
     let last = run.last().unwrap();
@@ -282,8 +282,11 @@ fn filtered_difference_tracks_a_rate_with_its_first_order_lag() {
 #[test]
 fn unmeasured_rate_without_an_estimator_is_a_typed_error() {
     let plant = SeedPaper::default().closed_form().unwrap();
-    let mut ctrl =
-        CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.5));
+    let mut ctrl = CompositeController::new(
+        &plant,
+        Pd::from_poles(8.0, 1.0),
+        Stabilizer::damping(0.5).unwrap(),
+    );
     let testbed = Testbed {
         timing: timing(0.1),
         sensors: Sensors {
@@ -584,8 +587,13 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
     };
     let traj = StepPulse::paper(SVector::zeros());
     let start = State::at_rest(Vector2::zeros(), Vector1::zeros());
-    let composite =
-        || CompositeController::new(&plant, Pd::from_poles(8.0, 1.0), Stabilizer::damping(0.3));
+    let composite = || {
+        CompositeController::new(
+            &plant,
+            Pd::from_poles(8.0, 1.0),
+            Stabilizer::damping(0.3).unwrap(),
+        )
+    };
     let rms_error = |rates: &[f64], run: &[basedamp::sim::Sample<2, 1, ControlOutput<2, 1>>]| {
         let sq: f64 = rates
             .iter()
@@ -765,7 +773,7 @@ fn a_controller_designed_for_another_sample_rate_is_refused() {
     let composite = CompositeController::new(
         &plant,
         Pd::from_poles(8.0, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
+        Stabilizer::damping(0.3).unwrap(),
     );
     let mut ctrl = Estimated::new(composite, kalman);
     let at = |rate: f64| {

@@ -7,9 +7,8 @@ use crate::common::counting::{allocations_in, peak_bytes_in};
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::metrics::{base_rms, rms, window};
 use basedamp::model::State;
-use basedamp::sim::{
-    Excitation, LoopOptions, Record, Rk4Stepper, Spectrum, Testbed, simulate_with,
-};
+use basedamp::sim::observe::Record;
+use basedamp::sim::{Excitation, LoopOptions, Rk4Stepper, Spectrum, Testbed, simulate_with};
 use basedamp::study::{Experiment, PlantFamily, StepMetrics};
 use nalgebra::{SVector, Vector1};
 
@@ -40,7 +39,7 @@ fn streamed_metrics_equal_the_recorded_runs() {
     let mut controller = CompositeController::new(
         &truth,
         Pd::from_poles(8.0, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
+        Stabilizer::damping(0.3).unwrap(),
     );
     let settle = 0.55;
     let mut both = (Record::new(), StepMetrics::<2, 1>::new(settle));
