@@ -18,11 +18,11 @@ use crate::reference::Reference;
 #[derive(Debug, Clone)]
 pub struct AddOnController<M, T, const N: usize, const P: usize> {
     /// The controller's model of the plant.
-    pub model: M,
+    model: M,
     /// The existing tracking law (an acceleration command).
-    pub tracking: T,
+    tracking: T,
     /// The stabilizer added on top.
-    pub stabilizer: Stabilizer<N, P>,
+    stabilizer: Stabilizer<N, P>,
     /// What the run taught about the damping achieved.
     monitor: DampingMonitor<N, P>,
 }

@@ -81,7 +81,7 @@ impl<const N: usize> Default for CompensationOptions<N> {
 
 impl<const N: usize> CompensationOptions<N> {
     /// Check the options (errors name the field and the value).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         self.dls.validate()?;
         for l in &self.limits {
             l.validate()?;
@@ -190,11 +190,6 @@ where
             pipeline: vec![Reference::hold(SVector::zeros()); stages],
             head: 0,
         })
-    }
-
-    /// The controller's model.
-    pub fn model(&self) -> &M {
-        &self.model
     }
 
     /// The prediction error so far, with prediction on.

@@ -50,11 +50,11 @@ impl<const N: usize, const P: usize> JointAcceleration<N> for ControlOutput<N, P
 #[derive(Debug, Clone)]
 pub struct CompositeController<M, T, const N: usize, const P: usize> {
     /// The controller's model of the plant.
-    pub model: M,
+    pub(super) model: M,
     /// The slow tracking controller.
-    pub tracking: T,
+    pub(super) tracking: T,
     /// The boundary-layer stabilizer.
-    pub stabilizer: Stabilizer<N, P>,
+    pub(super) stabilizer: Stabilizer<N, P>,
     /// What the run taught about the damping achieved.
     monitor: DampingMonitor<N, P>,
 }

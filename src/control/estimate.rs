@@ -58,11 +58,6 @@ impl<const P: usize> FilteredDifference<P> {
             rate: SVector::zeros(),
         })
     }
-
-    /// The cutoff (rad/s).
-    pub fn cutoff(&self) -> f64 {
-        self.cutoff
-    }
 }
 
 impl<const N: usize, const P: usize> BaseEstimator<N, P> for FilteredDifference<P> {
@@ -95,9 +90,9 @@ impl<const N: usize, const P: usize> BaseEstimator<N, P> for FilteredDifference<
 #[derive(Debug, Clone)]
 pub struct Estimated<C, E, const N: usize, const P: usize> {
     /// The controller.
-    pub controller: C,
+    controller: C,
     /// Its estimator.
-    pub estimator: E,
+    estimator: E,
     /// The joint acceleration commanded at the last sample, `ū + u_f`.
     qdd_command: SVector<f64, N>,
     /// The last sample's estimate.
@@ -113,6 +108,11 @@ impl<C, E, const N: usize, const P: usize> Estimated<C, E, N, P> {
             qdd_command: SVector::zeros(),
             last: None,
         }
+    }
+
+    /// The controller fed (to read what it kept of the run).
+    pub fn controller(&self) -> &C {
+        &self.controller
     }
 }
 

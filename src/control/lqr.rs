@@ -74,7 +74,7 @@ impl FullStateWeights {
     }
 
     /// Check every weight (non-negative, the input weight positive).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::non_negative("FullStateWeights::joint", self.joint)?;
         check::non_negative("FullStateWeights::joint_rate", self.joint_rate)?;
         check::non_negative("FullStateWeights::base", self.base)?;
@@ -105,7 +105,7 @@ pub struct FullStateGain<const N: usize, const P: usize> {
 #[derive(Debug, Clone)]
 pub struct FullStateLqr<M, const N: usize, const P: usize> {
     /// The controller's model of the plant.
-    pub model: M,
+    model: M,
     weights: FullStateWeights,
     /// `Some(T)`: the gain is the discrete LQR's at sample time `T` (s).
     sample_time: Option<f64>,
@@ -219,11 +219,6 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
             what: "zero-order-hold discretization of the linear model",
             source,
         })
-    }
-
-    /// The weights.
-    pub fn weights(&self) -> &FullStateWeights {
-        &self.weights
     }
 
     /// The linear model `(A, B)` about posture `q_d` (the module docs' matrices).

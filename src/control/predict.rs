@@ -55,7 +55,7 @@ impl Default for PredictorOptions {
 impl PredictorOptions {
     /// Check the options (errors name the field and the value): all positive, the horizon
     /// and the spacing at least one sample.
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::positive("PredictorOptions::sample_time (s)", self.sample_time)?;
         check::positive("PredictorOptions::memory (s)", self.memory)?;
         check::non_negative("PredictorOptions::warm_up (s)", self.warm_up)?;
@@ -173,12 +173,6 @@ impl<const P: usize, const O: usize> DeckPredictor<P, O> {
     /// The options.
     pub fn options(&self) -> &PredictorOptions {
         &self.options
-    }
-
-    /// The horizon actually predicted over (s): [`PredictorOptions::horizon`] in whole
-    /// samples.
-    pub fn horizon(&self) -> f64 {
-        self.horizon as f64 * self.options.sample_time
     }
 
     /// Forget everything (a new run).

@@ -76,7 +76,7 @@ impl Default for NullSpaceDamping {
 
 impl NullSpaceDamping {
     /// Check the fields (errors name the field).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::positive("NullSpaceDamping::base_zeta", self.base_zeta)?;
         if let Some(w) = self.base_omega {
             check::positive("NullSpaceDamping::base_omega (rad/s)", w)?;
@@ -155,7 +155,7 @@ impl RnsOptions {
     }
 
     /// Check every option (errors name the field).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::positive("RnsOptions::task_omega (rad/s)", self.task_omega)?;
         check::positive("RnsOptions::posture_omega (rad/s)", self.posture_omega)?;
         self.dls.validate()?;
@@ -172,7 +172,7 @@ impl RnsOptions {
 #[derive(Debug, Clone)]
 pub struct ReactionNullSpace<M, const N: usize> {
     /// The controller's model of the plant.
-    pub model: M,
+    model: M,
     options: RnsOptions,
     /// `[k₁, k₂, k₃, k₄]` (zero without base damping).
     gains: [f64; 4],
@@ -289,11 +289,6 @@ where
     /// The null-space gains `[k₁, k₂, k₃, k₄]` on `(η, η̇, σ, σ̇)`.
     pub fn gains(&self) -> [f64; 4] {
         self.gains
-    }
-
-    /// The arm's integrated momentum offset `σ = ∫(h − h_d) dt` (kg m).
-    pub fn sigma(&self) -> f64 {
-        self.sigma
     }
 
     /// The generalized Jacobian `J* = J − J_b M_bb⁻¹ M_rbᵀ` at `state` (module docs).

@@ -10,13 +10,13 @@ use crate::linalg::{
 use crate::perturbation::SlowFast;
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
-/// The default [`Stabilizer::regularization`].
+/// The default of [`Stabilizer::with_regularization`].
 const DEFAULT_REGULARIZATION: f64 = 0.05;
 
-/// The default [`Stabilizer::motion_budget`] (rad).
+/// The default of [`Stabilizer::with_motion_budget`] (rad).
 pub const DEFAULT_MOTION_BUDGET: f64 = 0.05;
 
-/// The default [`Stabilizer::authority_floor`].
+/// The default of [`Stabilizer::with_authority_floor`].
 pub const DEFAULT_AUTHORITY_FLOOR: f64 = 0.5;
 
 /// How the fast gain `K` is chosen.

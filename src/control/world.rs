@@ -64,7 +64,7 @@ impl Default for DampedLeastSquares {
 
 impl DampedLeastSquares {
     /// Check the options (errors name the field).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::positive("DampedLeastSquares::lambda_max (m)", self.lambda_max)?;
         check::positive("DampedLeastSquares::sigma0 (m/rad)", self.sigma0)?;
         if self.iterations == 0 {
@@ -162,7 +162,7 @@ where
 #[derive(Debug, Clone)]
 pub struct WorldTipTracking<M, T, const N: usize, const P: usize> {
     /// The joint-space controller that tracks the world-frame joint reference.
-    pub inner: CompositeController<M, T, N, P>,
+    inner: CompositeController<M, T, N, P>,
     dls: DampedLeastSquares,
     /// The largest joint correction `‖q_r − q_d‖∞` (rad) before the task yields.
     correction_budget: f64,

@@ -43,7 +43,7 @@ impl<const N: usize> Actuators<N> {
     }
 
     /// Check every field (typed error naming it and the value).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         for v in self.lag.iter() {
             check::non_negative("Actuators::lag (s)", *v)?;
         }
@@ -65,7 +65,7 @@ impl<const N: usize> Actuators<N> {
 
     /// Whether the applied torque moves between samples (a lag or a rate limit), so that
     /// the plant must be stepped one plant step at a time.
-    pub fn dynamic(&self) -> bool {
+    pub(crate) fn dynamic(&self) -> bool {
         self.lag.iter().any(|t| *t > 0.0) || self.rate_limit.iter().any(|r| r.is_finite())
     }
 }

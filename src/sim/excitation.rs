@@ -55,7 +55,7 @@ pub enum Spectrum {
 
 impl Spectrum {
     /// Check every parameter (typed error naming it).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         match *self {
             Self::PiersonMoskowitz { hs, tp } => {
                 check::positive("Spectrum::PiersonMoskowitz hs (m)", hs)?;
@@ -259,7 +259,7 @@ impl<const P: usize> Excitation<P> {
     }
 
     /// The highest frequency it contains (Hz), where it is known (a sum of sines).
-    pub fn highest_frequency(&self) -> Option<f64> {
+    pub(crate) fn highest_frequency(&self) -> Option<f64> {
         match self {
             Self::Sines(sines) => sines.iter().map(|s| s.omega / TAU).reduce(f64::max),
             _ => None,
@@ -268,7 +268,7 @@ impl<const P: usize> Excitation<P> {
 
     /// Check every parameter: finite forces, amplitudes and phases, non-negative
     /// frequencies, at most [`MAX_COMPONENTS`] sinusoids.
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         match self {
             Self::None | Self::Custom(_) => Ok(()),
             Self::Constant(c) => check::all_finite("Excitation::Constant", c.iter()),

@@ -47,7 +47,7 @@ pub const MAX_MRU_LATENCY: f64 = 10.0;
 
 impl<const P: usize> Mru<P> {
     /// Check every field (typed error naming it and the value).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::non_negative("Mru::latency (s)", self.latency)?;
         if self.latency > MAX_MRU_LATENCY {
             return Err(ParameterError {
@@ -70,7 +70,7 @@ impl<const P: usize> Mru<P> {
     }
 
     /// The latency in whole samples of `sample_time`.
-    pub fn latency_samples(&self, sample_time: f64) -> usize {
+    pub(crate) fn latency_samples(&self, sample_time: f64) -> usize {
         (self.latency / sample_time).round() as usize
     }
 }

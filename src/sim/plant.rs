@@ -60,12 +60,25 @@ where
 #[derive(Debug, Clone, Copy)]
 pub struct ClosedLoop<'a, M, L, F> {
     /// The plant.
-    pub plant: &'a M,
+    plant: &'a M,
     /// The torque law; return NaN torques when the controller cannot act (the integrator
     /// then stops with a divergence error naming the time and state).
-    pub law: L,
+    law: L,
     /// The base excitation force `f_d(t)` of eq. (1).
-    pub excitation: F,
+    excitation: F,
+}
+
+impl<'a, M, L, F> ClosedLoop<'a, M, L, F> {
+    /// `plant` under the torque law `law` and the base excitation `excitation` (`f_d(t)`).
+    /// The law returns NaN torques when it cannot act: the integrator then stops with a
+    /// divergence error naming the time and state.
+    pub fn new(plant: &'a M, law: L, excitation: F) -> Self {
+        Self {
+            plant,
+            law,
+            excitation,
+        }
+    }
 }
 
 impl<'a, M, L> ClosedLoop<'a, M, L, fn(f64) -> SVector<f64, 1>> {
@@ -74,11 +87,7 @@ impl<'a, M, L> ClosedLoop<'a, M, L, fn(f64) -> SVector<f64, 1>> {
         plant: &'a M,
         law: L,
     ) -> ClosedLoop<'a, M, L, fn(f64) -> SVector<f64, P>> {
-        ClosedLoop {
-            plant,
-            law,
-            excitation: no_excitation::<P>,
-        }
+        ClosedLoop::new(plant, law, no_excitation::<P>)
     }
 }
 

@@ -50,7 +50,7 @@ impl Default for Sensors {
 
 impl Sensors {
     /// Check every field (typed error naming it and the value).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         if let Some(r) = self.encoder_resolution {
             check::positive("Sensors::encoder_resolution (rad)", r)?;
         }

@@ -179,11 +179,6 @@ impl<M: ?Sized, S: ?Sized, V, const N: usize, const P: usize> MountLog<'_, M, S,
     pub fn loads(&self) -> &[(f64, V)] {
         &self.loads
     }
-
-    /// The loads recorded, by value.
-    pub fn into_loads(self) -> Vec<(f64, V)> {
-        self.loads
-    }
 }
 
 impl<M, S, V, D, const N: usize, const P: usize> Observer<N, P, D> for MountLog<'_, M, S, V, N, P>

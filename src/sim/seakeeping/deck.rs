@@ -27,7 +27,7 @@ pub struct SeaState {
 
 impl SeaState {
     /// Check every field (typed error naming it).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         self.spectrum.validate()?;
         check::finite("SeaState heading (deg)", self.heading)?;
         if !(0.0..360.0).contains(&self.heading) {

@@ -45,7 +45,7 @@ impl Dof {
     }
 
     /// The DOF a file names (any case).
-    pub fn from_name(name: &str) -> Option<Dof> {
+    pub(crate) fn from_name(name: &str) -> Option<Dof> {
         Dof::ALL
             .into_iter()
             .find(|d| d.name().eq_ignore_ascii_case(name.trim()))

@@ -74,7 +74,7 @@ pub struct ParametricRao {
 
 impl ParametricRao {
     /// Check every period and damping ratio (typed error naming it).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         self.heave.validate(
             "ParametricRao heave natural_period (s)",
             "ParametricRao heave damping_ratio",

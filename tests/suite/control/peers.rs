@@ -654,7 +654,15 @@ mod world {
             p.a2 * c12,
         );
         assert!((j - expect).norm() < 1e-15);
-        assert!(DampedLeastSquares { sigma0: 0.0, ..d }.validate().is_err());
+        // A zero σ₀ is refused by the controller that would use it, naming it.
+        let e = WorldTipTracking::new(
+            p.closed_form().unwrap(),
+            Pd::from_poles(8.0, 1.0),
+            Stabilizer::off(),
+            DampedLeastSquares { sigma0: 0.0, ..d },
+        )
+        .unwrap_err();
+        assert!(e.name.contains("sigma0"), "{e}");
     }
 
     #[test]

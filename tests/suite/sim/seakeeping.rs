@@ -498,10 +498,6 @@ fn bad_mru_records_and_sea_states_are_typed_errors() {
         },
         ..vessel()
     };
-    assert_eq!(
-        bad.validate().unwrap_err().name,
-        "ParametricRao roll natural_period (s)"
-    );
     let e = DeckMotion::new(&bad, DOFS, &sea(0.0)).unwrap_err();
     assert!(
         matches!(e, SeaError::Parameter(p) if p.name == "ParametricRao roll natural_period (s)")

@@ -618,7 +618,7 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
         start,
         &testbed,
     );
-    let e_diff = rms_error(&difference.controller.rates, &run.unwrap());
+    let e_diff = rms_error(&difference.controller().rates, &run.unwrap());
     let options = KalmanOptions {
         sample_time: 1e-3,
         measurement_noise: 1e-4,
@@ -640,7 +640,7 @@ fn kalman_estimates_the_base_rate_better_than_the_filtered_difference() {
         start,
         &testbed,
     );
-    let e_kf = rms_error(&kf.controller.rates, &run.unwrap());
+    let e_kf = rms_error(&kf.controller().rates, &run.unwrap());
     println!("base rate estimate rms error: difference {e_diff:.3e}, Kalman {e_kf:.3e} m/s");
     assert!(e_kf < 0.5 * e_diff, "{e_kf} vs {e_diff}");
 }
