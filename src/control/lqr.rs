@@ -74,7 +74,7 @@ impl FullStateWeights {
     }
 
     /// Check every weight (non-negative, the input weight positive).
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub(crate) fn validate(&self) -> Result<(), ParameterError> {
         check::non_negative("FullStateWeights::joint", self.joint)?;
         check::non_negative("FullStateWeights::joint_rate", self.joint_rate)?;
         check::non_negative("FullStateWeights::base", self.base)?;
@@ -105,7 +105,7 @@ pub struct FullStateGain<const N: usize, const P: usize> {
 #[derive(Debug, Clone)]
 pub struct FullStateLqr<M, const N: usize, const P: usize> {
     /// The controller's model of the plant.
-    pub model: M,
+    model: M,
     weights: FullStateWeights,
     /// `Some(T)`: the gain is the discrete LQR's at sample time `T` (s).
     sample_time: Option<f64>,
@@ -113,7 +113,7 @@ pub struct FullStateLqr<M, const N: usize, const P: usize> {
     schedule: Vec<(SVector<f64, N>, FullStateGain<N, P>)>,
     scheduled: Option<(SVector<f64, N>, FullStateGain<N, P>)>,
     /// The joint-motion budget on the base feedback `u_f` (rad), as
-    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget).
+    /// [`Stabilizer::with_motion_budget`](super::Stabilizer::with_motion_budget).
     motion_budget: f64,
     /// The sum of the base feedback's shares let through, and the samples.
     share_sum: f64,
@@ -138,7 +138,7 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
 
     /// The same controller with joint-motion budget `budget` (rad) on its base feedback
     /// `v_η = −(K_η η + K_η̇ η̇)`, scaled down as a whole to at most `ω₁² · budget` (why: see
-    /// [`Stabilizer::motion_budget`](super::Stabilizer::motion_budget)); the default is
+    /// [`Stabilizer::with_motion_budget`](super::Stabilizer::with_motion_budget)); the default is
     /// [`DEFAULT_MOTION_BUDGET`](super::DEFAULT_MOTION_BUDGET), `+∞` gives the plain LQR.
     /// Errors name a budget that is not positive.
     pub fn with_motion_budget(mut self, budget: f64) -> Result<Self, ParameterError> {
@@ -219,11 +219,6 @@ impl<M: BaseManipulator<N, P>, const N: usize, const P: usize> FullStateLqr<M, N
             what: "zero-order-hold discretization of the linear model",
             source,
         })
-    }
-
-    /// The weights.
-    pub fn weights(&self) -> &FullStateWeights {
-        &self.weights
     }
 
     /// The linear model `(A, B)` about posture `q_d` (the module docs' matrices).

@@ -6,11 +6,12 @@ use super::first_dof::FirstBaseDof;
 use super::{Experiment, Levels, Outcome, Scenario, ScenarioSpace, StudyError};
 use crate::control::{
     Acceleration, AddOnController, CompositeController, Controller, DampedLeastSquares,
-    DampingReport, DampingWarning, Erased, Estimated, FilteredDifference, FullStateLqr,
+    DampingReport, DampingWarning, Erased, Estimated, FastGain, FilteredDifference, FullStateLqr,
     FullStateWeights, KalmanOptions, NullSpaceDamping, NullSpaceLaw, Pd, ReactionNullSpace,
     RnsOptions, Stabilizer, SteadyStateKalman, WorldTipTracking,
 };
 use crate::error::{ParameterError, check};
+use crate::integrate::Flow;
 use crate::integrate::IntegrationError;
 use crate::model::spatial::{SpatialArm, SpatialArmOnBase, SpatialBase};
 use crate::model::{
@@ -18,9 +19,9 @@ use crate::model::{
     TipPosition,
 };
 use crate::reference::{ShapedTrajectory, Shaper, ShaperKind, StepPulse, Trajectory};
+use crate::sim::observe::Observer;
 use crate::sim::{
-    Excitation, Flow, Observer, Rk4Stepper, Sample, SimulationError, Spectrum, Testbed,
-    simulate_with,
+    Excitation, Rk4Stepper, Sample, SimulationError, Spectrum, Testbed, simulate_with,
 };
 use nalgebra::{SVector, Vector2, Vector3};
 
@@ -215,7 +216,7 @@ pub enum ControllerFamily {
         relative_rate: bool,
     },
     /// The composite controller with the stabilizer placing every base mode at frequency
-    /// `omega` with damping ratio `zeta` ([`Stabilizer::try_pole_placement`], the safe
+    /// `omega` with damping ratio `zeta` ([`Stabilizer::pole_placement`], the safe
     /// variant: the rate relative to the slow manifold, the joint-motion budget).
     PolePlacement {
         /// Closed-loop base frequency (rad/s).
@@ -796,11 +797,10 @@ where
             let zeta = zeta_of(zeta);
             // The rate relative to the slow manifold is the safe default; without it, the
             // paper's exact law (no motion budget, no authority fade).
-            let st = Stabilizer::try_damping(zeta)?;
             Ok(if relative_rate {
-                st
+                Stabilizer::damping(zeta)?
             } else {
-                Stabilizer::paper_damping(zeta)
+                Stabilizer::paper(FastGain::Damping { zeta })?
             })
         };
         let composite = |st| Erased(CompositeController::new(model, pd, st));
@@ -818,7 +818,7 @@ where
                 &pulse,
             ),
             ControllerFamily::PolePlacement { omega, zeta } => self.simulate(
-                &mut composite(Stabilizer::try_pole_placement(omega, zeta_of(zeta))?),
+                &mut composite(Stabilizer::pole_placement(omega, zeta_of(zeta))?),
                 model,
                 &testbed,
                 &pulse,
@@ -863,7 +863,7 @@ where
                 return_omega,
             } => {
                 let rns = self.null_space(model, zeta_of(base_zeta), return_omega)?;
-                let view = rns.model;
+                let view = rns.model().clone();
                 self.simulate(&mut Erased(rns), &view, &testbed, &pulse)
             }
         }
@@ -933,7 +933,7 @@ where
         Ok(WorldTipTracking::new(
             tip,
             Pd::from_poles(self.tracking_omega, 1.0),
-            Stabilizer::try_damping(zeta)?,
+            Stabilizer::damping(zeta)?,
             DampedLeastSquares::default(),
         )?
         .with_correction_budget(budget)?)

@@ -16,12 +16,12 @@ fn posture() -> Vector3<f64> {
 #[test]
 fn gain_blocks_are_the_columns_of_the_lqr_gain_of_the_linear_model() {
     let plant = RedundantArm::default().build().unwrap();
-    let c = FullStateLqr::new(&plant, FullStateWeights::new(8.0, 1e6, 10.0).unwrap()).unwrap();
+    let w = FullStateWeights::new(8.0, 1e6, 10.0).unwrap();
+    let c = FullStateLqr::new(&plant, w).unwrap();
     let g = c.gain_at(&posture()).unwrap();
     // The gain of the same problem, solved here from the controller's own linear model with
     // the weights' diagonal Q (joints, joint rates, base offset, base rate) and R.
     let (a, b) = c.linear_model(&posture()).unwrap();
-    let w = c.weights();
     let diag = [w.joint; 3]
         .into_iter()
         .chain([w.joint_rate; 3])

@@ -2,6 +2,7 @@ mod baseline;
 #[cfg(feature = "urdf")]
 mod compensation;
 mod do_no_harm;
+mod estimate;
 mod lqr;
 mod peers;
 mod peers_rns;

@@ -8,7 +8,8 @@ use super::runs::step_study;
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::model::State;
 use basedamp::presets::DeckArm;
-use basedamp::sim::{Record, Rk4Stepper, simulate_with};
+use basedamp::sim::observe::Record;
+use basedamp::sim::{Rk4Stepper, simulate_with};
 use basedamp::study::{
     Axis, ControllerFamily, ControllerSpec, DAMPING_METRICS, PlanarPlant, RunTable, ScenarioSpace,
     StepStudy, StudyOptions, run_study, summarize,
@@ -55,7 +56,7 @@ fn the_achieved_damping_column_is_the_runs_own_report_and_empty_without_base_dam
     let mut controller = CompositeController::new(
         truth,
         Pd::from_poles(study.tracking_omega, 1.0),
-        Stabilizer::try_damping(0.3).unwrap(),
+        Stabilizer::damping(0.3).unwrap(),
     );
     let end = simulate_with(
         truth,
