@@ -127,7 +127,7 @@
 //!
 //! | paper | crate |
 //! |---|---|
-//! | eq. (1) base `M_b ẍ_b + C_b ẋ_b + K_b x_b = f_d` | [`model::PlanarBase`], excitation [`sim::Excitation`] in [`sim::DrivenPlant`] |
+//! | eq. (1) base `M_b ẍ_b + C_b ẋ_b + K_b x_b = f_d` | the springs and dampers [`model::SpringBase`] (one type for every chain), [`model::PlanarBase`], excitation [`sim::Excitation`] in [`sim::DrivenPlant`] |
 //! | eq. (1) with a moving support `f_b = −K_b (x_b − x_s) − C_b (ẋ_b − ẋ_s)`, the rigid limit, the mount load | [`model::SupportMotion`], [`model::Mounting`], [`model::rigid_forward_dynamics`], [`model::MountLoad`], [`sim::SupportStepper`], [`sim::MountLog`] |
 //! | eqs. (2)–(3) arm with friction `F_v q̇ + F_d(q̇)` | [`model::Link`], [`model::ArmBias`] |
 //! | eq. (4) coupled dynamics, blocks `M_r, M_rb, M_b + M_b/r` | [`model::BaseManipulator::mass_blocks`], [`model::BaseManipulator::bias`], [`model::BaseManipulator::forward_dynamics`] |

@@ -10,8 +10,8 @@
 //! (`crate::sim::CarriedTrigRk4`). The experiments simulate it.
 
 use super::{
-    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, SeedPaper, State, Terms,
-    TipKinematics, TipMotion,
+    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, SeedPaper, SpringBase,
+    State, Terms, TipKinematics, TipMotion,
 };
 use crate::model::ModelError;
 use nalgebra::{Matrix1, Matrix2, SMatrix, SVector, Vector1, Vector2};
@@ -43,10 +43,8 @@ pub struct AppendixA {
     m11: f64,
     m22: f64,
     m_bb: Matrix1<f64>,
-    stiffness: Matrix1<f64>,
-    damping: Matrix1<f64>,
-    compliance: Matrix1<f64>,
-    spring_rest: f64,
+    /// The general chain's springs (its preload too); the terms use the scalars of Table 1.
+    springs: SpringBase<1>,
     /// The total weight on the base row, `(M_b + m₁ + m₂) g`.
     weight: f64,
     /// Joint friction `(F_v, F_d, k)`: `F_v q̇ + F_d tanh(k q̇)` on each joint.
@@ -109,10 +107,7 @@ impl SeedPaper {
             m11: m12 * a1 * a1 + m2 * a2 * a2,
             m22: m2 * a2 * a2,
             m_bb: Matrix1::new(m_bb),
-            stiffness: Matrix1::new(self.kb),
-            damping: Matrix1::new(self.base_damping()),
-            compliance: Matrix1::new(1.0 / self.kb),
-            spring_rest: general.spring_rest()[0],
+            springs: *general.spring_base(),
             weight: m_bb * self.g,
             friction: self.friction,
             frictionless: self.friction.0 == 0.0 && self.friction.1 == 0.0,
@@ -175,8 +170,8 @@ impl AppendixA {
             },
             base: BaseBias {
                 coupling: Vector1::new(-lift1 - lift2),
-                damping: self.damping * s.xbd,
-                stiffness: Vector1::new(self.paper.kb * (s.xb[0] - self.spring_rest)),
+                damping: self.springs.damping() * s.xbd,
+                stiffness: Vector1::new(self.paper.kb * (s.xb[0] - self.springs.rest()[0])),
                 gravity: Vector1::new(self.weight),
             },
         }
@@ -258,16 +253,8 @@ impl BaseManipulator<2, 1> for AppendixA {
         }
     }
 
-    fn base_stiffness(&self) -> &SMatrix<f64, 1, 1> {
-        &self.stiffness
-    }
-
-    fn base_damping(&self) -> &SMatrix<f64, 1, 1> {
-        &self.damping
-    }
-
-    fn base_compliance(&self) -> SMatrix<f64, 1, 1> {
-        self.compliance
+    fn spring_base(&self) -> &SpringBase<1> {
+        &self.springs
     }
 
     fn base_translational(&self) -> bool {
@@ -276,7 +263,7 @@ impl BaseManipulator<2, 1> for AppendixA {
 
     fn potential_energy(&self, q: &SVector<f64, 2>, xb: &SVector<f64, 1>) -> f64 {
         let t = PostureTrig::new(q);
-        let stretch = xb[0] - self.spring_rest;
+        let stretch = xb[0] - self.springs.rest()[0];
         self.paper.g * (self.k1 * t.s1 + self.k2 * t.s12)
             + self.weight * xb[0]
             + 0.5 * self.paper.kb * stretch * stretch

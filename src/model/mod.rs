@@ -35,13 +35,12 @@ pub use mass::{MassBlocks, MassFactor};
 pub use mount::MountLoad;
 pub use paper::SeedPaper;
 pub use planar::{BaseJoint, Link, PlanarArmOnBase, PlanarBase, TipMotion};
-pub use spring::BaseOrigin;
+pub use spring::{BaseOrigin, SpringBase};
 pub use support::{
     AtRest, Mounting, SupportMotion, SupportState, rigid_forward_dynamics, rigid_inverse_dynamics,
 };
 pub use tip::{TipFrame, TipFrameKinematics, TipJacobians, twist};
 
-use crate::linalg::ldlt;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// The state `(q, x_b, q̇, ẋ_b)` of the arm on its base.
@@ -125,23 +124,6 @@ pub struct BaseBias<const P: usize> {
 }
 
 impl<const P: usize> BaseBias<P> {
-    /// The base rows of a base on springs `K_b` (rest at `spring_rest`) and dampers `C_b`,
-    /// at base coordinates `xb` and rates `xbd`, with the arm's `coupling` and `gravity`.
-    pub(crate) fn on_springs(
-        coupling: SVector<f64, P>,
-        gravity: SVector<f64, P>,
-        (stiffness, damping): (&SMatrix<f64, P, P>, &SMatrix<f64, P, P>),
-        spring_rest: &SVector<f64, P>,
-        (xb, xbd): (&SVector<f64, P>, &SVector<f64, P>),
-    ) -> Self {
-        Self {
-            coupling,
-            damping: damping * xbd,
-            stiffness: stiffness * (xb - spring_rest),
-            gravity,
-        }
-    }
-
     /// The whole base-row bias `C_b ẋ_b + C_br + K_b (x_b − x_rest)`.
     pub fn total(&self) -> SVector<f64, P> {
         self.coupling + self.damping + self.stiffness + self.gravity
@@ -216,11 +198,23 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
     /// The bias terms of eq. (4) at a state.
     fn bias(&self, state: &State<N, P>) -> Bias<N, P>;
 
+    /// The base's springs and dampers (eq. 1), validated, with `K_b` factored.
+    fn spring_base(&self) -> &SpringBase<P>;
+
     /// The base stiffness `K_b` (symmetric positive definite).
-    fn base_stiffness(&self) -> &SMatrix<f64, P, P>;
+    fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
+        self.spring_base().stiffness()
+    }
 
     /// The base damping `C_b` (symmetric positive semidefinite).
-    fn base_damping(&self) -> &SMatrix<f64, P, P>;
+    fn base_damping(&self) -> &SMatrix<f64, P, P> {
+        self.spring_base().damping()
+    }
+
+    /// The base compliance `K_b⁻¹`.
+    fn base_compliance(&self) -> SMatrix<f64, P, P> {
+        *self.spring_base().compliance()
+    }
 
     /// Gravitational plus elastic potential energy at `(q, x_b)`.
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64;
@@ -235,12 +229,6 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
             arm: bias.arm.total(),
             base: bias.base,
         }
-    }
-
-    /// The base compliance `K_b⁻¹`. The default factors `K_b` on every call (NaN where it
-    /// is not positive definite); implementations that validated `K_b` return a stored one.
-    fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        ldlt(self.base_stiffness()).map_or(SMatrix::repeat(f64::NAN), |f| f.inverse())
     }
 
     /// Whether every base DOF is a translation, so that the mass matrix and all the
@@ -279,42 +267,45 @@ pub trait BaseManipulator<const N: usize, const P: usize> {
 
     /// Forward dynamics: `(q̈, ẍ_b)` under joint torques `tau` and base excitation `f_d`.
     ///
-    /// Solved by block elimination on the mass matrix (see [`MassFactor`]). For a finite
-    /// state the mass matrix is positive definite and the result is finite; for a non-finite
-    /// state the result is NaN (never a panic), which integrators report as divergence.
+    /// The default is [`forward_dynamics_blocks`](Self::forward_dynamics_blocks); models
+    /// with an articulated-body algorithm override it. For a finite state the mass matrix
+    /// is positive definite and the result is finite; for a non-finite state the result is
+    /// NaN (never a panic), which integrators report as divergence.
     fn forward_dynamics(
         &self,
         state: &State<N, P>,
         tau: &SVector<f64, N>,
         f_d: &SVector<f64, P>,
     ) -> Accelerations<N, P> {
-        solve_blocks(self, state, tau, f_d)
+        self.forward_dynamics_blocks(state, tau, f_d)
     }
-}
 
-/// Forward dynamics by block elimination of eq. (4) on [`BaseManipulator::terms`]: the
-/// trait's default `forward_dynamics`, and the plain path of models whose own is
-/// articulated-body.
-pub(crate) fn solve_blocks<M: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize>(
-    model: &M,
-    state: &State<N, P>,
-    tau: &SVector<f64, N>,
-    f_d: &SVector<f64, P>,
-) -> Accelerations<N, P> {
-    let t = model.terms(state);
-    match t.mass.factor() {
-        Some(f) => {
-            let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
-            Accelerations { qdd, xbdd }
+    /// Forward dynamics by block elimination of eq. (4) on [`terms`](Self::terms) (see
+    /// [`MassFactor`]): the default [`forward_dynamics`](Self::forward_dynamics), and the
+    /// reference for the articulated-body ones. NaN at non-finite states.
+    fn forward_dynamics_blocks(
+        &self,
+        state: &State<N, P>,
+        tau: &SVector<f64, N>,
+        f_d: &SVector<f64, P>,
+    ) -> Accelerations<N, P> {
+        let t = self.terms(state);
+        match t.mass.factor() {
+            Some(f) => {
+                let (qdd, xbdd) = f.solve(&(tau - t.arm), &(f_d - t.base.total()));
+                Accelerations { qdd, xbdd }
+            }
+            None => Accelerations {
+                qdd: SVector::repeat(f64::NAN),
+                xbdd: SVector::repeat(f64::NAN),
+            },
         }
-        None => Accelerations {
-            qdd: SVector::repeat(f64::NAN),
-            xbdd: SVector::repeat(f64::NAN),
-        },
     }
 }
 
-/// Forwards every method, so that a model's overrides reach callers that hold a reference.
+/// Forwards every method a model may override, so that its overrides reach callers that
+/// hold a reference (the spring accessors and the block elimination read the forwarded
+/// [`spring_base`](BaseManipulator::spring_base) and [`terms`](BaseManipulator::terms)).
 impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseManipulator<N, P>
     for &T
 {
@@ -324,20 +315,14 @@ impl<T: BaseManipulator<N, P> + ?Sized, const N: usize, const P: usize> BaseMani
     fn bias(&self, state: &State<N, P>) -> Bias<N, P> {
         (**self).bias(state)
     }
-    fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
-        (**self).base_stiffness()
-    }
-    fn base_damping(&self) -> &SMatrix<f64, P, P> {
-        (**self).base_damping()
+    fn spring_base(&self) -> &SpringBase<P> {
+        (**self).spring_base()
     }
     fn terms(&self, state: &State<N, P>) -> Terms<N, P> {
         (**self).terms(state)
     }
     fn base_translational(&self) -> bool {
         (**self).base_translational()
-    }
-    fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        (**self).base_compliance()
     }
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
         (**self).potential_energy(q, xb)

@@ -1,5 +1,5 @@
-//! Forward dynamics: the articulated-body algorithm, and block elimination on the mass
-//! blocks as its reference.
+//! Forward dynamics by the articulated-body algorithm (the block elimination on the mass
+//! blocks, its reference, is the trait's).
 
 use super::PlanarArmOnBase;
 use super::crba::Composite;
@@ -31,18 +31,6 @@ impl Composite {
 }
 
 impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
-    /// Forward dynamics by block elimination on the mass blocks (`O(N³)`, the Schur
-    /// complement's LDLᵀ): the reference for the articulated-body
-    /// [`forward_dynamics`](crate::model::BaseManipulator::forward_dynamics).
-    pub fn forward_dynamics_blocks(
-        &self,
-        state: &State<N, P>,
-        tau: &SVector<f64, N>,
-        f_d: &SVector<f64, P>,
-    ) -> Accelerations<N, P> {
-        crate::model::solve_blocks(self, state, tau, f_d)
-    }
-
     /// The articulated-body algorithm over the arm, in world-frame planar spatial algebra,
     /// then the `P` base rows: the arm seen through its first joint is one articulated
     /// inertia `I^a` and bias `p^a` on the base's last frame, so the base accelerations solve
@@ -110,9 +98,10 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         }
         let a_g = Vector3::new(0.0, -self.gravity.x, -self.gravity.y);
         let lhs = self.base.inertia + jb.transpose() * ia_root * jb;
+        let (damping, stiffness) = self.springs.forces(&s.xb, &s.xbd);
         let rhs = f_d
-            - self.base.damping * s.xbd
-            - self.base.stiffness * (s.xb - self.spring.rest)
+            - damping
+            - stiffness
             - self.base.own_weight
             - jb.transpose() * (ia_root * (c_base + a_g) + pa_root);
         let Some(f) = ldlt(&lhs) else {

@@ -3,7 +3,7 @@
 
 use super::kinematics::{Axis, Kinematics, cross};
 use super::{PlanarArmOnBase, Vec2};
-use crate::model::{BaseBias, State};
+use crate::model::State;
 use nalgebra::SVector;
 
 impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
@@ -30,21 +30,6 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
 
     pub(super) fn friction(&self, qd: &SVector<f64, N>) -> SVector<f64, N> {
         SVector::from_fn(|i, _| self.links[i].friction(qd[i]))
-    }
-
-    pub(super) fn base_terms(
-        &self,
-        s: &State<N, P>,
-        coupling: SVector<f64, P>,
-        gravity: SVector<f64, P>,
-    ) -> BaseBias<P> {
-        BaseBias::on_springs(
-            coupling,
-            gravity,
-            (&self.base.stiffness, &self.base.damping),
-            &self.spring.rest,
-            (&s.xb, &s.xbd),
-        )
     }
 
     /// Velocity-product (Coriolis and centripetal) generalized forces.

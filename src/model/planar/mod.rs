@@ -11,7 +11,7 @@ mod bias;
 mod crba;
 mod kinematics;
 
-use super::spring::{BaseOrigin, Spring};
+use super::spring::{BaseOrigin, SpringBase};
 use super::validate::{finite, non_negative, positive, symmetric_definite};
 use super::{
     Accelerations, ArmBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipKinematics,
@@ -156,7 +156,7 @@ pub struct PlanarArmOnBase<const N: usize, const P: usize> {
     links: [Link; N],
     base: PlanarBase<P>,
     gravity: Vec2,
-    spring: Spring<P>,
+    springs: SpringBase<P>,
 }
 
 impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
@@ -197,8 +197,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
             }
         }
         symmetric_definite("base inertia M_b", &base.inertia, true)?;
-        symmetric_definite("base stiffness K_b", &base.stiffness, true)?;
-        symmetric_definite("base damping C_b", &base.damping, false)?;
+        let springs = SpringBase::new(&base.stiffness, &base.damping)?;
         for (j, w) in base.own_weight.iter().enumerate() {
             finite("base own weight", j, *w)?;
         }
@@ -210,15 +209,15 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
             links,
             base,
             gravity,
-            spring: Spring::new(&base.stiffness)?,
+            springs,
         })
     }
 
     /// Choose where `x_b = 0` lies. Errors if the equilibrium posture is not finite.
     pub fn with_origin(mut self, origin: BaseOrigin<N>) -> Result<Self, ModelError> {
-        let mut spring = self.spring;
-        spring.set_origin(origin, |q| self.gravity_terms(q, &SVector::zeros()).1)?;
-        self.spring = spring;
+        let mut springs = self.springs;
+        springs.set_origin(origin, |q| self.gravity_terms(q, &SVector::zeros()).1)?;
+        self.springs = springs;
         Ok(self)
     }
 
@@ -237,17 +236,12 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
         self.gravity
     }
 
-    /// The rest position of the base spring, `x_rest`, in the chosen origin convention.
-    pub fn spring_rest(&self) -> &SVector<f64, P> {
-        &self.spring.rest
-    }
-
     /// The static base deflection at rest for posture `q` (the `x_b` with zero net force on
     /// the base rows): zero under [`BaseOrigin::StaticEquilibrium`] at its own posture.
     /// Exact for translational bases, where gravity on the base does not depend on `x_b`.
     pub fn static_deflection(&self, q: &SVector<f64, N>) -> SVector<f64, P> {
-        let g_b = self.gravity_terms(q, &SVector::zeros()).1;
-        self.spring.rest - self.spring.ldl.solve(&g_b)
+        self.springs
+            .deflection(&self.gravity_terms(q, &SVector::zeros()).1)
     }
 
     /// Tip position and velocity in the world frame (base motion included).
@@ -273,7 +267,7 @@ impl<const N: usize, const P: usize> PlanarArmOnBase<N, P> {
 
 impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N, P> {
     /// Forward dynamics by the articulated-body algorithm, `O(N)` for the arm (see
-    /// [`forward_dynamics_blocks`](PlanarArmOnBase::forward_dynamics_blocks) for the block
+    /// [`forward_dynamics_blocks`](BaseManipulator::forward_dynamics_blocks) for the block
     /// elimination). NaN, never a panic, at non-finite states.
     fn forward_dynamics(
         &self,
@@ -295,12 +289,8 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
         Terms {
             mass: self.mass_from(&k),
             arm: vel_arm + g_arm + self.friction(&s.qd),
-            base: self.base_terms(s, vel_base, g_base),
+            base: self.springs.bias(vel_base, g_base, &s.xb, &s.xbd),
         }
-    }
-
-    fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        self.spring.compliance
     }
 
     fn base_translational(&self) -> bool {
@@ -327,16 +317,12 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
                 gravity: g_arm,
                 friction: self.friction(&s.qd),
             },
-            base: self.base_terms(s, vel_base, g_base),
+            base: self.springs.bias(vel_base, g_base, &s.xb, &s.xbd),
         }
     }
 
-    fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
-        &self.base.stiffness
-    }
-
-    fn base_damping(&self) -> &SMatrix<f64, P, P> {
-        &self.base.damping
+    fn spring_base(&self) -> &SpringBase<P> {
+        &self.springs
     }
 
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, P>) -> f64 {
@@ -347,8 +333,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for PlanarArmOnBase<N
             .zip(k.coms.iter())
             .map(|(l, c)| -l.mass * self.gravity.dot(c))
             .sum();
-        let stretch = xb - self.spring.rest;
-        gravity + self.base.own_weight.dot(xb) + 0.5 * stretch.dot(&(self.base.stiffness * stretch))
+        gravity + self.base.own_weight.dot(xb) + self.springs.energy(xb)
     }
 }
 

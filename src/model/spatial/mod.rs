@@ -25,10 +25,10 @@ pub use chain::{
     SpatialLink,
 };
 
-use super::spring::{BaseOrigin, Spring};
-use super::validate::{finite, symmetric_definite};
+use super::spring::{BaseOrigin, SpringBase};
+use super::validate::finite;
 use super::{
-    Accelerations, ArmBias, BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipFrame,
+    Accelerations, ArmBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipFrame,
     TipFrameKinematics, TipJacobians,
 };
 use crate::model::ModelError;
@@ -241,7 +241,7 @@ pub struct SpatialArmOnBase<const N: usize, const P: usize> {
     gravity: V3,
     joints: Split<JointData, N, P>,
     friction: [JointFriction; N],
-    spring: Spring<P>,
+    springs: SpringBase<P>,
 }
 
 /// The tip frame of a spatial arm and its motion, in world coordinates: the crate's
@@ -289,9 +289,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         for (k, g) in gravity.iter().enumerate() {
             finite("gravity", k, *g)?;
         }
-        symmetric_definite("base stiffness K_b", &base.stiffness, true)?;
-        symmetric_definite("base damping C_b", &base.damping, false)?;
-        let spring = Spring::new(&base.stiffness)?;
+        let springs = SpringBase::new(&base.stiffness, &base.damping)?;
 
         // The base body carries the arm's root mass; the first arm joint sits at the mount.
         let carried = base.body.merged(&arm.root, &base.mount);
@@ -316,7 +314,7 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
                 base: base_joints,
                 arm: arm_joints,
             },
-            spring,
+            springs,
         };
         // Pivots at rounding level relative to the largest entry mean a joint that moves
         // (almost) no mass: rounding may leave them either side of zero.
@@ -334,9 +332,9 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     /// Choose where `x_b = 0` lies (as for the planar model: at the unstretched spring, or
     /// at the static equilibrium with the arm at rest at a posture, the spring preloaded).
     pub fn with_origin(mut self, origin: BaseOrigin<N>) -> Result<Self, SpatialError> {
-        let mut spring = self.spring;
-        spring.set_origin(origin, |q| self.gravity_forces(q, &SVector::zeros()).1)?;
-        self.spring = spring;
+        let mut springs = self.springs;
+        springs.set_origin(origin, |q| self.gravity_forces(q, &SVector::zeros()).1)?;
+        self.springs = springs;
         Ok(self)
     }
 
@@ -353,11 +351,6 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
     /// The gravity vector (m/s²).
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
-    }
-
-    /// The spring's rest position `x_rest` in the chosen origin convention.
-    pub fn spring_rest(&self) -> &SVector<f64, P> {
-        &self.spring.rest
     }
 
     /// The posture pass: joint motion vectors and world body inertias.
@@ -434,21 +427,6 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         SVector::from_fn(|i, _| self.friction[i].force(qd[i]))
     }
 
-    fn base_terms(
-        &self,
-        s: &State<N, P>,
-        coupling: SVector<f64, P>,
-        gravity: SVector<f64, P>,
-    ) -> BaseBias<P> {
-        BaseBias::on_springs(
-            coupling,
-            gravity,
-            (&self.base.stiffness, &self.base.damping),
-            &self.spring.rest,
-            (&s.xb, &s.xbd),
-        )
-    }
-
     /// Inverse dynamics by recursive Newton–Euler: the joint torques `τ` and base forces
     /// `f_d` that give accelerations `acc` at `state` (eq. 4 read from left to right).
     pub fn inverse_dynamics(
@@ -460,22 +438,8 @@ impl<const N: usize, const P: usize> SpatialArmOnBase<N, P> {
         let vel = rnea::velocities(&pos, &Split::from_parts(&state.xbd, &state.qd));
         let qdd = Split::from_parts(&acc.xbdd, &acc.qdd);
         let (arm, base) = rnea::rnea(&pos, &vel, Some(&qdd), Some(&self.gravity)).parts();
-        let b = self.base_terms(state, SVector::zeros(), SVector::zeros());
-        (
-            arm + self.friction(&state.qd),
-            base + b.damping + b.stiffness,
-        )
-    }
-
-    /// Forward dynamics by block elimination on the CRBA mass blocks (the `O((N+P)³)`
-    /// reference for the articulated-body [`forward_dynamics`](BaseManipulator::forward_dynamics)).
-    pub fn forward_dynamics_blocks(
-        &self,
-        state: &State<N, P>,
-        tau: &SVector<f64, N>,
-        f_d: &SVector<f64, P>,
-    ) -> Accelerations<N, P> {
-        super::solve_blocks(self, state, tau, f_d)
+        let (damping, stiffness) = self.springs.forces(&state.xb, &state.xbd);
+        (arm + self.friction(&state.qd), base + damping + stiffness)
     }
 
     /// The tip frame ([`SpatialArm::tip`] on the last link) and its motion at `state`.
@@ -519,7 +483,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
                 gravity: g_arm,
                 friction: self.friction(&s.qd),
             },
-            base: self.base_terms(s, vel_base, g_base),
+            base: self.springs.bias(vel_base, g_base, &s.xb, &s.xbd),
         }
     }
 
@@ -533,7 +497,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         Terms {
             mass,
             arm: vel_arm + g_arm + self.friction(&s.qd),
-            base: self.base_terms(s, vel_base, g_base),
+            base: self.springs.bias(vel_base, g_base, &s.xb, &s.xbd),
         }
     }
 
@@ -551,16 +515,8 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         (crba::arm_block(&pos), h + self.friction(&state.qd))
     }
 
-    fn base_stiffness(&self) -> &SMatrix<f64, P, P> {
-        &self.base.stiffness
-    }
-
-    fn base_damping(&self) -> &SMatrix<f64, P, P> {
-        &self.base.damping
-    }
-
-    fn base_compliance(&self) -> SMatrix<f64, P, P> {
-        self.spring.compliance
+    fn spring_base(&self) -> &SpringBase<P> {
+        &self.springs
     }
 
     fn base_translational(&self) -> bool {
@@ -576,8 +532,7 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
         for k in 0..N + P {
             first_moment += pos.body[k].h;
         }
-        let stretch = xb - self.spring.rest;
-        -self.gravity.dot(&first_moment) + 0.5 * stretch.dot(&(self.base.stiffness * stretch))
+        -self.gravity.dot(&first_moment) + self.springs.energy(xb)
     }
 
     /// Forward dynamics by the articulated-body algorithm, `O(N + P)`. NaN (never a panic)
@@ -591,9 +546,9 @@ impl<const N: usize, const P: usize> BaseManipulator<N, P> for SpatialArmOnBase<
     ) -> Accelerations<N, P> {
         let pos = self.positions(&state.q, &state.xb);
         let vel = rnea::velocities(&pos, &Split::from_parts(&state.xbd, &state.qd));
-        let b = self.base_terms(state, SVector::zeros(), SVector::zeros());
+        let (damping, stiffness) = self.springs.forces(&state.xb, &state.xbd);
         let forces = Split::from_parts(
-            &(f_d - b.damping - b.stiffness),
+            &(f_d - damping - stiffness),
             &(tau - self.friction(&state.qd)),
         );
         let (qdd, xbdd) = aba::accelerations(&pos, &vel, &forces, &self.gravity).parts();

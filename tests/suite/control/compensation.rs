@@ -15,8 +15,8 @@ use basedamp::experiments::vessel::{SeaDeck, ToolScore, VesselCase, supply_vesse
 use basedamp::model::spatial::urdf::parse_arm_with_limits;
 use basedamp::model::spatial::{SpatialArm, SpatialArmOnBase};
 use basedamp::model::{
-    BaseManipulator, Bias, JointLimits, MassBlocks, State, SupportMotion, SupportState, TipFrame,
-    TipFrameKinematics,
+    BaseManipulator, Bias, JointLimits, MassBlocks, SpringBase, State, SupportMotion, SupportState,
+    TipFrame, TipFrameKinematics,
 };
 use basedamp::reference::Reference;
 use basedamp::sim::{Mru, MruReader};
@@ -156,11 +156,8 @@ impl BaseManipulator<6, 6> for Plain<'_> {
     fn bias(&self, s: &State<6, 6>) -> Bias<6, 6> {
         self.0.bias(s)
     }
-    fn base_stiffness(&self) -> &SMatrix<f64, 6, 6> {
-        self.0.base_stiffness()
-    }
-    fn base_damping(&self) -> &SMatrix<f64, 6, 6> {
-        self.0.base_damping()
+    fn spring_base(&self) -> &SpringBase<6> {
+        self.0.spring_base()
     }
     fn potential_energy(&self, q: &SVector<f64, 6>, xb: &SVector<f64, 6>) -> f64 {
         self.0.potential_energy(q, xb)

@@ -303,7 +303,12 @@ fn planar_equals_spatial<const N: usize, const P: usize>(
     let (pl, sp) = planar_pair::<N, P>(seed, last_rotation, equilibrium);
     let s: State<N, P> = state_from(raw);
     let tol = 1e-12;
-    close("spring rest", pl.spring_rest(), sp.spring_rest(), tol)?;
+    close(
+        "spring rest",
+        pl.spring_base().rest(),
+        sp.spring_base().rest(),
+        tol,
+    )?;
     let (mp, ms) = (pl.mass_blocks(&s.q, &s.xb), sp.mass_blocks(&s.q, &s.xb));
     close("M_r", &mp.m_r, &ms.m_r, tol)?;
     close("M_rb", &mp.m_rb, &ms.m_rb, tol)?;
