@@ -30,10 +30,8 @@ fn experiment(c: &mut Criterion) {
     g.bench_function("step_10s_one_run_testbed", |b| {
         b.iter(|| testbed.run(&tracking, &traj, x0, 10.0, true).unwrap())
     });
-    let kalman = PaperExperiment {
-        base_rate: BaseRate::Kalman { process_noise: 0.5 },
-        ..testbed.clone()
-    };
+    let mut kalman = testbed.clone();
+    kalman.design.base_rate = BaseRate::Kalman { process_noise: 0.5 };
     g.bench_function("step_10s_one_run_testbed_kalman", |b| {
         b.iter(|| kalman.run(&tracking, &traj, x0, 10.0, true).unwrap())
     });
@@ -91,7 +89,7 @@ fn stages(c: &mut Criterion) {
             x
         })
     });
-    let ctrl = CompositeController::new(&model, &tracking, e.stabilizer);
+    let ctrl = CompositeController::new(&model, &tracking, e.design.stabilizer);
     let r = Reference::hold(Vector2::new(1.0, 1.0));
     g.bench_function("controller_fuzzy_relative_rate", |b| {
         b.iter(|| ctrl.step(black_box(&s), &r))

@@ -27,9 +27,10 @@ fn step_runs(c: &mut Criterion) {
     let tracking = e.fuzzy_tracking().unwrap();
     let traj = StepPulse::paper(SVector::zeros());
     let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
-    let with_sea = |e: &PaperExperiment| PaperExperiment {
-        excitation: sea_force(),
-        ..e.clone()
+    let with_sea = |e: &PaperExperiment| {
+        let mut sea = e.clone();
+        sea.bench.excitation = sea_force();
+        sea
     };
     let mut g = c.benchmark_group("sea_step_10s");
     g.sample_size(10);
@@ -46,10 +47,8 @@ fn step_runs(c: &mut Criterion) {
     // run as the streamed one, to the streaming's rounding.
     let sea = with_sea(&e);
     let force = sea_force();
-    let direct = PaperExperiment {
-        excitation: Excitation::Custom(Arc::new(move |t| force.force(t))),
-        ..e.clone()
-    };
+    let mut direct = e.clone();
+    direct.bench.excitation = Excitation::Custom(Arc::new(move |t| force.force(t)));
     let (a, b) = (
         sea.run(&tracking, &traj, x0, 1.0, true).unwrap(),
         direct.run(&tracking, &traj, x0, 1.0, true).unwrap(),

@@ -30,9 +30,7 @@ use basedamp::reference::Trajectory;
 use basedamp::reference::{JointSweep, StepPulse};
 use basedamp::reference::{Reference, ShapedTrajectory, Shaper, ShaperKind};
 use basedamp::sim::observe::Columns;
-use basedamp::sim::{
-    Actuators, CarriedTrigRk4, LoopOptions, Rk4Stepper, Sample, Testbed, simulate,
-};
+use basedamp::sim::{Actuators, CarriedTrigRk4, Rk4Stepper, Sample, Testbed, simulate};
 use clap::Parser;
 use nalgebra::{SVector, Vector2};
 use std::error::Error;
@@ -50,20 +48,17 @@ struct Setting {
 
 impl Setting {
     fn testbed<const N: usize>(&self, duration: f64) -> Testbed<N, 1> {
-        let a = &self.e.actuators;
+        let a = &self.e.bench.actuators;
         Testbed {
-            timing: LoopOptions {
-                duration,
-                ..self.e.timing
-            },
-            excitation: self.e.excitation.clone(),
+            timing: self.e.bench.timing.loop_options(duration),
+            excitation: self.e.bench.excitation.clone(),
             actuators: Actuators {
                 lag: SVector::repeat(a.lag[0]),
                 delay: a.delay,
                 torque_limit: SVector::repeat(a.torque_limit[0]),
                 rate_limit: SVector::repeat(a.rate_limit[0]),
             },
-            sensors: self.e.sensors,
+            sensors: self.e.bench.sensors,
         }
     }
 
@@ -72,7 +67,7 @@ impl Setting {
         &self,
         c: &'a mut dyn Controller<N, 1, Diagnostics = Acceleration<N>>,
     ) -> Res<Box<dyn Controller<N, 1, Diagnostics = Acceleration<N>> + 'a>> {
-        Ok(match self.e.base_rate {
+        Ok(match self.e.design.base_rate {
             BaseRate::Measured => Box::new(c),
             BaseRate::FilteredDifference { cutoff } => {
                 Box::new(Estimated::new(c, FilteredDifference::new(cutoff)?))
@@ -92,7 +87,7 @@ impl Setting {
         let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
         let testbed = self.testbed::<2>(duration);
         let mut c = self.wrap(c)?;
-        Ok(if self.e.friction.is_some() {
+        Ok(if self.e.plant.friction.is_some() {
             let truth = self.truth_with_friction()?;
             simulate(&truth, &mut Rk4Stepper, &mut *c, traj, x0, &testbed)?
         } else {
@@ -108,8 +103,12 @@ impl Setting {
     /// from the public model API, so that it does not depend on how `PaperExperiment`
     /// builds its own truth plant).
     fn truth_with_friction(&self) -> Res<PlanarArmOnBase<2, 1>> {
-        let f = self.e.friction.ok_or("no joint friction configured")?;
-        let general = self.e.plant.build()?;
+        let f = self
+            .e
+            .plant
+            .friction
+            .ok_or("no joint friction configured")?;
+        let general = self.e.plant.table1.build()?;
         let links = (*general.links()).map(|l| l.with_friction(f.viscous, f.coulomb, f.sharpness));
         Ok(
             PlanarArmOnBase::new(links, *general.base(), general.gravity())?.with_origin(
@@ -122,7 +121,7 @@ impl Setting {
 
     fn arm3(&self) -> Res<PlanarArmOnBase<3, 1>> {
         let arm = RedundantArm::default();
-        Ok(match self.e.friction {
+        Ok(match self.e.plant.friction {
             Some(f) => arm.build_with_friction(f.viscous, f.coulomb, f.sharpness)?,
             None => arm.build()?,
         })
@@ -315,9 +314,9 @@ fn run(cli: Cli) -> Res<()> {
         relative_rate: true,
         ..Stabilizer::paper_damping(z)
     };
-    let dt = 1.0 / setting.e.timing.sample_rate;
+    let dt = 1.0 / setting.e.bench.timing.sample_rate;
     let mut rows: Vec<Row> = Vec::new();
-    let radius = setting.e.plant.a1 + setting.e.plant.a2;
+    let radius = setting.e.plant.table1.a1 + setting.e.plant.table1.a2;
 
     // ---- step (2-link) ----
     let step = StepPulse::paper(SVector::<f64, 2>::zeros());

@@ -24,47 +24,45 @@ fn settings() -> Vec<Setting> {
     vec![
         ("ideal", |e| e),
         ("actuator lag 10 ms + 1-sample delay", |mut e| {
-            e.actuators.lag = SVector::repeat(0.01);
-            e.actuators.delay = 1;
+            e.bench.actuators.lag = SVector::repeat(0.01);
+            e.bench.actuators.delay = 1;
             e
         }),
         ("actuator lag 20 ms + 1-sample delay", |mut e| {
-            e.actuators.lag = SVector::repeat(0.02);
-            e.actuators.delay = 1;
+            e.bench.actuators.lag = SVector::repeat(0.02);
+            e.bench.actuators.delay = 1;
             e
         }),
-        ("joint friction 0.002 N m s + 0.005 N m", |e| {
-            PaperExperiment {
-                friction: Some(JointFriction {
-                    viscous: 0.002,
-                    coulomb: 0.005,
-                    sharpness: 100.0,
-                }),
-                ..e
-            }
+        ("joint friction 0.002 N m s + 0.005 N m", |mut e| {
+            e.plant.friction = Some(JointFriction {
+                viscous: 0.002,
+                coulomb: 0.005,
+                sharpness: 100.0,
+            });
+            e
         }),
-        ("payload mismatch +20% on m2", |e| PaperExperiment {
-            payload: 0.2,
-            ..e
+        ("payload mismatch +20% on m2", |mut e| {
+            e.plant.payload = 0.2;
+            e
         }),
-        ("unmodelled base rocking, 4 Hz", |e| PaperExperiment {
-            rocking: Some(Rocking::default()),
-            ..e
+        ("unmodelled base rocking, 4 Hz", |mut e| {
+            e.plant.rocking = Some(Rocking::default());
+            e
         }),
         ("rate: filtered difference, 0.1 mm sensor", |mut e| {
-            e.sensors.base_noise = 1e-4;
-            e.sensors.base_rate = None;
-            e.base_rate = BaseRate::FilteredDifference { cutoff: 60.0 };
+            e.bench.sensors.base_noise = 1e-4;
+            e.bench.sensors.base_rate = None;
+            e.design.base_rate = BaseRate::FilteredDifference { cutoff: 60.0 };
             e
         }),
         ("rate: Kalman filter, 0.1 mm sensor", |mut e| {
-            e.sensors.base_noise = 1e-4;
-            e.sensors.base_rate = None;
-            e.base_rate = BaseRate::Kalman { process_noise: 0.5 };
+            e.bench.sensors.base_noise = 1e-4;
+            e.bench.sensors.base_rate = None;
+            e.design.base_rate = BaseRate::Kalman { process_noise: 0.5 };
             e
         }),
         ("encoders, 4096 counts per turn", |mut e| {
-            e.sensors.encoder_resolution = Some(std::f64::consts::TAU / 4096.0);
+            e.bench.sensors.encoder_resolution = Some(std::f64::consts::TAU / 4096.0);
             e
         }),
         ("sea-state base force (JONSWAP)", |mut e| {
@@ -73,7 +71,7 @@ fn settings() -> Vec<Setting> {
                 tp: 1.5,
                 gamma: 3.3,
             };
-            e.excitation =
+            e.bench.excitation =
                 Excitation::random(&sea, SVector::repeat(200.0), 256, 11).expect("valid spectrum");
             e
         }),
@@ -133,10 +131,9 @@ fn main() -> ExitCode {
     );
     for structure in [Structure::Composite, Structure::AddOn] {
         for (label, apply) in settings() {
-            let e = apply(PaperExperiment {
-                structure,
-                ..ideal.clone()
-            });
+            let mut e = ideal.clone();
+            e.design.structure = structure;
+            let e = apply(e);
             match row(&e, &tracking) {
                 Ok(r) => println!(
                     "{:<9} {:<42} {:>9.3e} → {:>9.3e} {:>6.1}% {:>6.1}% {:>7.1}% {:>6.2} → {:>6.2} {:>8.2e} → {:>8.2e}",

@@ -109,7 +109,7 @@ pub struct ExperimentArgs {
     pub omega: Option<f64>,
     /// Bandwidth of the law the fuzzy controllers learn (rad/s).
     #[arg(long, value_name = "W", value_parser = finite, help_heading = "Controller",
-        default_value_t = PaperExperiment::default().slow_omega)]
+        default_value_t = PaperExperiment::default().design.slow_omega)]
     pub slow_omega: f64,
     /// Feed back the paper's ζ₂ = ε ξ̇ instead of the rate relative to the slow manifold
     /// (no unit; default off); not with --stabilizer off.
@@ -121,7 +121,7 @@ pub struct ExperimentArgs {
     pub structure: StructureKind,
     /// Payload mismatch: the controller believes m2 is (1+F) m2 (fraction).
     #[arg(long, value_name = "F", value_parser = finite, help_heading = "Controller",
-        default_value_t = PaperExperiment::default().payload)]
+        default_value_t = PaperExperiment::default().plant.payload)]
     pub mismatch: f64,
     /// Base rate for the stabilizer [default: measured; --testbed: difference].
     #[arg(long, value_name = "SOURCE", value_enum, help_heading = "Controller")]
@@ -254,8 +254,8 @@ const FLAGS: &[(&str, &str)] = &[
     ("FastGain::Damping::zeta", "--zeta"),
     ("FastGain::PolePlacement::zeta", "--zeta"),
     ("FastGain::PolePlacement::omega", "--omega"),
-    ("PaperExperiment::slow_omega", "--slow-omega"),
-    ("PaperExperiment::payload", "--mismatch"),
+    ("PaperDesign::slow_omega", "--slow-omega"),
+    ("PaperPlant::payload", "--mismatch"),
     ("BaseRate::FilteredDifference", "--rate-cutoff"),
     ("BaseRate::Kalman", "--process-noise"),
     ("JointFriction", "--friction"),
@@ -346,77 +346,77 @@ impl ExperimentArgs {
         if a.preset.testbed {
             e = e.with_testbed();
         }
-        e.timing.sample_rate = a.sample_rate;
-        e.timing.plant_step = a.plant_step;
-        e.slow_omega = a.slow_omega;
-        e.payload = a.mismatch;
-        e.structure = match a.structure {
+        e.bench.timing.sample_rate = a.sample_rate;
+        e.bench.timing.plant_step = a.plant_step;
+        e.design.slow_omega = a.slow_omega;
+        e.plant.payload = a.mismatch;
+        e.design.structure = match a.structure {
             StructureKind::Composite => Structure::Composite,
             StructureKind::Addon => Structure::AddOn,
         };
         if let Some(r) = a.encoder {
-            e.sensors.encoder_resolution = Some(r);
+            e.bench.sensors.encoder_resolution = Some(r);
         }
-        e.sensors.encoder_noise = a.encoder_noise;
-        e.sensors.joint_rate_noise = a.joint_rate_noise;
+        e.bench.sensors.encoder_noise = a.encoder_noise;
+        e.bench.sensors.joint_rate_noise = a.joint_rate_noise;
         if let Some(r) = a.rate_resolution {
-            e.sensors.rate_resolution = Some(r);
+            e.bench.sensors.rate_resolution = Some(r);
         }
-        e.sensors.base_bias = a.base_bias;
-        e.sensors.seed = a.seed;
+        e.bench.sensors.base_bias = a.base_bias;
+        e.bench.sensors.seed = a.seed;
         if let Some(t) = a.torque_limit {
-            e.actuators.torque_limit = SVector::repeat(t);
+            e.bench.actuators.torque_limit = SVector::repeat(t);
         }
         if let Some(r) = a.rate_limit {
-            e.actuators.rate_limit = SVector::repeat(r);
+            e.bench.actuators.rate_limit = SVector::repeat(r);
         }
         if let Some(l) = a.lag {
-            e.actuators.lag = SVector::repeat(l);
+            e.bench.actuators.lag = SVector::repeat(l);
         }
         if let Some(d) = a.delay {
-            e.actuators.delay = d;
+            e.bench.actuators.delay = d;
         }
         if let Some((viscous, coulomb)) = a.friction {
-            e.friction = Some(JointFriction {
+            e.plant.friction = Some(JointFriction {
                 viscous,
                 coulomb,
                 sharpness: 100.0,
             });
         }
         if let Some(frequency) = a.rocking {
-            e.rocking = Some(Rocking {
+            e.plant.rocking = Some(Rocking {
                 frequency,
                 ..Rocking::default()
             });
         }
         if let Some(s) = a.noise {
-            e.sensors.base_noise = s;
-            if e.sensors.base_rate.is_some() {
-                e.sensors.base_rate = Some(15.0 * s);
+            e.bench.sensors.base_noise = s;
+            if e.bench.sensors.base_rate.is_some() {
+                e.bench.sensors.base_rate = Some(15.0 * s);
             }
         }
         match a.rate {
             None => {}
             Some(RateSource::Measured) => {
-                e.base_rate = BaseRate::Measured;
-                e.sensors.base_rate = Some(15.0 * e.sensors.base_noise);
+                e.design.base_rate = BaseRate::Measured;
+                e.bench.sensors.base_rate = Some(15.0 * e.bench.sensors.base_noise);
             }
             Some(RateSource::Difference) => {
-                e.sensors.base_rate = None;
+                e.bench.sensors.base_rate = None;
             }
             Some(RateSource::Kalman) => {
-                e.base_rate = BaseRate::Kalman {
+                e.design.base_rate = BaseRate::Kalman {
                     process_noise: a.process_noise.unwrap_or(PROCESS_NOISE),
                 };
-                e.sensors.base_rate = None;
+                e.bench.sensors.base_rate = None;
             }
         }
         if difference {
-            e.base_rate = BaseRate::FilteredDifference {
+            e.design.base_rate = BaseRate::FilteredDifference {
                 cutoff: a.rate_cutoff.unwrap_or(RATE_CUTOFF),
             };
         }
-        e.excitation = match (a.sine, a.sea) {
+        e.bench.excitation = match (a.sine, a.sea) {
             (Some((amp, hz)), _) => Excitation::sinusoid(SVector::repeat(amp), hz, 0.0)
                 .map_err(|err| invalid("--sine", &err))?,
             (None, Some((hs, tp))) => Excitation::random(
@@ -433,7 +433,9 @@ impl ExperimentArgs {
             // The paper's law (the experiments' configuration; the relative rate below).
             StabilizerKind::Damping => Stabilizer::paper_damping(zeta),
             StabilizerKind::Pole => {
-                let base_omega = (e.plant.kb / (e.plant.mb + e.plant.m1 + e.plant.m2)).sqrt();
+                let base_omega = (e.plant.table1.kb
+                    / (e.plant.table1.mb + e.plant.table1.m1 + e.plant.table1.m2))
+                    .sqrt();
                 Stabilizer::paper(FastGain::PolePlacement {
                     omega: a.omega.unwrap_or(base_omega),
                     zeta,
@@ -441,13 +443,13 @@ impl ExperimentArgs {
             }
             StabilizerKind::Off => Stabilizer::off(),
         };
-        e.stabilizer = Stabilizer {
+        e.design.stabilizer = Stabilizer {
             relative_rate: !a.paper_rate,
             ..gain
         };
         // The experiment's own check leaves the stabilizer to the controller's constructor,
         // which runs after training: check it here.
-        e.stabilizer.validate().map_err(|err| {
+        e.design.stabilizer.validate().map_err(|err| {
             let flag = if err.name.ends_with("omega") {
                 "--omega"
             } else {
@@ -735,8 +737,8 @@ pub fn run(
     let elapsed = started.elapsed();
     println!(
         "{title}, Table 1 plant, {:?} structure, {:?}\ntruth plant: {}",
-        cli.experiment.structure,
-        cli.experiment.stabilizer.gain,
+        cli.experiment.design.structure,
+        cli.experiment.design.stabilizer.gain,
         cli.experiment.truth_description()
     );
     print!("{}", report.table());

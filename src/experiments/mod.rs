@@ -9,8 +9,8 @@ pub mod vessel;
 
 pub use hold::{HoldExperiment, HoldMetrics};
 pub use paper::{
-    BaseRate, JointFriction, MetricRow, PaperExperiment, PaperSample, Report, RockingRuns,
-    RockingSample, Structure,
+    BaseRate, JointFriction, MetricRow, PaperBench, PaperDesign, PaperExperiment, PaperPlant,
+    PaperSample, PaperTiming, Report, RockingRuns, RockingSample, Structure,
 };
 
 use crate::control::EstimatorError;
@@ -34,6 +34,14 @@ pub enum ExperimentError {
     Parameter(ParameterError),
     /// The base-state estimator could not be designed.
     Estimator(EstimatorError),
+    /// An option that cannot apply to the rest of the setting (a measured base rate with no
+    /// rate sensor, say).
+    Inapplicable {
+        /// The option.
+        option: &'static str,
+        /// Why it cannot apply.
+        reason: &'static str,
+    },
 }
 
 impl fmt::Display for ExperimentError {
@@ -44,6 +52,7 @@ impl fmt::Display for ExperimentError {
             Self::Simulation(_) => write!(f, "the simulation failed"),
             Self::Parameter(e) => write!(f, "{e}"),
             Self::Estimator(_) => write!(f, "the base-state estimator could not be designed"),
+            Self::Inapplicable { option, reason } => write!(f, "{option} cannot apply: {reason}"),
         }
     }
 }
@@ -56,6 +65,7 @@ impl std::error::Error for ExperimentError {
             Self::Simulation(e) => Some(e),
             Self::Parameter(e) => e.source(),
             Self::Estimator(e) => Some(e),
+            Self::Inapplicable { .. } => None,
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The paper's experiments on the Table 1 plant: what physics guarantees, the metrics'
 //! definitions on signals with known answers, and the closed loop's options.
 
+mod paper;
+
 use basedamp::control::{CompositeController, Pd, Stabilizer};
 use basedamp::experiments::MetricRow;
 use basedamp::experiments::metrics::*;
@@ -118,12 +120,9 @@ fn composite_stabilizer_lowers_base_rms_and_peak_after_every_step_and_tracks() {
 
 #[test]
 fn addon_stabilizer_also_lowers_the_link2_tracking_error() {
-    let r = PaperExperiment {
-        structure: Structure::AddOn,
-        ..Default::default()
-    }
-    .step()
-    .unwrap();
+    let mut addon = PaperExperiment::default();
+    addon.design.structure = Structure::AddOn;
+    let r = addon.step().unwrap();
     let (rms_ratio, peak_ratio) = per_step_ratios(&r);
     println!("add-on: worst per-step base rms ratio {rms_ratio:.3}, peak ratio {peak_ratio:.3}");
     assert!(rms_ratio < 0.55 && peak_ratio < 0.6);

@@ -166,7 +166,7 @@ fn experiment_options_are_checked_before_the_run() {
         ),
         (
             &["--slow-omega", "0"],
-            &["--slow-omega", "PaperExperiment::slow_omega"],
+            &["--slow-omega", "PaperDesign::slow_omega"],
         ),
         (&["--lag", "-0.01"], &["--lag", "Actuators::lag"]),
         (&["--delay", "-1"], &["--delay"]),

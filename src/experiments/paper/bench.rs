@@ -1,5 +1,5 @@
-//! The runs on the test bed: its options, the controller structure and base-rate source,
-//! and the loop on the truth plant.
+//! The bench part of the setting (timing, excitation, actuators, sensors), and the loop on
+//! the truth plant.
 
 use super::plant::JointFriction;
 use super::report::RockingSample;
@@ -8,6 +8,7 @@ use crate::control::{
     AddOnController, CompositeController, ControlOutput, Controller, DampingReport, Estimated,
     FilteredDifference, Stabilizer,
 };
+use crate::error::{ParameterError, check};
 use crate::experiments::ExperimentError;
 use crate::fuzzy::FuzzyTracking;
 use crate::model::{BaseManipulator, State, TipPosition};
@@ -17,6 +18,95 @@ use crate::sim::{
     Sensors, Testbed, simulate,
 };
 use nalgebra::SVector;
+
+/// Sampling, integration and the length of each experiment's runs. The defaults are the
+/// paper's: 1 kHz control, a 0.1 ms plant step, the step pulse over 10 s and the circle
+/// over 4 s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperTiming {
+    /// Controller sample rate (Hz).
+    pub sample_rate: f64,
+    /// Largest plant integration step (s).
+    pub plant_step: f64,
+    /// Length of the step-pulse runs (s); at least 8 s, where the step's metrics windows
+    /// end.
+    pub step_duration: f64,
+    /// Length of the circle runs (s); at least 3 s, the sweep's own length.
+    pub circle_duration: f64,
+}
+
+/// Where the step experiment's metric windows end (s): its runs must reach it.
+const STEP_WINDOWS_END: f64 = 8.0;
+
+/// How long the circle's sweep takes (s): its runs must cover it.
+pub(super) const CIRCLE_TRAVEL: f64 = 3.0;
+
+impl Default for PaperTiming {
+    fn default() -> Self {
+        let timing = LoopOptions::default();
+        Self {
+            sample_rate: timing.sample_rate,
+            plant_step: timing.plant_step,
+            step_duration: 10.0,
+            circle_duration: 4.0,
+        }
+    }
+}
+
+impl PaperTiming {
+    /// The loop's options for a run of `duration` (s).
+    pub fn loop_options(&self, duration: f64) -> LoopOptions {
+        LoopOptions {
+            sample_rate: self.sample_rate,
+            plant_step: self.plant_step,
+            duration,
+        }
+    }
+
+    /// Check both durations against what their experiments measure (the sample rate and
+    /// the step are the loop's to check).
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        let at_least = |name, value: f64, least: f64, expected| -> Result<(), ParameterError> {
+            check::finite(name, value)?;
+            if value < least {
+                return Err(ParameterError {
+                    name,
+                    value,
+                    expected,
+                });
+            }
+            Ok(())
+        };
+        at_least(
+            "PaperTiming::step_duration (s)",
+            self.step_duration,
+            STEP_WINDOWS_END,
+            "at least 8 s, where the step's metrics windows end",
+        )?;
+        at_least(
+            "PaperTiming::circle_duration (s)",
+            self.circle_duration,
+            CIRCLE_TRAVEL,
+            "at least 3 s, the sweep's length",
+        )?;
+        Ok(())
+    }
+}
+
+/// The bench the runs use: the loop's timing, the base excitation, the actuators and the
+/// sensors. The default is the paper's ideal bench (perfect actuators and sensors, a rate
+/// sensor on the base, no excitation).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PaperBench {
+    /// Sampling, integration and the runs' lengths.
+    pub timing: PaperTiming,
+    /// Base excitation on the translation (N).
+    pub excitation: Excitation<1>,
+    /// The actuators.
+    pub actuators: Actuators<2>,
+    /// The sensors.
+    pub sensors: Sensors,
+}
 
 /// One run: its samples as the controller's model has them, on a truth plant with more
 /// base DOF all of them, and the damping its controller reported.
@@ -33,40 +123,39 @@ impl PaperExperiment {
     /// base rate estimated by the filtered difference (60 rad/s) of a base displacement
     /// sensor with 0.1 mm noise (no rate sensor), and 4096-count encoders. Either
     /// structure.
-    pub fn with_testbed(self) -> Self {
-        Self {
-            actuators: Actuators {
-                lag: SVector::repeat(0.01),
-                delay: 1,
-                ..self.actuators
-            },
-            friction: Some(JointFriction {
-                viscous: 0.002,
-                coulomb: 0.005,
-                sharpness: 100.0,
-            }),
-            sensors: Sensors {
-                base_noise: 1e-4,
-                base_rate: None,
-                encoder_resolution: Some(std::f64::consts::TAU / 4096.0),
-                ..self.sensors
-            },
-            base_rate: BaseRate::FilteredDifference { cutoff: 60.0 },
-            ..self
-        }
+    pub fn with_testbed(mut self) -> Self {
+        let bench = &mut self.bench;
+        bench.actuators = Actuators {
+            lag: SVector::repeat(0.01),
+            delay: 1,
+            ..bench.actuators
+        };
+        bench.sensors = Sensors {
+            base_noise: 1e-4,
+            base_rate: None,
+            encoder_resolution: Some(std::f64::consts::TAU / 4096.0),
+            ..bench.sensors
+        };
+        self.plant.friction = Some(JointFriction {
+            viscous: 0.002,
+            coulomb: 0.005,
+            sharpness: 100.0,
+        });
+        self.design.base_rate = BaseRate::FilteredDifference { cutoff: 60.0 };
+        self
     }
 
-    /// The loop's options with `timing` and `excitation` on a base of `P` DOF.
+    /// The loop's options for a run of `duration` (s), `excitation` on a base of `P` DOF.
     pub(super) fn testbed<const P: usize>(
         &self,
-        timing: LoopOptions,
+        duration: f64,
         excitation: Excitation<P>,
     ) -> Testbed<2, P> {
         Testbed {
-            timing,
+            timing: self.bench.timing.loop_options(duration),
             excitation,
-            actuators: self.actuators,
-            sensors: self.sensors,
+            actuators: self.bench.actuators,
+            sensors: self.bench.sensors,
         }
     }
 
@@ -98,11 +187,11 @@ impl PaperExperiment {
         self.validate()?;
         let model = self.build_model()?;
         let stabilizer = if stabilized {
-            self.stabilizer
+            self.design.stabilizer
         } else {
             Stabilizer::off()
         };
-        match self.structure {
+        match self.design.structure {
             Structure::Composite => self.run_with(
                 CompositeController::new(&model, tracking, stabilizer),
                 trajectory,
@@ -129,7 +218,7 @@ impl PaperExperiment {
         x0: State<2, 1>,
         duration: f64,
     ) -> Result<Run, ExperimentError> {
-        match self.base_rate {
+        match self.design.base_rate {
             BaseRate::Measured => self.on_truth(controller, trajectory, x0, duration),
             BaseRate::FilteredDifference { cutoff } => {
                 let estimator = FilteredDifference::new(cutoff)?;
@@ -161,11 +250,7 @@ impl PaperExperiment {
         x0: State<2, 1>,
         duration: f64,
     ) -> Result<Run, ExperimentError> {
-        let timing = LoopOptions {
-            duration,
-            ..self.timing
-        };
-        if let Some(r) = &self.rocking {
+        if let Some(r) = &self.plant.rocking {
             let truth = r.plant(&self.truth_paper())?;
             let x0 = State {
                 q: x0.q,
@@ -179,7 +264,7 @@ impl PaperExperiment {
                 &mut controller,
                 trajectory,
                 x0,
-                &self.testbed(timing, self.excitation.embed()),
+                &self.testbed(duration, self.bench.excitation.embed()),
             )?;
             return Ok(Run {
                 samples: run.iter().map(translation_only).collect(),
@@ -187,7 +272,7 @@ impl PaperExperiment {
                 damping: controller.damping_report(),
             });
         }
-        let testbed = self.testbed(timing, self.excitation.clone());
+        let testbed = self.testbed(duration, self.bench.excitation.clone());
         let truth = self.truth_paper().closed_form()?;
         let run = loop_on(
             &truth,

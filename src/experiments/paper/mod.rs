@@ -7,164 +7,81 @@ mod design;
 mod plant;
 mod report;
 
-pub use plant::JointFriction;
+pub use bench::{PaperBench, PaperTiming};
+pub use design::{BaseRate, PaperDesign, Structure};
+pub use plant::{JointFriction, PaperPlant};
 pub use report::{MetricRow, Report, RockingRuns, RockingSample};
 
+use bench::CIRCLE_TRAVEL;
 use report::rocking_runs;
 
-use crate::control::{ControlOutput, Stabilizer};
-use crate::error::{ParameterError, check};
+use crate::control::ControlOutput;
 use crate::experiments::ExperimentError;
 use crate::experiments::metrics::{
     base_peak, base_rms, normalized_base_rms, normalized_tip_error, normalized_tip_error_over,
     overshoot, steady_state_error,
 };
 use crate::fuzzy::FuzzyTracking;
-use crate::model::{SeedPaper, State};
-use crate::presets::Rocking;
+use crate::model::State;
 use crate::reference::Trajectory;
 use crate::reference::{JointSweep, StepPulse};
-use crate::sim::{Actuators, Excitation, LoopOptions, Sample, Sensors};
+use crate::sim::Sample;
 use nalgebra::{SVector, Vector2};
 
 /// A sample of the paper's runs: the composite or add-on controller's diagnostics kept.
 pub type PaperSample = Sample<2, 1, ControlOutput<2, 1>>;
 
-/// Which controller structure to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Structure {
-    /// The paper's composite controller: eq. (9) with `u = ū + u_f`.
-    Composite,
-    /// An existing tracking controller that ignores the base, with the stabilizer on top
-    /// ([`AddOnController`](crate::control::AddOnController)).
-    AddOn,
-}
-
-/// Where the stabilizer's base rate comes from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BaseRate {
-    /// The loop's base rate sensor ([`Sensors::base_rate`] must be set).
-    Measured,
-    /// The base displacement sensor's filtered difference ([`FilteredDifference`](crate::control::FilteredDifference)),
-    /// cutoff in rad/s.
-    FilteredDifference {
-        /// Cutoff (rad/s).
-        cutoff: f64,
-    },
-    /// A steady-state Kalman filter on the controller's base model
-    /// ([`SteadyStateKalman`](crate::control::SteadyStateKalman)), designed for the displacement sensor's noise (at least
-    /// 1 µm) and this unknown base acceleration (m/s²).
-    Kalman {
-        /// Standard deviation of the unknown base acceleration (m/s²).
-        process_noise: f64,
-    },
-}
-
-/// The experimental setting, with defaults that reproduce the paper's (Table 1 plant, 1 kHz
-/// control, the paper's trajectories). Its controller choices are the crate's: the fuzzy
-/// controllers learn an 8 rad/s PD law (the pulses switch every second, so the joints must
-/// settle within it, while the base's 15 rad/s leaves little room above), and the
-/// stabilizer adds damping ratio 0.3 with the base rate taken relative to the slow
-/// manifold ([`Stabilizer::relative_rate`]); see the README for why.
-#[derive(Debug, Clone, PartialEq)]
+/// The experimental setting in three parts, with defaults that reproduce the paper's
+/// (Table 1 plant, 1 kHz control, the paper's trajectories and run lengths): the plant
+/// and how the truth differs from the controller's model, the controllers' design, and the
+/// bench the runs use. Every field has an effect; [`validate`](Self::validate) refuses the
+/// combinations where one cannot apply.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct PaperExperiment {
-    /// The plant (Table 1).
-    pub plant: SeedPaper,
-    /// Controller-model mismatch: the controller believes `m₂` is `(1 + payload) m₂`.
-    pub payload: f64,
-    /// Bandwidth (rad/s) of the saturated PD law the fuzzy controllers are trained on.
-    pub slow_omega: f64,
-    /// Saturation (rad/s²) of that law.
-    pub slow_limit: f64,
-    /// ANFIS epochs for each joint's controller.
-    pub anfis_epochs: usize,
-    /// The stabilizer of the stabilized runs.
-    pub stabilizer: Stabilizer<2, 1>,
-    /// Controller structure.
-    pub structure: Structure,
-    /// Sampling and integration (the duration is the experiment's own).
-    pub timing: LoopOptions,
-    /// Base excitation on the translation (N).
-    pub excitation: Excitation<1>,
-    /// The actuators.
-    pub actuators: Actuators<2>,
-    /// The sensors.
-    pub sensors: Sensors,
-    /// Where the stabilizer's base rate comes from.
-    pub base_rate: BaseRate,
-    /// Joint friction in the truth plant (the controller's model has none).
-    pub friction: Option<JointFriction>,
-    /// An unmodelled rocking DOF in the truth plant (then simulated as the general chain).
-    pub rocking: Option<Rocking>,
-}
-
-impl Default for PaperExperiment {
-    fn default() -> Self {
-        Self {
-            plant: SeedPaper::default(),
-            payload: 0.0,
-            slow_omega: 8.0,
-            slow_limit: 60.0,
-            anfis_epochs: 50,
-            // The paper's law with the relative rate (not the safe variant's joint-motion
-            // budget): the paper's experiments as configured (issue 23).
-            stabilizer: Stabilizer {
-                relative_rate: true,
-                ..Stabilizer::paper_damping(0.3)
-            },
-            structure: Structure::Composite,
-            timing: LoopOptions::default(),
-            excitation: Excitation::None,
-            actuators: Actuators::default(),
-            sensors: Sensors::default(),
-            base_rate: BaseRate::Measured,
-            friction: None,
-            rocking: None,
-        }
-    }
+    /// The plant, the controller's model of it and the truth plant.
+    pub plant: PaperPlant,
+    /// The controllers' design.
+    pub design: PaperDesign,
+    /// The bench: timing, excitation, actuators, sensors.
+    pub bench: PaperBench,
 }
 
 impl PaperExperiment {
-    /// Check every option that the loop does not check itself (typed error naming it).
+    /// Check every option that the loop does not check itself (typed error naming it), for
+    /// both experiments' runs.
+    ///
+    /// Beside each part's own checks it refuses ([`ExperimentError::Inapplicable`]) a
+    /// measured base rate ([`BaseRate::Measured`]) with no base rate sensor, and a base
+    /// rate sensor when the rate is estimated (the estimate would replace its reading).
     pub fn validate(&self) -> Result<(), ExperimentError> {
-        check::finite("PaperExperiment::payload", self.payload)?;
-        if self.payload <= -1.0 {
-            return Err(ParameterError {
-                name: "PaperExperiment::payload",
-                value: self.payload,
-                expected: "above -1 (a positive mass)",
+        self.plant.validate()?;
+        self.design.validate()?;
+        let timing = &self.bench.timing;
+        timing.validate()?;
+        match (self.design.base_rate, self.bench.sensors.base_rate) {
+            (BaseRate::Measured, None) => {
+                return Err(ExperimentError::Inapplicable {
+                    option: "BaseRate::Measured",
+                    reason: "there is no base rate sensor (Sensors::base_rate is None)",
+                });
             }
-            .into());
-        }
-        check::positive("PaperExperiment::slow_omega (rad/s)", self.slow_omega)?;
-        check::positive("PaperExperiment::slow_limit (rad/s²)", self.slow_limit)?;
-        match self.base_rate {
-            BaseRate::Measured => {}
-            BaseRate::FilteredDifference { cutoff } => {
-                check::positive("BaseRate::FilteredDifference cutoff (rad/s)", cutoff)?;
+            (BaseRate::FilteredDifference { .. } | BaseRate::Kalman { .. }, Some(_)) => {
+                return Err(ExperimentError::Inapplicable {
+                    option: "Sensors::base_rate",
+                    reason: "the stabilizer's base rate is estimated (BaseRate is not Measured)",
+                });
             }
-            BaseRate::Kalman { process_noise } => {
-                check::positive("BaseRate::Kalman process_noise (m/s²)", process_noise)?;
-            }
+            _ => {}
         }
-        if let Some(f) = self.friction {
-            check::non_negative("JointFriction::viscous (N m s/rad)", f.viscous)?;
-            check::non_negative("JointFriction::coulomb (N m)", f.coulomb)?;
-            check::positive("JointFriction::sharpness (s/rad)", f.sharpness)?;
+        for duration in [timing.step_duration, timing.circle_duration] {
+            self.testbed(duration, self.bench.excitation.clone())
+                .validate()?;
         }
-        if let Some(r) = self.rocking {
-            check::positive("Rocking::frequency (Hz)", r.frequency)?;
-            check::non_negative("Rocking::pivot_depth (m)", r.pivot_depth)?;
-            check::positive("Rocking::inertia (kg m²)", r.inertia)?;
-            check::non_negative("Rocking::damping_ratio", r.damping_ratio)?;
-        }
-        self.testbed(self.timing, self.excitation.clone())
-            .validate()?;
         Ok(())
     }
 
     /// The step-pulse experiment (Figs. 8–11): 1 rad pulses on both joints switching every
-    /// 1 s over 10 s, from the horizontal arm.
+    /// 1 s, from the horizontal arm, over [`PaperTiming::step_duration`] (the paper's 10 s).
     pub fn step(&self) -> Result<Report, ExperimentError> {
         self.step_with(&self.fuzzy_tracking()?)
     }
@@ -173,8 +90,9 @@ impl PaperExperiment {
     /// settings on the same controllers).
     pub fn step_with(&self, tracking: &FuzzyTracking<2, 5>) -> Result<Report, ExperimentError> {
         let traj = StepPulse::paper(SVector::zeros());
-        let switches = traj.switch_times(10.0);
-        self.both_runs(tracking, &traj, 10.0, |without, with| {
+        let duration = self.bench.timing.step_duration;
+        let switches = traj.switch_times(duration);
+        self.both_runs(tracking, &traj, duration, |without, with| {
             let peak = base_peak(without, 0);
             vec![
                 MetricRow {
@@ -206,7 +124,8 @@ impl PaperExperiment {
     }
 
     /// The circle experiment (Fig. 12): joint 1 sweeps 2π in 3 s with joint 2 straight, so
-    /// the tip draws a circle of radius `a₁ + a₂` = 30 cm; run for 4 s.
+    /// the tip draws a circle of radius `a₁ + a₂` = 30 cm; run for
+    /// [`PaperTiming::circle_duration`] (the paper's 4 s).
     pub fn circle(&self) -> Result<Report, ExperimentError> {
         self.circle_with(&self.fuzzy_tracking()?)
     }
@@ -216,26 +135,31 @@ impl PaperExperiment {
         let traj = JointSweep {
             start: Vector2::zeros(),
             sweep: std::f64::consts::TAU,
-            duration: 3.0,
+            duration: CIRCLE_TRAVEL,
         };
-        let radius = self.plant.a1 + self.plant.a2;
+        let radius = self.plant.table1.a1 + self.plant.table1.a2;
         let travel = (0.0, traj.duration);
-        self.both_runs(tracking, &traj, 4.0, |without, with| {
-            vec![
-                MetricRow {
-                    name: "normalized rms tip tracking error",
-                    without: normalized_tip_error(without, radius),
-                    with: normalized_tip_error(with, radius),
-                    paper: (0.447, 0.155, 65.3),
-                },
-                MetricRow {
-                    name: "the same over the travel, 0–3 s",
-                    without: normalized_tip_error_over(without, radius, travel),
-                    with: normalized_tip_error_over(with, radius, travel),
-                    paper: (f64::NAN, f64::NAN, f64::NAN),
-                },
-            ]
-        })
+        self.both_runs(
+            tracking,
+            &traj,
+            self.bench.timing.circle_duration,
+            |without, with| {
+                vec![
+                    MetricRow {
+                        name: "normalized rms tip tracking error",
+                        without: normalized_tip_error(without, radius),
+                        with: normalized_tip_error(with, radius),
+                        paper: (0.447, 0.155, 65.3),
+                    },
+                    MetricRow {
+                        name: "the same over the travel, 0–3 s",
+                        without: normalized_tip_error_over(without, radius, travel),
+                        with: normalized_tip_error_over(with, radius, travel),
+                        paper: (f64::NAN, f64::NAN, f64::NAN),
+                    },
+                ]
+            },
+        )
     }
 
     /// Both runs of `trajectory` from rest at the horizontal arm, for `duration` (s),

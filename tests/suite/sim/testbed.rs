@@ -306,11 +306,10 @@ fn unmeasured_rate_without_an_estimator_is_a_typed_error() {
 fn a_two_dof_truth_plant_under_a_one_dof_model_is_still_damped() {
     // The truth base translates and rocks (4 Hz); the controller models the translation
     // only. The stabilizer must still damp the translation on the step.
-    let e = PaperExperiment {
-        rocking: Some(Rocking::default()),
-        anfis_epochs: 10,
-        ..PaperExperiment::default()
-    };
+    let mut plain = PaperExperiment::default();
+    plain.design.anfis_epochs = 10;
+    let mut e = plain.clone();
+    e.plant.rocking = Some(Rocking::default());
     let tracking = e.fuzzy_tracking().unwrap();
     let traj = StepPulse::paper(SVector::zeros());
     let start = State::at_rest(Vector2::zeros(), Vector1::zeros());
@@ -324,10 +323,6 @@ fn a_two_dof_truth_plant_under_a_one_dof_model_is_still_damped() {
     assert!(b < 0.5 * a, "{a} → {b}");
     assert!(e.truth_description().contains("rocking"));
     // And the rocking DOF is really there: a rocking plant differs from the 1-DOF one.
-    let plain = PaperExperiment {
-        anfis_epochs: 10,
-        ..PaperExperiment::default()
-    };
     let rigid = plain.run(&tracking, &traj, start, 4.0, false).unwrap();
     let gap = rigid
         .iter()
