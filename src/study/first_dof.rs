@@ -2,7 +2,8 @@
 //! one base DOF (the reaction null space), for a plant of any base.
 
 use crate::model::{
-    BaseBias, BaseManipulator, Bias, MassBlocks, State, Terms, TipKinematics, TipMotion,
+    BaseBias, BaseManipulator, Bias, MassBlocks, ModelError, SpringBase, State, Terms,
+    TipKinematics, TipMotion,
 };
 use nalgebra::{SMatrix, SVector};
 
@@ -12,22 +13,21 @@ use nalgebra::{SMatrix, SVector};
 #[derive(Debug, Clone, Copy)]
 pub(super) struct FirstBaseDof<M, const P: usize> {
     model: M,
-    stiffness: SMatrix<f64, 1, 1>,
-    damping: SMatrix<f64, 1, 1>,
+    springs: SpringBase<1>,
 }
 
 impl<M, const P: usize> FirstBaseDof<M, P> {
-    /// The view of `model` (a plant with `P ≥ 1` base DOF).
-    pub(super) fn new<const N: usize>(model: M) -> Self
+    /// The view of `model` (a plant with `P ≥ 1` base DOF). The first diagonal entries
+    /// of a valid plant's springs are a valid spring (positive, non-negative): the error
+    /// cannot arise from a plant the crate built.
+    pub(super) fn new<const N: usize>(model: M) -> Result<Self, ModelError>
     where
         M: BaseManipulator<N, P>,
     {
         let first = |m: &SMatrix<f64, P, P>| SMatrix::<f64, 1, 1>::new(m[(0, 0)]);
-        Self {
-            stiffness: first(model.base_stiffness()),
-            damping: first(model.base_damping()),
-            model,
-        }
+        let springs =
+            SpringBase::new(&first(model.base_stiffness()), &first(model.base_damping()))?;
+        Ok(Self { model, springs })
     }
 }
 
@@ -83,12 +83,8 @@ where
         }
     }
 
-    fn base_stiffness(&self) -> &SMatrix<f64, 1, 1> {
-        &self.stiffness
-    }
-
-    fn base_damping(&self) -> &SMatrix<f64, 1, 1> {
-        &self.damping
+    fn spring_base(&self) -> &SpringBase<1> {
+        &self.springs
     }
 
     fn potential_energy(&self, q: &SVector<f64, N>, xb: &SVector<f64, 1>) -> f64 {

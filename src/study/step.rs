@@ -965,7 +965,7 @@ where
             }),
             ..RnsOptions::default()
         };
-        Ok(ReactionNullSpace::new(FirstBaseDof::new(tip), options)?)
+        Ok(ReactionNullSpace::new(FirstBaseDof::new(tip)?, options)?)
     }
 }
 
