@@ -863,7 +863,7 @@ where
                 return_omega,
             } => {
                 let rns = self.null_space(model, zeta_of(base_zeta), return_omega)?;
-                let view = rns.model().clone();
+                let view = *rns.model();
                 self.simulate(&mut Erased(rns), &view, &testbed, &pulse)
             }
         }

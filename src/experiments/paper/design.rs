@@ -44,7 +44,7 @@ pub enum BaseRate {
 /// fuzzy controllers learn an 8 rad/s PD law (the pulses switch every second, so the joints
 /// must settle within it, while the base's 15 rad/s leaves little room above), and the
 /// stabilizer adds damping ratio 0.3 with the base rate taken relative to the slow manifold
-/// ([`Stabilizer::relative_rate`]); `docs/experiments.md` says why.
+/// ([`Stabilizer::with_relative_rate`]); `docs/experiments.md` says why.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperDesign {
     /// Bandwidth (rad/s) of the saturated PD law the fuzzy controllers are trained on.
