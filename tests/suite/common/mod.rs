@@ -151,3 +151,17 @@ pub fn bounded_eigenvalues(m: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>
     nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000)
         .map(|s| s.complex_eigenvalues().iter().copied().collect())
 }
+
+/// Issue 23's plant: a 3-link arm (6 kg) on a 200 kg platform heaving at 1.5 Hz and rolling
+/// at 1 Hz (2% damping each), the shoulder 0.1 m above the roll pivot.
+pub fn platform() -> PlanarArmOnBase<3, 2> {
+    basedamp::presets::DeckArm {
+        mass: 200.0,
+        roll_inertia: 20.0,
+        heave_frequency: 1.5,
+        roll_frequency: 1.0,
+        damping_ratio: 0.02,
+    }
+    .build()
+    .unwrap()
+}

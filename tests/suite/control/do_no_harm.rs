@@ -6,13 +6,14 @@
 //! every base DOF) at most 1.02 times that of the same family without base damping on the
 //! same excitations.
 
+use crate::common::platform;
 use basedamp::control::{
     Acceleration, AddOnController, CompositeController, Controller, DampedLeastSquares, Erased,
     Estimated, FilteredDifference, FullStateLqr, FullStateWeights, Pd, Stabilizer,
     WorldTipTracking,
 };
 use basedamp::control::{DampingReport, DampingWarning};
-use basedamp::model::{BaseManipulator, PlanarArmOnBase, SeedPaper, State, TipKinematics};
+use basedamp::model::{BaseManipulator, SeedPaper, State, TipKinematics};
 use basedamp::presets::DeckArm;
 use basedamp::reference::StepPulse;
 use basedamp::sim::observe::Record;
@@ -196,20 +197,6 @@ pub fn table1(s: &Scenario) -> Vec<Pair> {
     let reference = StepPulse::paper(SVector::zeros());
     let x0 = State::at_rest(Vector2::zeros(), SVector::zeros());
     families(&plant, s, SVector::repeat(200.0), 1.2, &reference, x0)
-}
-
-/// A 3-link arm (6 kg) on a 200 kg platform heaving at 1.5 Hz and rolling at 1 Hz (2%
-/// damping each), the shoulder 0.1 m above the roll pivot.
-pub fn platform() -> PlanarArmOnBase<3, 2> {
-    DeckArm {
-        mass: 200.0,
-        roll_inertia: 20.0,
-        heave_frequency: 1.5,
-        roll_frequency: 1.0,
-        damping_ratio: 0.02,
-    }
-    .build()
-    .unwrap()
 }
 
 /// The platform (a step move of the arm, 2 kN per metre of wave on heave, 100 N m on roll:

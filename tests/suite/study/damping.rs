@@ -94,15 +94,7 @@ fn the_achieved_damping_column_is_the_runs_own_report_and_empty_without_base_dam
 /// achieved damping and the share of runs warned.
 #[test]
 fn a_request_above_the_achievable_is_flagged_in_the_row_and_the_summary() {
-    let deck = DeckArm {
-        mass: 200.0,
-        roll_inertia: 20.0,
-        heave_frequency: 1.5,
-        roll_frequency: 1.0,
-        damping_ratio: 0.02,
-    }
-    .build()
-    .unwrap();
+    let deck = crate::common::platform();
     let plant = PlanarPlant {
         links: *deck.links(),
         base: *deck.base(),

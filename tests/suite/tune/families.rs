@@ -148,15 +148,7 @@ fn reaction_null_space_matches_a_grid_on_the_redundant_arm_and_is_refused_on_a_r
     assert!(tuned.best.achieved_damping.is_some_and(|z| z > 0.0));
     assert!(tuned.best.base_ratio < 1.0, "{:?}", tuned.best);
 
-    let deck = DeckArm {
-        mass: 200.0,
-        roll_inertia: 20.0,
-        heave_frequency: 1.5,
-        roll_frequency: 1.0,
-        damping_ratio: 0.02,
-    }
-    .build()
-    .unwrap();
+    let deck = crate::common::platform();
     let rolling = StepStudy::new(PlanarPlant {
         links: *deck.links(),
         base: *deck.base(),
